@@ -1,0 +1,101 @@
+# Build everything into build/. Override compilers and optimisation from the command
+# line: make CXX=clang++ CC=clang OPT=-O3 BUILD=build-clang
+CXX   ?= g++
+CC    ?= cc
+OPT   ?= -O2
+BUILD ?= build
+EXTRA ?=
+
+# Flags that are part of the product (not overridable): no FMA contraction, no
+# fast-math, IEEE sqrt inline (no errno, so no libm call), freestanding kernel.
+FP_FLAGS     := -ffp-contract=off -fno-math-errno
+WARN         := -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion
+KERNEL_FLAGS := -std=c++17 -ffreestanding -fno-exceptions -fno-rtti -fno-asynchronous-unwind-tables \
+                -fno-threadsafe-statics -nostdinc++ $(FP_FLAGS) $(WARN) $(OPT) $(EXTRA) -Ikernel -Ikernel/include
+HOST_FLAGS   := -std=c++17 $(FP_FLAGS) -Wall -Wextra $(OPT) $(EXTRA) -Ikernel/include
+C_FLAGS      := -std=c99 -pedantic -Wall -Wextra $(OPT) $(EXTRA) -Ikernel/include
+
+KERNEL_SRC := $(wildcard kernel/*.cpp)
+KERNEL_HDR := $(wildcard kernel/*.h kernel/include/*.h)
+KERNEL_OBJ := $(patsubst kernel/%.cpp,$(BUILD)/kernel/%.o,$(KERNEL_SRC))
+LIB        := $(BUILD)/libdem.a
+
+HOST_SRC  := $(wildcard port/host/*.cpp)
+HOST_HDR  := $(wildcard port/host/*.h)
+HOST_OBJ  := $(patsubst port/host/%.cpp,$(BUILD)/host/%.o,$(HOST_SRC))
+DEMSIM    := $(BUILD)/demsim
+
+TEST_SRC  := $(wildcard host_tests/*.cpp)
+TEST_HDR  := $(wildcard host_tests/*.h)
+TEST_OBJ  := $(patsubst host_tests/%.cpp,$(BUILD)/tests/%.o,$(TEST_SRC))
+TESTS     := $(BUILD)/host_tests
+
+BENCH_SRC := $(wildcard tools/bench/*.cpp)
+BENCH     := $(BUILD)/bench
+
+CEXAMPLE  := $(BUILD)/c_example
+
+.PHONY: all run test check-freestanding c-example bench clean help
+all: $(LIB) $(DEMSIM) $(TESTS) $(CEXAMPLE)
+
+help:
+	@echo "make            build everything into $(BUILD)/"
+	@echo "make run        build and run the paper's default case (CSV on stdout)"
+	@echo "make test       build and run every test and check"
+	@echo "make bench      Google Benchmark: time per step for 60 .. 1e5 discs"
+
+$(BUILD)/kernel/%.o: kernel/%.cpp $(KERNEL_HDR) Makefile
+	@mkdir -p $(dir $@)
+	$(CXX) $(KERNEL_FLAGS) -c $< -o $@
+
+$(LIB): $(KERNEL_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/host/%.o: port/host/%.cpp $(HOST_HDR) $(KERNEL_HDR) Makefile
+	@mkdir -p $(dir $@)
+	$(CXX) $(HOST_FLAGS) -c $< -o $@
+
+$(DEMSIM): $(HOST_OBJ) $(LIB)
+	$(CXX) $(HOST_FLAGS) $^ -o $@
+
+$(BUILD)/tests/%.o: host_tests/%.cpp $(TEST_HDR) $(KERNEL_HDR) Makefile
+	@mkdir -p $(dir $@)
+	$(CXX) $(HOST_FLAGS) -Ikernel -Ihost_tests -c $< -o $@
+
+$(TESTS): $(TEST_OBJ) $(LIB)
+	$(CXX) $(HOST_FLAGS) $^ -lgtest -lgtest_main -pthread -o $@
+
+$(CEXAMPLE): port/c_example/main.c kernel/include/dem.h kernel/include/dem_config.h $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(C_FLAGS) port/c_example/main.c $(LIB) -lstdc++ -o $@
+
+$(BENCH): $(BENCH_SRC) $(LIB) $(KERNEL_HDR)
+	@mkdir -p $(dir $@)
+	$(CXX) $(HOST_FLAGS) -Ikernel $(BENCH_SRC) $(LIB) -lbenchmark -pthread -o $@
+
+run: $(DEMSIM)
+	./$(DEMSIM) run
+
+# The kernel may call nothing outside itself but memcpy, memset and memmove.
+check-freestanding: $(LIB)
+	@nm -g --defined-only $(LIB) | awk 'NF==3{print $$3}' | sort -u > $(BUILD)/kernel/defined.txt; \
+	bad=$$(nm -u $(LIB) | awk 'NF>=2{print $$NF}' | sort -u | grep -vxF -f $(BUILD)/kernel/defined.txt \
+	      | grep -vxE 'memcpy|memset|memmove|_GLOBAL_OFFSET_TABLE_' || true); \
+	if [ -n "$$bad" ]; then echo "check-freestanding: FAILED, the kernel calls:" $$bad; exit 1; fi; \
+	echo "check-freestanding: ok (nm -u $(LIB): nothing outside the kernel but memcpy/memset/memmove)"
+
+c-example: $(CEXAMPLE)
+	./$(CEXAMPLE)
+
+test: $(LIB) $(TESTS) $(CEXAMPLE) $(DEMSIM)
+	$(MAKE) --no-print-directory check-freestanding
+	./$(CEXAMPLE)
+	./$(TESTS) --gtest_brief=1
+	bash host_tests/cli_test.sh ./$(DEMSIM)
+
+bench: $(BENCH)
+	./$(BENCH) --benchmark_counters_tabular=true
+
+clean:
+	rm -rf $(BUILD)

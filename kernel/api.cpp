@@ -1,0 +1,529 @@
+// api.cpp - the C ABI (dem.h): argument checks, then dispatch to World<R>.
+//
+// Rule: every function validates everything before it changes anything, so a call
+// that returns an error has left the world exactly as it was.
+#include "contact_law.h"
+#include "dem.h"
+#include "neighbor.h"
+#include "prepare.h"
+#include "step.h"
+#include "world.h"
+
+using namespace dem;
+
+namespace {
+
+using WorldD = World<double>;
+
+inline bool fin(double v) { return is_finite(v); }
+inline bool positive(double v) { return fin(v) && v > 0.0; }
+inline bool nonneg(double v) { return fin(v) && v >= 0.0; }
+
+// The world behind a handle, or null when the memory does not hold one.
+inline WorldD* as_world(dem_world* w) {
+  if (!w) return nullptr;
+  WorldD* x = reinterpret_cast<WorldD*>(w);
+  return (x->magic == kWorldMagic && x->number == DEM_NUMBER_DOUBLE) ? x : nullptr;
+}
+inline const WorldD* as_world(const dem_world* w) { return as_world(const_cast<dem_world*>(w)); }
+
+inline dem_status world_error(const dem_world* w) { return w ? DEM_ERR_NOT_WORLD : DEM_ERR_NULL; }
+
+dem_status check_params(const dem_params* p) {
+  if (!p) return DEM_ERR_NULL;
+  const double v[] = {p->dt, p->cn, p->cs, p->ck, p->cv, p->cv_rot, p->box_left, p->box_right,
+                      p->box_bottom, p->box_top, p->skin, p->cell_size};
+  for (double x : v)
+    if (!fin(x)) return DEM_ERR_NOT_FINITE;
+  if (!(p->dt > 0.0) || !(p->cn > 0.0) || p->cs < 0.0 || p->ck < 0.0 || p->cv < 0.0 || p->cv_rot < 0.0)
+    return DEM_ERR_RANGE;
+  if (!(p->box_right > p->box_left) || !(p->box_top > p->box_bottom)) return DEM_ERR_RANGE;
+  if (p->skin < 0.0 || p->cell_size < 0.0) return DEM_ERR_RANGE;
+  if (p->integrator != DEM_INTEGRATOR_CENTRAL && p->integrator != DEM_INTEGRATOR_EULER) return DEM_ERR_RANGE;
+  if (p->normal_law != DEM_NORMAL_LINEAR && p->normal_law != DEM_NORMAL_HERTZ) return DEM_ERR_RANGE;
+  if (p->lever != DEM_LEVER_RADIUS && p->lever != DEM_LEVER_CONTACT) return DEM_ERR_RANGE;
+  if (p->periodic_x != 0 && p->periodic_x != 1) return DEM_ERR_RANGE;
+  if (p->number != DEM_NUMBER_DOUBLE) return DEM_ERR_RANGE;
+  return DEM_OK;
+}
+
+// Constants of a disc definition; writes the resolved inertia.
+dem_status check_disc_constants(double r, double m, double inertia, double* out_inertia) {
+  if (!fin(r) || !fin(m) || !fin(inertia)) return DEM_ERR_NOT_FINITE;
+  if (!(r > 0.0) || !(m > 0.0) || inertia < 0.0) return DEM_ERR_RANGE;
+  const double I = inertia == 0.0 ? 0.5 * m * r * r : inertia;
+  if (!(I > 0.0) || !fin(I)) return DEM_ERR_RANGE;  // underflow/overflow of m r^2 / 2
+  *out_inertia = I;
+  return DEM_OK;
+}
+
+// A disc definition against world w (radius r may replace disc `replacing`).
+dem_status check_disc_def(const WorldD& w, const dem_disc_def* d, uint32_t replacing, double* out_inertia) {
+  const double v[] = {d->x, d->y, d->theta, d->vx, d->vy, d->omega};
+  for (double x : v)
+    if (!fin(x)) return DEM_ERR_NOT_FINITE;
+  const dem_status s = check_disc_constants(d->r, d->m, d->inertia, out_inertia);
+  if (s != DEM_OK) return s;
+  const double huge = Num<double>::huge();
+  for (double x : v)
+    if (!(x < huge && x > -huge)) return DEM_ERR_RANGE;
+  const Wall<double>* wl = w.walls;
+  if (w.p.periodic_x) {
+    if (!(d->x >= wl[DEM_WALL_LEFT].pos && d->x < wl[DEM_WALL_RIGHT].pos)) return DEM_ERR_GEOMETRY;
+    // Minimum image must be unique for the largest pair cut-off.
+    double rmax = d->r;
+    for (uint32_t i = 0; i < w.n; ++i)
+      if (i != replacing) rmax = num_max(rmax, w.body[i].r);
+    if (!(2.0 * (2.0 * rmax + w.p.skin) < w.p.period)) return DEM_ERR_GEOMETRY;
+  } else if (!(d->x >= wl[DEM_WALL_LEFT].pos && d->x <= wl[DEM_WALL_RIGHT].pos)) {
+    return DEM_ERR_GEOMETRY;
+  }
+  if (!(d->y >= wl[DEM_WALL_BOTTOM].pos && d->y <= wl[DEM_WALL_TOP].pos)) return DEM_ERR_GEOMETRY;
+  return DEM_OK;
+}
+
+void write_disc(WorldD& w, uint32_t id, const dem_disc_def* d, double inertia) {
+  const uint8_t keep_flags[kWalls] = {w.wall_flags[id][0], w.wall_flags[id][1], w.wall_flags[id][2],
+                                      w.wall_flags[id][3]};
+  const double keep_fs[kWalls] = {w.wall_fs[id][0], w.wall_fs[id][1], w.wall_fs[id][2], w.wall_fs[id][3]};
+  const bool existing = id < w.n;
+  disc_init(w, id, d->x, d->y, d->r, d->m, inertia);
+  if (existing) {  // dem_set_disc keeps the wall histories (see dem.h)
+    for (int k = 0; k < kWalls; ++k) {
+      w.wall_fs[id][k] = keep_fs[k];
+      w.wall_flags[id][k] = keep_flags[k];
+    }
+  }
+  w.theta[id] = d->theta;
+  w.body[id].vx = d->vx;
+  w.body[id].vy = d->vy;
+  w.body[id].w = d->omega;
+  w.list_valid = 0;
+  ++w.epoch;
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* dem_status_str(dem_status s) {
+  switch (s) {
+    case DEM_OK: return "ok";
+    case DEM_END: return "no more items";
+    case DEM_ERR_NULL: return "a required pointer is null";
+    case DEM_ERR_NOT_FINITE: return "a number is NaN or infinite";
+    case DEM_ERR_RANGE: return "a value is outside its allowed range";
+    case DEM_ERR_CAPACITY: return "a compile-time capacity (DEM_MAX_DISCS, DEM_MAX_PAIRS) would be exceeded";
+    case DEM_ERR_BUFFER: return "the memory given is too small or misaligned";
+    case DEM_ERR_NOT_WORLD: return "the pointer does not hold an initialised world";
+    case DEM_ERR_INDEX: return "disc or wall index out of range";
+    case DEM_ERR_STATE: return "the call is not valid in the world's current state";
+    case DEM_ERR_GEOMETRY: return "a disc lies outside the box, or the periodic box is too narrow";
+    case DEM_ERR_UNSTABLE: return "the state became non-finite (unstable run): the world is halted";
+    case DEM_STATUS_COUNT: break;
+  }
+  return "unknown status";
+}
+
+const char* dem_phase_str(dem_phase ph) {
+  switch (ph) {
+    case DEM_PHASE_IDLE: return "idle";
+    case DEM_PHASE_COMPACT: return "compact";
+    case DEM_PHASE_REST: return "rest";
+    case DEM_PHASE_SHEAR: return "shear";
+  }
+  return "unknown";
+}
+
+dem_params dem_default_params(void) {
+  dem_params p;
+  p.dt = 1e-3;
+  p.cn = 1e4;
+  p.cs = 1e4;
+  p.ck = 0.5;
+  p.cv = 10.0;
+  p.cv_rot = 10.0;
+  p.integrator = DEM_INTEGRATOR_CENTRAL;
+  p.normal_law = DEM_NORMAL_LINEAR;
+  p.lever = DEM_LEVER_RADIUS;
+  p.periodic_x = 0;
+  p.box_left = 0.0;
+  p.box_right = 20.0;
+  p.box_bottom = 0.0;
+  p.box_top = 20.0;
+  p.skin = 0.2;
+  p.cell_size = 0.0;
+  p.seed = 1;
+  p.number = DEM_NUMBER_DOUBLE;
+  return p;
+}
+
+size_t dem_world_size(void) { return sizeof(WorldD); }
+size_t dem_world_align(void) { return alignof(WorldD); }
+
+dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem_world** out) {
+  if (!mem || !out) return DEM_ERR_NULL;
+  const dem_status s = check_params(params);
+  if (s != DEM_OK) return s;
+  if (bytes < sizeof(WorldD) || reinterpret_cast<uintptr_t>(mem) % alignof(WorldD) != 0) return DEM_ERR_BUFFER;
+  if (params->periodic_x && !(2.0 * (2.0 * 0.0 + params->skin) < params->box_right - params->box_left))
+    return DEM_ERR_GEOMETRY;
+
+  WorldD& w = *static_cast<WorldD*>(mem);
+  w.magic = 0;  // not a world until fully written
+  w.number = params->number;
+  w.epoch = 1;
+  w.def = *params;
+  Params<double>& p = w.p;
+  p.dt = params->dt;
+  p.cn = params->cn;
+  p.cs = params->cs;
+  p.ck = params->ck;
+  p.cv = params->cv;
+  p.cv_rot = params->cv_rot;
+  p.skin = params->skin;
+  p.cell_size = params->cell_size;
+  p.period = params->box_right - params->box_left;
+  p.integrator = params->integrator;
+  p.normal_law = params->normal_law;
+  p.lever = params->lever;
+  p.periodic_x = params->periodic_x;
+  p.number = params->number;
+  p.seed = params->seed;
+  w.n = 0;
+  w.step = 0;
+  rng_seed(&w.rng, params->seed);
+  const double pos[kWalls] = {params->box_left, params->box_right, params->box_bottom, params->box_top};
+  for (int k = 0; k < kWalls; ++k) {
+    Wall<double>& wall = w.walls[k];
+    wall.pos = pos[k];
+    wall.ux = wall.uy = wall.target = wall.fx = wall.fy = 0.0;
+    wall.has_target = 0;
+    wall.present = !(params->periodic_x && (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT));
+  }
+  w.proto = Protocol<double>{0, 0, 0, 0, 0, 0};
+  w.phase = DEM_PHASE_IDLE;
+  w.phase_start = 0;
+  w.np = 0;
+  w.cur = 0;
+  w.list_valid = 0;
+  w.skin_used = p.skin;
+  w.rebuild_limit2 = 0.0;
+  w.pred_disp2 = 0.0;
+  w.n_rebuilds = 0;
+  w.n_contacts = w.n_wall_contacts = w.n_sliding = 0;
+  w.max_speed2 = 0.0;
+  w.warnings = 0;
+  w.first_warning_step = 0;
+  w.halted = DEM_OK;
+  w.magic = kWorldMagic;
+  *out = reinterpret_cast<dem_world*>(&w);
+  return DEM_OK;
+}
+
+dem_status dem_world_get_params(const dem_world* h, dem_params* out) {
+  const WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!out) return DEM_ERR_NULL;
+  *out = w->def;
+  return DEM_OK;
+}
+
+dem_disc_def dem_default_disc_def(void) {
+  dem_disc_def d;
+  d.x = d.y = 0.0;
+  d.r = 1.0;
+  d.m = 1.0;
+  d.inertia = 0.0;
+  d.theta = d.vx = d.vy = d.omega = 0.0;
+  return d;
+}
+
+dem_status dem_add_disc(dem_world* h, const dem_disc_def* def, uint32_t* out_id) {
+  WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!def) return DEM_ERR_NULL;
+  if (w->halted != DEM_OK) return DEM_ERR_STATE;
+  double inertia;
+  const dem_status s = check_disc_def(*w, def, 0xffffffffu, &inertia);
+  if (s != DEM_OK) return s;
+  if (w->n >= kMaxDiscs) return DEM_ERR_CAPACITY;
+  const uint32_t id = w->n;
+  write_disc(*w, id, def, inertia);
+  w->n = id + 1;
+  if (out_id) *out_id = id;
+  return DEM_OK;
+}
+
+dem_status dem_set_disc(dem_world* h, uint32_t id, const dem_disc_def* def) {
+  WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!def) return DEM_ERR_NULL;
+  if (id >= w->n) return DEM_ERR_INDEX;
+  if (w->halted != DEM_OK) return DEM_ERR_STATE;
+  double inertia;
+  const dem_status s = check_disc_def(*w, def, id, &inertia);
+  if (s != DEM_OK) return s;
+  write_disc(*w, id, def, inertia);
+  return DEM_OK;
+}
+
+uint32_t dem_disc_count(const dem_world* h) {
+  const WorldD* w = as_world(h);
+  return w ? w->n : 0;
+}
+
+dem_status dem_get_disc(const dem_world* h, uint32_t id, dem_disc_state* out) {
+  const WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!out) return DEM_ERR_NULL;
+  if (id >= w->n) return DEM_ERR_INDEX;
+  const Body<double>& b = w->body[id];
+  out->x = b.x;
+  out->y = b.y;
+  out->theta = w->theta[id];
+  out->vx = b.vx;
+  out->vy = b.vy;
+  out->omega = b.w;
+  out->ax = w->acc[id].x;
+  out->ay = w->acc[id].y;
+  out->alpha = w->acc[id].z;
+  out->r = b.r;
+  out->m = w->mass[id];
+  out->inertia = w->inertia[id];
+  return DEM_OK;
+}
+
+dem_status dem_get_wall(const dem_world* h, dem_wall wall, dem_wall_state* out) {
+  const WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!out) return DEM_ERR_NULL;
+  if (static_cast<unsigned>(wall) >= static_cast<unsigned>(kWalls)) return DEM_ERR_INDEX;
+  const Wall<double>& x = w->walls[wall];
+  out->position = x.pos;
+  out->ux = x.ux;
+  out->uy = x.uy;
+  out->fx = x.fx;
+  out->fy = x.fy;
+  out->present = x.present;
+  return DEM_OK;
+}
+
+dem_status dem_set_wall_velocity(dem_world* h, dem_wall wall, double ux, double uy) {
+  WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (static_cast<unsigned>(wall) >= static_cast<unsigned>(kWalls)) return DEM_ERR_INDEX;
+  if (!fin(ux) || !fin(uy)) return DEM_ERR_NOT_FINITE;
+  if (!w->walls[wall].present || w->phase != DEM_PHASE_IDLE) return DEM_ERR_STATE;
+  w->walls[wall].ux = ux;
+  w->walls[wall].uy = uy;
+  ++w->epoch;
+  return DEM_OK;
+}
+
+dem_rsa_def dem_default_rsa_def(void) {
+  dem_rsa_def d;
+  d.r = 1.0;
+  d.m = 1.0;
+  d.inertia = 0.0;
+  d.max_failures = 1000;
+  d.max_discs = DEM_MAX_DISCS;
+  return d;
+}
+
+dem_status dem_fill_rsa(dem_world* h, const dem_rsa_def* def, uint32_t* out_added) {
+  WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!def) return DEM_ERR_NULL;
+  if (w->halted != DEM_OK) return DEM_ERR_STATE;
+  double inertia;
+  const dem_status s = check_disc_constants(def->r, def->m, def->inertia, &inertia);
+  if (s != DEM_OK) return s;
+  if (def->max_failures == 0) return DEM_ERR_RANGE;
+  if (w->p.periodic_x && !(2.0 * (2.0 * num_max(def->r, max_radius(*w)) + w->p.skin) < w->p.period))
+    return DEM_ERR_GEOMETRY;
+  return fill_rsa(*w, def->r, def->m, inertia, def->max_failures, def->max_discs, out_added);
+}
+
+dem_protocol_def dem_default_protocol_def(void) {
+  dem_protocol_def d;
+  d.target_width = 14.0;
+  d.target_height = 14.0;
+  d.compact_speed = 1.0;
+  d.rest_speed = 1e-3;
+  d.rest_max_time = 20.0;
+  d.shear_speed = 5.0;
+  return d;
+}
+
+dem_status dem_protocol_start(dem_world* h, const dem_protocol_def* def) {
+  WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!def) return DEM_ERR_NULL;
+  if (w->halted != DEM_OK) return DEM_ERR_STATE;
+  const double v[] = {def->target_width, def->target_height, def->compact_speed, def->rest_speed,
+                      def->rest_max_time, def->shear_speed};
+  for (double x : v)
+    if (!fin(x)) return DEM_ERR_NOT_FINITE;
+  if (!(def->target_width > 0.0) || !(def->target_height > 0.0) || !(def->compact_speed > 0.0) ||
+      def->rest_speed < 0.0 || def->rest_max_time < 0.0)
+    return DEM_ERR_RANGE;
+  const Protocol<double> q{def->target_width, def->target_height, def->compact_speed,
+                           def->rest_speed,   def->rest_max_time,  def->shear_speed};
+  return protocol_start(*w, q);
+}
+
+dem_status dem_protocol_stop(dem_world* h) {
+  WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  w->phase = DEM_PHASE_IDLE;
+  w->phase_start = w->step;
+  for (int k = 0; k < kWalls; ++k) w->walls[k].has_target = 0;
+  ++w->epoch;
+  return DEM_OK;
+}
+
+dem_phase dem_world_phase(const dem_world* h) {
+  const WorldD* w = as_world(h);
+  return w ? static_cast<dem_phase>(w->phase) : DEM_PHASE_IDLE;
+}
+
+uint64_t dem_phase_start_step(const dem_world* h) {
+  const WorldD* w = as_world(h);
+  return w ? w->phase_start : 0;
+}
+
+dem_status dem_step(dem_world* h, uint32_t n, uint32_t* out_done) {
+  WorldD* w = as_world(h);
+  if (out_done) *out_done = 0;
+  if (!w) return world_error(h);
+  uint32_t done = 0;
+  dem_status s = DEM_OK;
+  while (done < n) {
+    s = world_step(*w);
+    if (s == DEM_ERR_UNSTABLE) ++done;  // the step was taken; its result is not finite
+    if (s != DEM_OK) break;
+    ++done;
+  }
+  if (out_done) *out_done = done;
+  return s;
+}
+
+dem_status dem_get_stats(const dem_world* h, dem_stats* out) {
+  const WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!out) return DEM_ERR_NULL;
+  out->step = w->step;
+  out->time = static_cast<double>(w->step) * w->p.dt;
+  out->phase = static_cast<dem_phase>(w->phase);
+  out->n_discs = w->n;
+  out->n_contacts = w->n_contacts;
+  out->n_wall_contacts = w->n_wall_contacts;
+  out->n_sliding = w->n_sliding;
+  out->n_pairs = w->np;
+  out->n_rebuilds = w->n_rebuilds;
+  double ke = 0.0;
+  for (uint32_t i = 0; i < w->n; ++i) {
+    const Body<double>& b = w->body[i];
+    ke += 0.5 * w->mass[i] * (b.vx * b.vx + b.vy * b.vy) + 0.5 * w->inertia[i] * (b.w * b.w);
+  }
+  out->kinetic_energy = ke;
+  out->max_speed = Num<double>::sqrt(w->max_speed2);
+  out->warnings = w->warnings;
+  out->first_warning_step = w->first_warning_step;
+  return DEM_OK;
+}
+
+dem_status dem_contact_next(const dem_world* h, dem_contact_cursor* cur, dem_contact* out) {
+  const WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!cur || !out) return DEM_ERR_NULL;
+  if (cur->stamp == 0) {
+    cur->stamp = w->epoch;
+    cur->stage = 0;
+    cur->index = 0;
+  } else if (cur->stamp != w->epoch) {
+    return DEM_ERR_STATE;
+  }
+  const bool per = w->p.periodic_x != 0;
+  const double half = 0.5 * w->p.period;
+  const bool hertz = w->p.normal_law == DEM_NORMAL_HERTZ;
+  const bool contact_lever = w->p.lever == DEM_LEVER_CONTACT;
+  auto fn_of = [&](double h_) {
+    return hertz ? normal_force<double, DEM_NORMAL_HERTZ>(w->p.cn, h_) : normal_force<double, DEM_NORMAL_LINEAR>(w->p.cn, h_);
+  };
+  auto lever_of = [&](double r, double h_) {
+    return contact_lever ? lever_arm<double, DEM_LEVER_CONTACT>(r, h_) : lever_arm<double, DEM_LEVER_RADIUS>(r, h_);
+  };
+  if (cur->stage == 0) {
+    const PairIJ* pairs = w->pairs[w->cur];
+    while (cur->index < w->np) {
+      const uint32_t k = cur->index++;
+      if (!(w->pair_flags[k] & kTouching)) continue;
+      const Body<double>& a = w->body[pairs[k].i];
+      const Body<double>& b = w->body[pairs[k].j];
+      double dx = b.x - a.x;
+      if (per) dx = wrap_dx(dx, w->p.period, half);
+      const double dy = b.y - a.y;
+      const double d2 = dx * dx + dy * dy, rs = a.r + b.r;
+      if (!(d2 < rs * rs)) continue;  // moved by dem_set_disc since the last step
+      double d = 0.0, nx = 1.0, ny = 0.0;
+      if (d2 > 0.0) {
+        d = Num<double>::sqrt(d2);
+        nx = dx * (1.0 / d);
+        ny = dy * (1.0 / d);
+      }
+      const double hh = rs - d;
+      const double la = lever_of(a.r, hh);
+      out->kind = DEM_CONTACT_DISC;
+      out->i = pairs[k].i;
+      out->j = pairs[k].j;
+      out->cx = a.x + la * nx;
+      out->cy = a.y + la * ny;
+      out->nx = nx;
+      out->ny = ny;
+      out->overlap = hh;
+      out->fn = fn_of(hh);
+      out->fs = w->pair_fs[w->cur][k];
+      out->sliding = (w->pair_flags[k] & kSliding) ? 1 : 0;
+      return DEM_OK;
+    }
+    cur->stage = 1;
+    cur->index = 0;
+  }
+  if (cur->stage == 1) {
+    while (cur->index < w->n * static_cast<uint32_t>(kWalls)) {
+      const uint32_t i = cur->index / kWalls;
+      const int k = static_cast<int>(cur->index % kWalls);
+      ++cur->index;
+      if (!(w->wall_flags[i][k] & kTouching)) continue;
+      const Body<double>& b = w->body[i];
+      const Wall<double>& wall = w->walls[k];
+      double hh, nx = 0.0, ny = 0.0;
+      switch (k) {
+        case DEM_WALL_LEFT: hh = b.r - (b.x - wall.pos); nx = -1.0; break;
+        case DEM_WALL_RIGHT: hh = b.r - (wall.pos - b.x); nx = 1.0; break;
+        case DEM_WALL_BOTTOM: hh = b.r - (b.y - wall.pos); ny = -1.0; break;
+        default: hh = b.r - (wall.pos - b.y); ny = 1.0; break;
+      }
+      if (!(hh > 0.0)) continue;
+      const double la = lever_of(b.r, hh);
+      out->kind = DEM_CONTACT_WALL;
+      out->i = i;
+      out->j = static_cast<uint32_t>(k);
+      out->cx = b.x + la * nx;
+      out->cy = b.y + la * ny;
+      out->nx = nx;
+      out->ny = ny;
+      out->overlap = hh;
+      out->fn = fn_of(hh);
+      out->fs = w->wall_fs[i][k];
+      out->sliding = (w->wall_flags[i][k] & kSliding) ? 1 : 0;
+      return DEM_OK;
+    }
+    cur->stage = 2;
+  }
+  return DEM_END;
+}
+
+}  // extern "C"

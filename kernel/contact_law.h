@@ -1,0 +1,55 @@
+// contact_law.h - the contact law of MODEL.md, eqs (4)-(9), for one contact.
+//
+// Used by the force pass (step.cpp) for disc-disc and disc-wall contacts and by the
+// contact iterator (api.cpp), so both compute exactly the same numbers.
+//
+//   normal      Fn = cn h            (linear, the paper's)  or cn h^1.5 (Hertz)
+//   slip        dd = dt [ (v_i - v_j) . t + omega_i a_i + omega_j a_j ],  t = (-n_y, n_x)
+//   tangential  Fs* = Fs_old - cs dd  (memory since the contact began)
+//   Coulomb     |Fs*| <= ck Fn: stick, Fs = Fs*;  else slide, Fs = sign(Fs*) ck Fn
+//   on disc i   force -Fn n + Fs t, torque a_i Fs;  on disc j the opposite force and
+//               torque a_j Fs (same sign).
+// a_i is the lever arm: r_i (DEM_LEVER_RADIUS) or r_i - h/2 (DEM_LEVER_CONTACT).
+#ifndef DEM_CONTACT_LAW_H
+#define DEM_CONTACT_LAW_H
+
+#include "dem.h"
+#include "num.h"
+
+namespace dem {
+
+template <class R, int kLaw>
+inline R normal_force(R cn, R h) {
+  if constexpr (kLaw == DEM_NORMAL_HERTZ) {
+    return cn * h * Num<R>::sqrt(h);
+  } else {
+    return cn * h;
+  }
+}
+
+template <class R, int kLever>
+inline R lever_arm(R r, R h) {
+  if constexpr (kLever == DEM_LEVER_CONTACT) {
+    return r - h * Num<R>::from_double(0.5);
+  } else {
+    (void)h;
+    return r;
+  }
+}
+
+// Incremental tangential force with the Coulomb cap. vt is the tangential slip rate
+// (v_i - v_j).t + omega_i a_i + omega_j a_j; returns Fs and sets *sliding.
+template <class R>
+inline R tangential_force(R fs_old, R vt, R dt, R cs, R cap, bool* sliding) {
+  const R dd = dt * vt;
+  const R trial = fs_old - cs * dd;
+  if (Num<R>::abs(trial) <= cap) {
+    *sliding = false;
+    return trial;
+  }
+  *sliding = true;
+  return trial < R(0) ? -cap : cap;
+}
+
+}  // namespace dem
+#endif

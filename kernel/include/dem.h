@@ -1,0 +1,275 @@
+/* dem.h - C ABI of the disc kernel (Pisarenko, Primakov & Shnirman 1988 model).
+ *
+ * Valid C99 and C++. This is the only header a program includes. The world lives in
+ * memory the caller owns (dem_world_size() bytes, aligned to dem_world_align());
+ * the kernel never allocates. Every call checks its arguments and returns a
+ * dem_status; a call that returns an error has changed nothing.
+ *
+ * Conventions (see ../shared/MODEL.md): angles and angular velocities are
+ * counter-clockwise positive; walls are half-planes; forces reported for a wall are
+ * the forces the discs exert ON the wall (a load cell's reading).
+ *
+ * Typical use:
+ *   dem_params p = dem_default_params();          // paper constants (15)
+ *   static dem_world_storage mem;                 // or any dem_world_size() buffer
+ *   dem_world* w;
+ *   dem_world_init(&mem, sizeof mem, &p, &w);
+ *   dem_rsa_def r = dem_default_rsa_def();        // random sequential addition
+ *   dem_fill_rsa(w, &r, NULL);
+ *   dem_protocol_def q = dem_default_protocol_def(); // consolidate, rest, shear
+ *   dem_protocol_start(w, &q);
+ *   dem_step(w, 10000, NULL);
+ */
+#ifndef DEM_H
+#define DEM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "dem_config.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- Status ------------------------------------------------------------------- */
+typedef enum dem_status {
+  DEM_OK = 0,
+  DEM_END,              /* not an error: an iteration has no more items */
+  DEM_ERR_NULL,         /* a required pointer is null */
+  DEM_ERR_NOT_FINITE,   /* a number is NaN or infinite */
+  DEM_ERR_RANGE,        /* a number or enum value is outside its allowed range */
+  DEM_ERR_CAPACITY,     /* a compile-time capacity (DEM_MAX_*) would be exceeded */
+  DEM_ERR_BUFFER,       /* caller memory too small or misaligned */
+  DEM_ERR_NOT_WORLD,    /* the pointer does not hold an initialised world */
+  DEM_ERR_INDEX,        /* disc or wall index out of range */
+  DEM_ERR_STATE,        /* the call is not valid in the world's current state */
+  DEM_ERR_GEOMETRY,     /* a disc outside the box, or a periodic box too narrow */
+  DEM_ERR_UNSTABLE,     /* the run became non-finite: the world is halted */
+  DEM_STATUS_COUNT
+} dem_status;
+
+/* A constant English message for a status (never null). */
+const char* dem_status_str(dem_status status);
+
+/* ---- Enumerations ---------------------------------------------------------------- */
+typedef enum dem_wall {
+  DEM_WALL_LEFT = 0,   /* x = left,   inward normal +x */
+  DEM_WALL_RIGHT = 1,  /* x = right,  inward normal -x */
+  DEM_WALL_BOTTOM = 2, /* y = bottom, inward normal +y */
+  DEM_WALL_TOP = 3,    /* y = top,    inward normal -y */
+  DEM_WALL_COUNT = 4
+} dem_wall;
+
+typedef enum dem_integrator {
+  DEM_INTEGRATOR_CENTRAL = 0, /* v += a dt; x += v_new dt (Cundall; default) */
+  DEM_INTEGRATOR_EULER = 1    /* x += v_old dt; v += a dt (eq 2 as printed; unstable) */
+} dem_integrator;
+
+typedef enum dem_normal_law {
+  DEM_NORMAL_LINEAR = 0, /* Fn = cn h (the paper's) */
+  DEM_NORMAL_HERTZ = 1   /* Fn = cn h^1.5 */
+} dem_normal_law;
+
+/* Lever arm of the tangential force, used both for the torque and for the rotational
+ * part of the slip increment (so that the contact's work is consistent). */
+typedef enum dem_lever {
+  DEM_LEVER_RADIUS = 0, /* r_i (MODEL.md, eq 7; LAMMPS gran/hooke/history) */
+  DEM_LEVER_CONTACT = 1 /* r_i - h/2: both discs use one contact point, so the pair
+                           conserves angular momentum */
+} dem_lever;
+
+typedef enum dem_number {
+  DEM_NUMBER_DOUBLE = 0 /* IEEE-754 binary64 */
+} dem_number;
+
+typedef enum dem_phase {
+  DEM_PHASE_IDLE = 0,    /* no protocol: walls move as the caller set them */
+  DEM_PHASE_COMPACT = 1, /* walls move inward to the target box */
+  DEM_PHASE_REST = 2,    /* walls hold until the packing is at rest */
+  DEM_PHASE_SHEAR = 3    /* top wall belt -U, bottom +U, vertical walls fixed */
+} dem_phase;
+
+const char* dem_phase_str(dem_phase phase); /* "idle", "compact", "rest", "shear" */
+
+/* ---- World definition ------------------------------------------------------------ */
+typedef struct dem_params {
+  double dt;       /* time step (paper: 1e-3) */
+  double cn;       /* normal stiffness (1e4) */
+  double cs;       /* tangential stiffness (1e4) */
+  double ck;       /* Coulomb friction coefficient (0.5) */
+  double cv;       /* viscous force coefficient, f = -cv v (10) */
+  double cv_rot;   /* viscous torque coefficient, torque = -cv_rot omega (10) */
+  dem_integrator integrator;
+  dem_normal_law normal_law;
+  dem_lever lever;
+  int periodic_x;  /* 1: no left/right walls, x periodic over [box_left, box_right) */
+  double box_left, box_right, box_bottom, box_top; /* initial wall positions */
+  double skin;      /* near-pair margin beyond r_i + r_j (0.2); results do not depend on it */
+  double cell_size; /* grid cell size, 0 = automatic; results do not depend on it */
+  uint64_t seed;    /* seed of the world's PRNG (used by dem_fill_rsa) */
+  dem_number number;
+} dem_params;
+
+/* The paper's set (15): dt 1e-3, cn 1e4, cs 1e4, ck 0.5, cv 10, cv_rot 10; central
+ * difference, linear law, radius lever, box [0,20]x[0,20], skin 0.2, seed 1. */
+dem_params dem_default_params(void);
+
+/* ---- World memory ------------------------------------------------------------------ */
+typedef struct dem_world dem_world; /* opaque; lives in caller memory */
+
+size_t dem_world_size(void);  /* bytes a world needs (<= DEM_WORLD_BYTES) */
+size_t dem_world_align(void); /* required alignment of that memory (8) */
+
+/* A static buffer type that fits a world: `static dem_world_storage mem;`. */
+typedef union dem_world_storage {
+  unsigned char bytes[DEM_WORLD_BYTES];
+  double align_double;
+  uint64_t align_u64;
+} dem_world_storage;
+
+/* Initialise a world in mem (bytes long). On success *out points into mem. */
+dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem_world** out);
+dem_status dem_world_get_params(const dem_world* w, dem_params* out);
+
+/* ---- Discs ------------------------------------------------------------------------- */
+typedef struct dem_disc_def {
+  double x, y;       /* centre, inside the box (x in [left, right) when periodic) */
+  double r;          /* radius > 0 */
+  double m;          /* mass > 0 */
+  double inertia;    /* moment of inertia > 0; 0 means a uniform disc, m r^2 / 2 */
+  double theta;      /* rotation angle */
+  double vx, vy;     /* velocity */
+  double omega;      /* angular velocity, counter-clockwise positive */
+} dem_disc_def;
+
+dem_disc_def dem_default_disc_def(void); /* r 1, m 1, inertia 0 (uniform), all else 0 */
+
+/* Append a disc; its id is the previous count. out_id may be null. */
+dem_status dem_add_disc(dem_world* w, const dem_disc_def* def, uint32_t* out_id);
+/* Replace disc id's state (position, velocity, constants). Its contact histories are
+ * kept (a moved disc whose contacts open loses them at the next step). */
+dem_status dem_set_disc(dem_world* w, uint32_t id, const dem_disc_def* def);
+uint32_t dem_disc_count(const dem_world* w); /* 0 for an invalid world */
+
+typedef struct dem_disc_state {
+  double x, y, theta;     /* position and rotation angle */
+  double vx, vy, omega;   /* velocity (central difference: at the last half step) */
+  double ax, ay, alpha;   /* acceleration from the last force evaluation */
+  double r, m, inertia;
+} dem_disc_state;
+
+dem_status dem_get_disc(const dem_world* w, uint32_t id, dem_disc_state* out);
+
+/* ---- Walls ------------------------------------------------------------------------- */
+typedef struct dem_wall_state {
+  double position;  /* x of a vertical wall, y of a horizontal one */
+  double ux, uy;    /* velocity: the normal part moves the wall, the tangential part is
+                       a belt speed (the surface slides, the line stays) */
+  double fx, fy;    /* force the discs exert on the wall at the last force evaluation */
+  int present;      /* 0 for left/right walls of a periodic world */
+} dem_wall_state;
+
+dem_status dem_get_wall(const dem_world* w, dem_wall wall, dem_wall_state* out);
+/* Refused (DEM_ERR_STATE) for absent walls and while a protocol phase drives walls. */
+dem_status dem_set_wall_velocity(dem_world* w, dem_wall wall, double ux, double uy);
+
+/* ---- Preparation ------------------------------------------------------------------- */
+/* Random sequential addition (MODEL.md, experiment 1): centres uniform in the current
+ * box; a throw is accepted when the disc overlaps no disc and no wall; stop after
+ * max_failures consecutive failures or when max_discs discs were added. The accepted
+ * discs are then numbered in space order (bands of height 2r from the bottom, left to
+ * right within a band) and appended with zero velocity. */
+typedef struct dem_rsa_def {
+  double r, m, inertia;   /* as in dem_disc_def (inertia 0: uniform disc) */
+  uint32_t max_failures;  /* 1000 (the paper) */
+  uint32_t max_discs;     /* stop after this many accepted discs (DEM_MAX_DISCS) */
+} dem_rsa_def;
+
+dem_rsa_def dem_default_rsa_def(void);
+/* Refused with DEM_ERR_CAPACITY (nothing added) if the discs would not fit. */
+dem_status dem_fill_rsa(dem_world* w, const dem_rsa_def* def, uint32_t* out_added);
+
+/* Consolidation, rest and shear (MODEL.md, experiments 2-3). Compaction moves every
+ * present wall toward the box centre at compact_speed until the box is
+ * target_width x target_height (periodic: only bottom and top move; target_width must
+ * equal the period). Rest holds the walls until every disc has |v| < rest_speed and
+ * |omega| r < rest_speed, or rest_max_time has passed (then a warning is raised).
+ * Shear then slides the bottom wall at +shear_speed and the top at -shear_speed along x. */
+typedef struct dem_protocol_def {
+  double target_width, target_height; /* 14 x 14 */
+  double compact_speed;               /* 1.0 per wall */
+  double rest_speed;                  /* 1e-3 */
+  double rest_max_time;               /* 20 */
+  double shear_speed;                 /* U, 5 */
+} dem_protocol_def;
+
+dem_protocol_def dem_default_protocol_def(void);
+dem_status dem_protocol_start(dem_world* w, const dem_protocol_def* def);
+/* Leave the protocol: phase becomes idle, walls keep their current velocities. */
+dem_status dem_protocol_stop(dem_world* w);
+dem_phase dem_world_phase(const dem_world* w);
+/* Step at which the current phase began. */
+uint64_t dem_phase_start_step(const dem_world* w);
+
+/* ---- Stepping ------------------------------------------------------------------------ */
+/* Advance n steps. *out_done (may be null) receives the steps completed. A step that
+ * would overflow DEM_MAX_PAIRS is not taken (DEM_ERR_CAPACITY, world as after the
+ * previous step). A step whose state becomes non-finite halts the world
+ * (DEM_ERR_UNSTABLE, kept for every later dem_step). */
+dem_status dem_step(dem_world* w, uint32_t n, uint32_t* out_done);
+
+/* ---- Diagnostics --------------------------------------------------------------------- */
+enum {
+  DEM_WARN_DEEP_OVERLAP = 1u, /* an overlap exceeded a disc radius: the run is unstable */
+  DEM_WARN_REST_TIMEOUT = 2u  /* the rest phase ended on rest_max_time, not at rest */
+};
+
+typedef struct dem_stats {
+  uint64_t step;            /* steps taken since init */
+  double time;              /* step * dt */
+  dem_phase phase;
+  uint32_t n_discs;
+  uint32_t n_contacts;      /* disc-disc contacts (overlap > 0) */
+  uint32_t n_wall_contacts; /* disc-wall contacts */
+  uint32_t n_sliding;       /* contacts (both kinds) at the Coulomb limit */
+  uint32_t n_pairs;         /* near pairs held (capacity DEM_MAX_PAIRS) */
+  uint64_t n_rebuilds;      /* near-pair list rebuilds so far */
+  double kinetic_energy;    /* sum m v^2/2 + I omega^2/2 with the stored velocities */
+  double max_speed;         /* max over discs of max(|v|, |omega| r) */
+  uint32_t warnings;        /* DEM_WARN_* bits raised so far */
+  uint64_t first_warning_step;
+} dem_stats;
+
+dem_status dem_get_stats(const dem_world* w, dem_stats* out);
+
+/* ---- Contacts ------------------------------------------------------------------------ */
+typedef enum dem_contact_kind { DEM_CONTACT_DISC = 0, DEM_CONTACT_WALL = 1 } dem_contact_kind;
+
+typedef struct dem_contact {
+  dem_contact_kind kind;
+  uint32_t i;        /* disc */
+  uint32_t j;        /* other disc (j > i), or the dem_wall for a wall contact */
+  double cx, cy;     /* contact point on disc i: x_i + lever * n */
+  double nx, ny;     /* unit normal from i toward j (or toward the wall) */
+  double overlap;    /* h > 0 */
+  double fn;         /* normal force magnitude (repulsive, >= 0) */
+  double fs;         /* tangential force on i along t = (-ny, nx) */
+  int sliding;       /* 1 when at the Coulomb limit in the last step */
+} dem_contact;
+
+/* Iterate the contacts of the last force evaluation: disc-disc pairs in (i, j) order,
+ * then disc-wall contacts in (disc, wall) order. Start with a zeroed cursor; each call
+ * returns DEM_OK and fills *out, or DEM_END. Stepping the world during an iteration
+ * makes the next call return DEM_ERR_STATE. */
+typedef struct dem_contact_cursor {
+  uint64_t stamp;
+  uint32_t stage, index;
+} dem_contact_cursor;
+
+dem_status dem_contact_next(const dem_world* w, dem_contact_cursor* cursor, dem_contact* out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

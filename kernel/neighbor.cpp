@@ -1,0 +1,213 @@
+// neighbor.cpp - cell grid and near-pair list rebuild (see neighbor.h).
+#include "neighbor.h"
+
+namespace dem {
+
+namespace {
+
+constexpr uint32_t kNone = 0xffffffffu;
+
+// Grid geometry for one rebuild.
+template <class R>
+struct Grid {
+  R x0, y0;          // origin
+  R inv_cx, inv_cy;  // 1 / cell width, 1 / cell height
+  int32_t ncx, ncy;
+};
+
+template <class R>
+inline int32_t cell_index(R v, R origin, R inv, int32_t n) {
+  const R t = (v - origin) * inv;
+  // Written so that NaN lands in cell 0 instead of being converted (undefined).
+  if (!(t >= R(0))) return 0;
+  if (!(t < Num<R>::from_int(n))) return n - 1;
+  return static_cast<int32_t>(t);
+}
+
+// Cell size from the cut-off, the caller's preference and the cell capacity.
+template <class R>
+bool make_grid(const World<R>& w, R cutoff, Grid<R>* g) {
+  // 2^-20 relative margin: a disc misplaced by rounding at a cell border is still
+  // within one cell of every disc closer than the cut-off.
+  R c = num_max(cutoff, w.p.cell_size) * Num<R>::from_double(1.0 + 1.0 / 1048576.0);
+  const Body<R>* b = w.body;
+  R xmin = b[0].x, xmax = b[0].x, ymin = b[0].y, ymax = b[0].y;
+  for (uint32_t i = 1; i < w.n; ++i) {
+    xmin = num_min(xmin, b[i].x);
+    xmax = num_max(xmax, b[i].x);
+    ymin = num_min(ymin, b[i].y);
+    ymax = num_max(ymax, b[i].y);
+  }
+  const R lx = w.p.periodic_x ? w.p.period : xmax - xmin;
+  const R ly = ymax - ymin;
+  for (;;) {
+    int64_t ncx, ncy;
+    if (w.p.periodic_x) {
+      const R q = lx / c;  // cells of width >= c that tile the period
+      ncx = q < Num<R>::from_int(1) ? 1 : static_cast<int64_t>(q);
+    } else {
+      const R q = lx / c;
+      ncx = static_cast<int64_t>(q) + 1;
+    }
+    ncy = static_cast<int64_t>(ly / c) + 1;
+    if (ncx * ncy <= static_cast<int64_t>(kMaxCells) && ncx < 0x40000000 && ncy < 0x40000000) {
+      g->ncx = static_cast<int32_t>(ncx);
+      g->ncy = static_cast<int32_t>(ncy);
+      break;
+    }
+    c = c * Num<R>::from_double(1.5);
+  }
+  g->y0 = ymin;
+  g->inv_cy = Num<R>::from_int(1) / c;
+  if (w.p.periodic_x) {
+    g->x0 = w.walls[DEM_WALL_LEFT].pos;
+    g->inv_cx = Num<R>::from_int(g->ncx) / lx;
+  } else {
+    g->x0 = xmin;
+    g->inv_cx = Num<R>::from_int(1) / c;
+  }
+  return true;
+}
+
+}  // namespace
+
+template <class R>
+R max_radius(const World<R>& w) {
+  R rmax = R(0);
+  for (uint32_t i = 0; i < w.n; ++i) rmax = num_max(rmax, w.body[i].r);
+  return rmax;
+}
+
+template <class R>
+dem_status rebuild_pairs(World<R>& w) {
+  const uint32_t n = w.n;
+  // Largest single move of the coming step: the skin must cover at least two of them.
+  R max_step2 = R(0);
+  for (uint32_t i = 0; i < n; ++i) {
+    R mx, my;
+    next_move(w, i, &mx, &my);
+    max_step2 = num_max(max_step2, mx * mx + my * my);
+  }
+  const R skin = num_max(w.p.skin, Num<R>::from_int(4) * Num<R>::sqrt(max_step2));
+  const R rmax = max_radius(w);
+  const R cutoff = rmax + rmax + skin;
+  const R period = w.p.period;
+  const R half = period * Num<R>::from_double(0.5);
+  if (w.p.periodic_x && !(cutoff + cutoff < period)) return DEM_ERR_GEOMETRY;
+
+  const uint8_t nb = static_cast<uint8_t>(1 - w.cur);
+  PairIJ* out = w.pairs[nb];
+  R* out_fs = w.pair_fs[nb];
+  uint32_t count = 0;
+
+  if (n > 0) {
+    Grid<R> g;
+    make_grid(w, cutoff, &g);
+    const uint32_t ncells = static_cast<uint32_t>(g.ncx) * static_cast<uint32_t>(g.ncy);
+    // Counting sort of discs by cell; each cell's discs end up in increasing id order.
+    uint32_t* start = w.cell_start;
+    for (uint32_t c = 0; c <= ncells; ++c) start[c] = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+      const int32_t cx = cell_index(w.body[i].x, g.x0, g.inv_cx, g.ncx);
+      const int32_t cy = cell_index(w.body[i].y, g.y0, g.inv_cy, g.ncy);
+      const uint32_t c = static_cast<uint32_t>(cx) + static_cast<uint32_t>(cy) * static_cast<uint32_t>(g.ncx);
+      w.cell_of[i] = c;
+      ++start[c + 1];
+    }
+    for (uint32_t c = 0; c < ncells; ++c) start[c + 1] += start[c];
+    for (uint32_t i = 0; i < n; ++i) w.cell_disc[start[w.cell_of[i]]++] = i;
+    for (uint32_t c = ncells; c > 0; --c) start[c] = start[c - 1];
+    start[0] = 0;
+
+    // x offsets of the 3x3 stencil; in a periodic grid narrower than 3 cells the
+    // wrapped offsets would visit a cell twice, so they are reduced.
+    int32_t xoff[3] = {-1, 0, 1};
+    int nxoff = 3;
+    if (w.p.periodic_x && g.ncx == 1) {
+      xoff[0] = 0;
+      nxoff = 1;
+    } else if (w.p.periodic_x && g.ncx == 2) {
+      xoff[0] = 0;
+      xoff[1] = 1;
+      nxoff = 2;
+    }
+
+    const PairIJ* old = w.pairs[w.cur];
+    const R* old_fs = w.pair_fs[w.cur];
+    const uint32_t old_n = w.np;
+    uint32_t oc = 0;
+
+    for (uint32_t i = 0; i < n; ++i) {
+      const Body<R>& bi = w.body[i];
+      const int32_t cx = static_cast<int32_t>(w.cell_of[i] % static_cast<uint32_t>(g.ncx));
+      const int32_t cy = static_cast<int32_t>(w.cell_of[i] / static_cast<uint32_t>(g.ncx));
+      const uint32_t row = count;
+      for (int32_t dy = -1; dy <= 1; ++dy) {
+        const int32_t yy = cy + dy;
+        if (yy < 0 || yy >= g.ncy) continue;
+        for (int k = 0; k < nxoff; ++k) {
+          int32_t xx = cx + xoff[k];
+          if (w.p.periodic_x) {
+            if (xx < 0) xx += g.ncx;
+            if (xx >= g.ncx) xx -= g.ncx;
+          } else if (xx < 0 || xx >= g.ncx) {
+            continue;
+          }
+          const uint32_t c = static_cast<uint32_t>(xx) + static_cast<uint32_t>(yy) * static_cast<uint32_t>(g.ncx);
+          for (uint32_t s = start[c]; s < start[c + 1]; ++s) {
+            const uint32_t j = w.cell_disc[s];
+            if (j <= i) continue;
+            const Body<R>& bj = w.body[j];
+            R dx = bj.x - bi.x;
+            if (w.p.periodic_x) dx = wrap_dx(dx, period, half);
+            const R dy2 = bj.y - bi.y;
+            const R cut = bi.r + bj.r + skin;
+            if (dx * dx + dy2 * dy2 < cut * cut) {
+              if (count >= kMaxPairs) return DEM_ERR_CAPACITY;
+              out[count].i = i;
+              out[count].j = j;
+              ++count;
+            }
+          }
+        }
+      }
+      // Sort the row by j (rows are short: the discs of nine cells).
+      for (uint32_t a = row + 1; a < count; ++a) {
+        const PairIJ key = out[a];
+        uint32_t b = a;
+        while (b > row && out[b - 1].j > key.j) {
+          out[b] = out[b - 1];
+          --b;
+        }
+        out[b] = key;
+      }
+      // Carry the tangential history of pairs that were already in the list.
+      for (uint32_t a = row; a < count; ++a) {
+        const uint32_t j = out[a].j;
+        while (oc < old_n && (old[oc].i < i || (old[oc].i == i && old[oc].j < j))) ++oc;
+        out_fs[a] = (oc < old_n && old[oc].i == i && old[oc].j == j) ? old_fs[oc] : R(0);
+      }
+    }
+  }
+
+  // Success: swap the new list in and restart the displacement bookkeeping.
+  w.cur = nb;
+  w.np = count;
+  for (uint32_t k = 0; k < count; ++k) w.pair_flags[k] = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    w.disp_x[i] = R(0);
+    w.disp_y[i] = R(0);
+  }
+  w.skin_used = skin;
+  const R lim = skin * Num<R>::from_double(0.4995);
+  w.rebuild_limit2 = lim * lim;
+  w.pred_disp2 = max_step2;
+  w.list_valid = 1;
+  ++w.n_rebuilds;
+  return DEM_OK;
+}
+
+template dem_status rebuild_pairs<double>(World<double>&);
+template double max_radius<double>(const World<double>&);
+
+}  // namespace dem

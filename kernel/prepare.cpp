@@ -1,0 +1,244 @@
+// prepare.cpp - random sequential addition and the consolidation/shear protocol.
+#include "prepare.h"
+
+#include "neighbor.h"
+#include "step.h"
+
+namespace dem {
+
+namespace {
+
+constexpr uint32_t kNone = 0xffffffffu;
+
+struct RsaGrid {
+  int32_t ncx, ncy;
+};
+
+template <class R>
+inline int32_t rsa_cell(R v, R origin, R inv, int32_t n) {
+  const R t = (v - origin) * inv;
+  if (!(t >= R(0))) return 0;
+  if (!(t < Num<R>::from_int(n))) return n - 1;
+  return static_cast<int32_t>(t);
+}
+
+}  // namespace
+
+template <class R>
+void disc_init(World<R>& w, uint32_t i, R x, R y, R r, R m, R inertia) {
+  Body<R>& b = w.body[i];
+  b.x = x;
+  b.y = y;
+  b.vx = R(0);
+  b.vy = R(0);
+  b.w = R(0);
+  b.r = r;
+  w.acc[i] = Vec3<R>{R(0), R(0), R(0)};
+  w.theta[i] = R(0);
+  w.mass[i] = m;
+  w.inertia[i] = inertia;
+  w.inv_mass[i] = Num<R>::from_int(1) / m;
+  w.inv_inertia[i] = Num<R>::from_int(1) / inertia;
+  w.disp_x[i] = R(0);
+  w.disp_y[i] = R(0);
+  for (int k = 0; k < kWalls; ++k) {
+    w.wall_fs[i][k] = R(0);
+    w.wall_flags[i][k] = 0;
+  }
+}
+
+template <class R>
+dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uint32_t max_discs,
+                    uint32_t* out_added) {
+  const bool per = w.p.periodic_x != 0;
+  const R x0 = w.walls[DEM_WALL_LEFT].pos, x1 = w.walls[DEM_WALL_RIGHT].pos;
+  const R y0 = w.walls[DEM_WALL_BOTTOM].pos, y1 = w.walls[DEM_WALL_TOP].pos;
+  const R lx = x1 - x0, ly = y1 - y0;
+  const R period = w.p.period, half = period * Num<R>::from_double(0.5);
+  const uint32_t n0 = w.n;
+
+  // Grid: any disc that can overlap a new one is in a neighbouring cell.
+  const R rmax = num_max(max_radius(w), r);
+  R c = (r + rmax) * Num<R>::from_double(1.0 + 1.0 / 1048576.0);
+  int32_t ncx, ncy;
+  for (;;) {
+    const int64_t gx = per ? num_max<int64_t>(1, static_cast<int64_t>(lx / c)) : static_cast<int64_t>(lx / c) + 1;
+    const int64_t gy = static_cast<int64_t>(ly / c) + 1;
+    if (gx * gy <= static_cast<int64_t>(kMaxCells)) {
+      ncx = static_cast<int32_t>(gx);
+      ncy = static_cast<int32_t>(gy);
+      break;
+    }
+    c = c * Num<R>::from_double(1.5);
+  }
+  if (per && !(Num<R>::from_int(2) * (r + rmax) < period)) return DEM_ERR_GEOMETRY;
+  const R inv_cx = per ? Num<R>::from_int(ncx) / lx : Num<R>::from_int(1) / c;
+  const R inv_cy = Num<R>::from_int(1) / c;
+  // Linked lists per cell: head in cell_start, next in cell_disc (scratch arrays).
+  uint32_t* head = w.cell_start;
+  uint32_t* next = w.cell_disc;
+  const uint32_t ncells = static_cast<uint32_t>(ncx) * static_cast<uint32_t>(ncy);
+  for (uint32_t k = 0; k < ncells; ++k) head[k] = kNone;
+  auto insert = [&](uint32_t id, R x, R y) {
+    const uint32_t cell = static_cast<uint32_t>(rsa_cell(x, x0, inv_cx, ncx)) +
+                          static_cast<uint32_t>(rsa_cell(y, y0, inv_cy, ncy)) * static_cast<uint32_t>(ncx);
+    next[id] = head[cell];
+    head[cell] = id;
+  };
+  for (uint32_t i = 0; i < n0; ++i) insert(i, w.body[i].x, w.body[i].y);
+
+  int32_t xoff[3] = {-1, 0, 1};
+  int nxoff = 3;
+  if (per && ncx == 1) {
+    xoff[0] = 0;
+    nxoff = 1;
+  } else if (per && ncx == 2) {
+    xoff[0] = 0;
+    xoff[1] = 1;
+    nxoff = 2;
+  }
+
+  // Accepted centres go to the scratch columns disp_x/disp_y beyond n (not state yet).
+  Rng rng = w.rng;
+  uint32_t added = 0, failures = 0;
+  while (failures < max_failures && added < max_discs) {
+    const R x = x0 + Num<R>::unit(rng_next(&rng)) * lx;
+    const R y = y0 + Num<R>::unit(rng_next(&rng)) * ly;
+    bool ok = (y - r >= y0) && (y + r <= y1);
+    if (!per) ok = ok && (x - r >= x0) && (x + r <= x1);
+    if (ok) {
+      const int32_t cx = rsa_cell(x, x0, inv_cx, ncx), cy = rsa_cell(y, y0, inv_cy, ncy);
+      for (int32_t dy = -1; dy <= 1 && ok; ++dy) {
+        const int32_t yy = cy + dy;
+        if (yy < 0 || yy >= ncy) continue;
+        for (int k = 0; k < nxoff && ok; ++k) {
+          int32_t xx = cx + xoff[k];
+          if (per) {
+            if (xx < 0) xx += ncx;
+            if (xx >= ncx) xx -= ncx;
+          } else if (xx < 0 || xx >= ncx) {
+            continue;
+          }
+          for (uint32_t j = head[static_cast<uint32_t>(xx) + static_cast<uint32_t>(yy) * static_cast<uint32_t>(ncx)];
+               j != kNone; j = next[j]) {
+            const R xj = j < n0 ? w.body[j].x : w.disp_x[j];
+            const R yj = j < n0 ? w.body[j].y : w.disp_y[j];
+            const R rj = j < n0 ? w.body[j].r : r;
+            R dx = xj - x;
+            if (per) dx = wrap_dx(dx, period, half);
+            const R dyy = yj - y;
+            const R rs = r + rj;
+            if (dx * dx + dyy * dyy < rs * rs) {
+              ok = false;
+              break;
+            }
+          }
+        }
+      }
+    }
+    if (!ok) {
+      ++failures;
+      continue;
+    }
+    if (n0 + added >= kMaxDiscs) return DEM_ERR_CAPACITY;  // nothing committed yet
+    const uint32_t id = n0 + added;
+    w.disp_x[id] = x;
+    w.disp_y[id] = y;
+    insert(id, x, y);
+    ++added;
+    failures = 0;
+  }
+
+  // Number the new discs in space order: bands of height 2r from the bottom, left to
+  // right within a band (a counting sort on the band, then insertion sort on x).
+  // This keeps neighbours close in memory; RSA acceptance order has no meaning.
+  const R inv_band = Num<R>::from_int(1) / (r + r);
+  int64_t nbands64 = static_cast<int64_t>(ly * inv_band) + 1;
+  if (nbands64 > static_cast<int64_t>(kMaxCells)) nbands64 = kMaxCells;
+  const int32_t nbands = static_cast<int32_t>(nbands64);
+  uint32_t* count = w.cell_start;  // nbands + 1 entries
+  uint32_t* order = w.cell_of;     // order[k]: index (offset from n0) of the k-th disc
+  for (int32_t b = 0; b <= nbands; ++b) count[b] = 0;
+  for (uint32_t k = 0; k < added; ++k) {
+    const int32_t b = rsa_cell(w.disp_y[n0 + k], y0, inv_band, nbands);
+    w.cell_disc[n0 + k] = static_cast<uint32_t>(b);
+    ++count[b + 1];
+  }
+  for (int32_t b = 0; b < nbands; ++b) count[b + 1] += count[b];
+  for (uint32_t k = 0; k < added; ++k) order[count[w.cell_disc[n0 + k]]++] = k;
+  uint32_t lo = 0;
+  for (int32_t b = 0; b < nbands; ++b) {
+    const uint32_t hi = count[b];
+    for (uint32_t a = lo + 1; a < hi; ++a) {
+      const uint32_t key = order[a];
+      const R kx = w.disp_x[n0 + key];
+      uint32_t q = a;
+      while (q > lo && w.disp_x[n0 + order[q - 1]] > kx) {
+        order[q] = order[q - 1];
+        --q;
+      }
+      order[q] = key;
+    }
+    lo = hi;
+  }
+
+  // Commit.
+  for (uint32_t k = 0; k < added; ++k) {
+    const uint32_t src = n0 + order[k];
+    w.body[n0 + k].x = w.disp_x[src];
+    w.body[n0 + k].y = w.disp_y[src];
+  }
+  for (uint32_t k = 0; k < added; ++k) {
+    const uint32_t id = n0 + k;
+    disc_init(w, id, w.body[id].x, w.body[id].y, r, m, inertia);
+  }
+  w.rng = rng;
+  w.n = n0 + added;
+  w.list_valid = 0;
+  ++w.epoch;
+  if (out_added) *out_added = added;
+  return DEM_OK;
+}
+
+template <class R>
+dem_status protocol_start(World<R>& w, const Protocol<R>& def) {
+  const R half = Num<R>::from_double(0.5);
+  Wall<R>* wl = w.walls;
+  R targets[kWalls];
+  if (w.p.periodic_x) {
+    if (!(def.target_width == w.p.period)) return DEM_ERR_RANGE;
+  } else {
+    const R cx = (wl[DEM_WALL_LEFT].pos + wl[DEM_WALL_RIGHT].pos) * half;
+    targets[DEM_WALL_LEFT] = cx - def.target_width * half;
+    targets[DEM_WALL_RIGHT] = cx + def.target_width * half;
+  }
+  const R cy = (wl[DEM_WALL_BOTTOM].pos + wl[DEM_WALL_TOP].pos) * half;
+  targets[DEM_WALL_BOTTOM] = cy - def.target_height * half;
+  targets[DEM_WALL_TOP] = cy + def.target_height * half;
+
+  w.proto = def;
+  protocol_enter(w, DEM_PHASE_COMPACT);  // clears nothing the compaction needs
+  bool moving = false;
+  for (int k = 0; k < kWalls; ++k) {
+    Wall<R>& wall = wl[k];
+    wall.ux = R(0);
+    wall.uy = R(0);
+    wall.has_target = 0;
+    if (!wall.present || wall.pos == targets[k]) continue;
+    const R u = wall.pos < targets[k] ? def.compact_speed : -def.compact_speed;
+    if (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT) wall.ux = u;
+    else wall.uy = u;
+    wall.target = targets[k];
+    wall.has_target = 1;
+    moving = true;
+  }
+  if (!moving) protocol_enter(w, DEM_PHASE_REST);
+  ++w.epoch;
+  return DEM_OK;
+}
+
+template void disc_init<double>(World<double>&, uint32_t, double, double, double, double, double);
+template dem_status fill_rsa<double>(World<double>&, double, double, double, uint32_t, uint32_t, uint32_t*);
+template dem_status protocol_start<double>(World<double>&, const Protocol<double>&);
+
+}  // namespace dem

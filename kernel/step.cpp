@@ -1,0 +1,361 @@
+// step.cpp - the integrator (eqs 1-3), the force pass (eqs 4-14) and the protocol's
+// phase transitions. The contact law itself is in contact_law.h.
+//
+// Canonical order of accumulation (so results do not depend on cell size or skin):
+// every disc's force starts at zero, receives its disc-disc contacts in (i, j) order
+// of the sorted near-pair list, then its wall contacts (left, right, bottom, top),
+// then the viscous terms.
+#include "step.h"
+
+#include "contact_law.h"
+#include "neighbor.h"
+
+namespace dem {
+
+namespace {
+
+// ---- Step 1: move discs and walls ---------------------------------------------------
+
+template <class R, bool kEuler, bool kPeriodic>
+void integrate(World<R>& w) {
+  const R dt = w.p.dt;
+  const R x0 = w.walls[DEM_WALL_LEFT].pos, x1 = w.walls[DEM_WALL_RIGHT].pos, period = w.p.period;
+  Body<R>* body = w.body;
+  const Vec3<R>* acc = w.acc;
+  for (uint32_t i = 0, n = w.n; i < n; ++i) {
+    Body<R>& b = body[i];
+    const Vec3<R>& a = acc[i];
+    R mx, my;
+    if constexpr (kEuler) {  // eq (2) as printed: positions move with the old velocity
+      mx = b.vx * dt;
+      my = b.vy * dt;
+      w.theta[i] += b.w * dt;
+      b.vx += a.x * dt;
+      b.vy += a.y * dt;
+      b.w += a.z * dt;
+    } else {                 // central difference: v at half steps, x moves with the new v
+      b.vx += a.x * dt;
+      b.vy += a.y * dt;
+      b.w += a.z * dt;
+      mx = b.vx * dt;
+      my = b.vy * dt;
+      w.theta[i] += b.w * dt;
+    }
+    b.x += mx;
+    b.y += my;
+    w.disp_x[i] += mx;
+    w.disp_y[i] += my;
+    if constexpr (kPeriodic) {
+      if (b.x >= x1) {
+        b.x -= period;
+      } else if (b.x < x0) {
+        b.x += period;
+        if (b.x >= x1) b.x = x0;  // -tiny + period rounds to period: same point, kept in range
+      }
+    }
+  }
+}
+
+// Eq (3): the normal velocity moves a wall line; a compaction target stops it exactly.
+template <class R>
+void move_walls(World<R>& w) {
+  for (int k = 0; k < kWalls; ++k) {
+    Wall<R>& wall = w.walls[k];
+    if (!wall.present) continue;
+    const R u = (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT) ? wall.ux : wall.uy;
+    R pos = wall.pos + u * w.p.dt;
+    if (wall.has_target) {
+      if ((u > R(0) && pos > wall.target) || (u < R(0) && pos < wall.target)) pos = wall.target;
+    }
+    wall.pos = pos;
+  }
+}
+
+// ---- Step 2: forces -------------------------------------------------------------------
+
+struct PassCounts {
+  uint32_t contacts = 0, wall_contacts = 0, sliding = 0;
+  bool deep = false;
+};
+
+template <class R, bool kPeriodic, int kLaw, int kLever>
+void pair_pass(World<R>& w, PassCounts* pc) {
+  const R dt = w.p.dt, cn = w.p.cn, cs = w.p.cs, ck = w.p.ck;
+  const R period = w.p.period, half = period * Num<R>::from_double(0.5);
+  const PairIJ* pairs = w.pairs[w.cur];
+  R* pfs = w.pair_fs[w.cur];
+  uint8_t* flags = w.pair_flags;
+  const Body<R>* body = w.body;
+  Vec3<R>* f = w.acc;
+  uint32_t contacts = 0, sliding = 0;
+  bool deep = false;
+  for (uint32_t k = 0, np = w.np; k < np; ++k) {
+    const uint32_t i = pairs[k].i, j = pairs[k].j;
+    const Body<R>& a = body[i];
+    const Body<R>& b = body[j];
+    R dx = b.x - a.x;
+    if constexpr (kPeriodic) dx = wrap_dx(dx, period, half);
+    const R dy = b.y - a.y;
+    const R rs = a.r + b.r;
+    const R d2 = dx * dx + dy * dy;
+    if (!(d2 < rs * rs)) {  // apart: the history is dropped (MODEL.md, eq 9 paragraph)
+      pfs[k] = R(0);
+      flags[k] = 0;
+      continue;
+    }
+    R d, nx, ny;
+    if (d2 > R(0)) {
+      d = Num<R>::sqrt(d2);
+      const R inv = Num<R>::from_int(1) / d;
+      nx = dx * inv;
+      ny = dy * inv;
+    } else {  // coincident centres: any normal will do, pick +x
+      d = R(0);
+      nx = Num<R>::from_int(1);
+      ny = R(0);
+    }
+    const R h = rs - d;
+    deep |= h > num_min(a.r, b.r);
+    const R fn = normal_force<R, kLaw>(cn, h);
+    const R ai = lever_arm<R, kLever>(a.r, h), aj = lever_arm<R, kLever>(b.r, h);
+    // Slip rate of i relative to j at the contact, along t = (-ny, nx), eq (7).
+    const R dvx = a.vx - b.vx, dvy = a.vy - b.vy;
+    const R vt = (dvy * nx - dvx * ny) + a.w * ai + b.w * aj;
+    bool slide;
+    const R fs = tangential_force(pfs[k], vt, dt, cs, ck * fn, &slide);
+    pfs[k] = fs;
+    flags[k] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
+    ++contacts;
+    sliding += slide;
+    // Force on i: -fn n + fs t.
+    const R fx = -(fn * nx) - fs * ny;
+    const R fy = fs * nx - fn * ny;
+    f[i].x += fx;
+    f[i].y += fy;
+    f[i].z += ai * fs;
+    f[j].x -= fx;
+    f[j].y -= fy;
+    f[j].z += aj * fs;
+  }
+  pc->contacts = contacts;
+  pc->sliding += sliding;
+  pc->deep |= deep;
+}
+
+// One disc-wall contact. The wall's inward normal is -n; n points from the disc to the
+// wall; t = (-ny, nx). (ux, uy) is the wall surface velocity (its belt speed enters the
+// slip; its normal speed is along n and drops out of the tangential projection).
+template <class R, int kLaw, int kLever, int kWall>
+inline void wall_contact(World<R>& w, uint32_t i, R h, PassCounts* pc) {
+  constexpr int nxi = kWall == DEM_WALL_LEFT ? -1 : kWall == DEM_WALL_RIGHT ? 1 : 0;
+  constexpr int nyi = kWall == DEM_WALL_BOTTOM ? -1 : kWall == DEM_WALL_TOP ? 1 : 0;
+  const Body<R>& b = w.body[i];
+  Wall<R>& wall = w.walls[kWall];
+  pc->deep |= h > b.r;
+  const R fn = normal_force<R, kLaw>(w.p.cn, h);
+  const R a = lever_arm<R, kLever>(b.r, h);
+  // (v - u).t with t = (-nyi, nxi), written out per wall so no term is multiplied by 0.
+  R vt_lin;
+  if constexpr (kWall == DEM_WALL_LEFT) vt_lin = wall.uy - b.vy;         // t = (0, -1)
+  else if constexpr (kWall == DEM_WALL_RIGHT) vt_lin = b.vy - wall.uy;   // t = (0, 1)
+  else if constexpr (kWall == DEM_WALL_BOTTOM) vt_lin = b.vx - wall.ux;  // t = (1, 0)
+  else vt_lin = wall.ux - b.vx;                                          // t = (-1, 0)
+  const R vt = vt_lin + b.w * a;
+  bool slide;
+  const R fs = tangential_force(w.wall_fs[i][kWall], vt, w.p.dt, w.p.cs, w.p.ck * fn, &slide);
+  w.wall_fs[i][kWall] = fs;
+  w.wall_flags[i][kWall] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
+  ++pc->wall_contacts;
+  pc->sliding += slide;
+  // Force on the disc: -fn n + fs t.
+  R fx, fy;
+  if constexpr (nxi != 0) {
+    fx = nxi < 0 ? fn : -fn;
+    fy = nxi < 0 ? -fs : fs;
+  } else {
+    fx = nyi < 0 ? fs : -fs;
+    fy = nyi < 0 ? fn : -fn;
+  }
+  Vec3<R>& f = w.acc[i];
+  f.x += fx;
+  f.y += fy;
+  f.z += a * fs;
+  wall.fx -= fx;
+  wall.fy -= fy;
+}
+
+template <class R, int kWall>
+inline void wall_apart(World<R>& w, uint32_t i) {
+  w.wall_fs[i][kWall] = R(0);
+  w.wall_flags[i][kWall] = 0;
+}
+
+template <class R, bool kPeriodic, int kLaw, int kLever>
+void wall_pass(World<R>& w, PassCounts* pc) {
+  const R wl = w.walls[DEM_WALL_LEFT].pos, wr = w.walls[DEM_WALL_RIGHT].pos;
+  const R wb = w.walls[DEM_WALL_BOTTOM].pos, wt = w.walls[DEM_WALL_TOP].pos;
+  for (uint32_t i = 0, n = w.n; i < n; ++i) {
+    const Body<R>& b = w.body[i];
+    if constexpr (!kPeriodic) {
+      const R hl = b.r - (b.x - wl);
+      if (hl > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_LEFT>(w, i, hl, pc);
+      else wall_apart<R, DEM_WALL_LEFT>(w, i);
+      const R hr = b.r - (wr - b.x);
+      if (hr > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_RIGHT>(w, i, hr, pc);
+      else wall_apart<R, DEM_WALL_RIGHT>(w, i);
+    }
+    const R hb = b.r - (b.y - wb);
+    if (hb > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_BOTTOM>(w, i, hb, pc);
+    else wall_apart<R, DEM_WALL_BOTTOM>(w, i);
+    const R ht = b.r - (wt - b.y);
+    if (ht > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_TOP>(w, i, ht, pc);
+    else wall_apart<R, DEM_WALL_TOP>(w, i);
+  }
+}
+
+// Viscous terms (eq 10), accelerations (eqs 13-14), and what the next step needs to
+// know: the largest predicted displacement since the last rebuild, and the largest
+// speed (rest criterion). Returns false when the state is no longer finite.
+template <class R, bool kEuler>
+bool finish_pass(World<R>& w) {
+  const R dt = w.p.dt, cv = w.p.cv, cvr = w.p.cv_rot, huge = Num<R>::huge();
+  R pred = R(0), speed2 = R(0);
+  bool ok = true;
+  for (uint32_t i = 0, n = w.n; i < n; ++i) {
+    const Body<R>& b = w.body[i];
+    Vec3<R>& a = w.acc[i];
+    const R fx = a.x - cv * b.vx;
+    const R fy = a.y - cv * b.vy;
+    const R tq = a.z - cvr * b.w;
+    a.x = fx * w.inv_mass[i];
+    a.y = fy * w.inv_mass[i];
+    a.z = tq * w.inv_inertia[i];
+    R mx, my;
+    if constexpr (kEuler) {
+      mx = b.vx * dt;
+      my = b.vy * dt;
+    } else {
+      mx = (b.vx + a.x * dt) * dt;
+      my = (b.vy + a.y * dt) * dt;
+    }
+    const R px = w.disp_x[i] + mx, py = w.disp_y[i] + my;
+    const R p2 = px * px + py * py;
+    const R rw = b.w * b.r;
+    const R s2 = num_max(b.vx * b.vx + b.vy * b.vy, rw * rw);
+    ok &= (p2 < huge) & (s2 < huge) & (Num<R>::abs(a.z) < huge);
+    pred = num_max(pred, p2);
+    speed2 = num_max(speed2, s2);
+  }
+  w.pred_disp2 = pred;
+  w.max_speed2 = speed2;
+  return ok;
+}
+
+template <class R, bool kPeriodic, int kLaw, int kLever>
+bool force_pass_t(World<R>& w) {
+  for (uint32_t i = 0, n = w.n; i < n; ++i) w.acc[i] = Vec3<R>{R(0), R(0), R(0)};
+  for (int k = 0; k < kWalls; ++k) {
+    w.walls[k].fx = R(0);
+    w.walls[k].fy = R(0);
+  }
+  PassCounts pc;
+  pair_pass<R, kPeriodic, kLaw, kLever>(w, &pc);
+  wall_pass<R, kPeriodic, kLaw, kLever>(w, &pc);
+  w.n_contacts = pc.contacts;
+  w.n_wall_contacts = pc.wall_contacts;
+  w.n_sliding = pc.sliding;
+  if (pc.deep && !(w.warnings & DEM_WARN_DEEP_OVERLAP)) {
+    if (!w.warnings) w.first_warning_step = w.step;
+    w.warnings |= DEM_WARN_DEEP_OVERLAP;
+  }
+  return w.p.integrator == DEM_INTEGRATOR_EULER ? finish_pass<R, true>(w) : finish_pass<R, false>(w);
+}
+
+template <class R>
+bool force_pass(World<R>& w) {
+  const bool per = w.p.periodic_x != 0;
+  const bool hertz = w.p.normal_law == DEM_NORMAL_HERTZ;
+  const bool contact = w.p.lever == DEM_LEVER_CONTACT;
+  if (per) {
+    if (hertz) return contact ? force_pass_t<R, true, 1, 1>(w) : force_pass_t<R, true, 1, 0>(w);
+    return contact ? force_pass_t<R, true, 0, 1>(w) : force_pass_t<R, true, 0, 0>(w);
+  }
+  if (hertz) return contact ? force_pass_t<R, false, 1, 1>(w) : force_pass_t<R, false, 1, 0>(w);
+  return contact ? force_pass_t<R, false, 0, 1>(w) : force_pass_t<R, false, 0, 0>(w);
+}
+
+template <class R>
+void raise_warning(World<R>& w, uint32_t bit) {
+  if (w.warnings & bit) return;
+  if (!w.warnings) w.first_warning_step = w.step;
+  w.warnings |= bit;
+}
+
+// Phase transitions, checked after the forces of a step.
+template <class R>
+void protocol_update(World<R>& w) {
+  if (w.phase == DEM_PHASE_COMPACT) {
+    for (int k = 0; k < kWalls; ++k) {
+      const Wall<R>& wall = w.walls[k];
+      if (wall.present && wall.has_target && !(wall.pos == wall.target)) return;
+    }
+    protocol_enter(w, DEM_PHASE_REST);
+  } else if (w.phase == DEM_PHASE_REST) {
+    const R rs = w.proto.rest_speed;
+    if (w.max_speed2 < rs * rs) {
+      protocol_enter(w, DEM_PHASE_SHEAR);
+    } else if (Num<R>::from_int(static_cast<int64_t>(w.step - w.phase_start)) * w.p.dt >= w.proto.rest_max_time) {
+      raise_warning(w, DEM_WARN_REST_TIMEOUT);
+      protocol_enter(w, DEM_PHASE_SHEAR);
+    }
+  }
+}
+
+}  // namespace
+
+template <class R>
+void protocol_enter(World<R>& w, int phase) {
+  w.phase = phase;
+  w.phase_start = w.step;
+  Wall<R>* wl = w.walls;
+  if (phase == DEM_PHASE_REST || phase == DEM_PHASE_SHEAR) {
+    for (int k = 0; k < kWalls; ++k) {
+      wl[k].ux = R(0);
+      wl[k].uy = R(0);
+      wl[k].has_target = 0;
+    }
+  }
+  if (phase == DEM_PHASE_SHEAR) {
+    wl[DEM_WALL_BOTTOM].ux = w.proto.shear_speed;
+    wl[DEM_WALL_TOP].ux = -w.proto.shear_speed;
+  }
+}
+
+template <class R>
+dem_status world_step(World<R>& w) {
+  if (w.halted != DEM_OK) return w.halted;
+  if (!w.list_valid || !(w.pred_disp2 < w.rebuild_limit2)) {
+    const dem_status s = rebuild_pairs(w);
+    if (s != DEM_OK) return s;
+  }
+  const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
+  if (w.p.periodic_x) {
+    euler ? integrate<R, true, true>(w) : integrate<R, false, true>(w);
+  } else {
+    euler ? integrate<R, true, false>(w) : integrate<R, false, false>(w);
+  }
+  move_walls(w);
+  ++w.step;
+  ++w.epoch;
+  if (!force_pass(w)) {
+    w.halted = DEM_ERR_UNSTABLE;
+    return w.halted;
+  }
+  protocol_update(w);
+  return DEM_OK;
+}
+
+template dem_status world_step<double>(World<double>&);
+template void protocol_enter<double>(World<double>&, int);
+
+}  // namespace dem

@@ -1,0 +1,21 @@
+// step.h - one cycle of MODEL.md: move (eqs 1-3), then forces (eqs 4-14), then the
+// protocol's phase transitions.
+#ifndef DEM_STEP_H
+#define DEM_STEP_H
+
+#include "world.h"
+
+namespace dem {
+
+// One step. Returns DEM_OK; DEM_ERR_CAPACITY or DEM_ERR_GEOMETRY when the near-pair
+// rebuild this step needs cannot be done (nothing changed); DEM_ERR_UNSTABLE when the
+// state became non-finite (the world is halted).
+template <class R>
+dem_status world_step(World<R>& w);
+
+// Enter a protocol phase at the current step and set the wall velocities it drives.
+template <class R>
+void protocol_enter(World<R>& w, int phase);
+
+}  // namespace dem
+#endif

@@ -1,0 +1,131 @@
+// world.h - the complete state of a world, in fixed arrays (private to the kernel).
+//
+// Everything a step reads or writes is here, nothing is global, and nothing points
+// into itself (buffers are selected by index), so a world is plain data: it can be
+// hashed field by field, snapshotted, or copied with memcpy.
+//
+// Hot data is laid out for the pair loop: the fields a contact reads of a disc sit in
+// one 48-byte Body, and force accumulators in one Vec3 per disc.
+#ifndef DEM_WORLD_H
+#define DEM_WORLD_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "dem.h"
+#include "num.h"
+#include "rng.h"
+
+namespace dem {
+
+constexpr uint64_t kWorldMagic = 0x444953434B524E31ull;  // "DISCKRN1"
+constexpr uint32_t kMaxDiscs = DEM_MAX_DISCS;
+constexpr uint32_t kMaxPairs = DEM_MAX_PAIRS;
+constexpr uint32_t kMaxCells = DEM_MAX_CELLS;
+constexpr int kWalls = DEM_WALL_COUNT;
+
+static_assert(kMaxDiscs >= 1 && kMaxDiscs < 0x7fffffffu, "DEM_MAX_DISCS out of range");
+static_assert(kMaxPairs >= 1 && kMaxPairs < 0x7fffffffu, "DEM_MAX_PAIRS out of range");
+static_assert(kMaxCells >= 1 && kMaxCells < 0x7fffffffu, "DEM_MAX_CELLS out of range");
+
+template <class R>
+struct Body {        // what the pair loop reads of a disc
+  R x, y;            // centre
+  R vx, vy, w;       // velocity (half step for central difference), angular velocity
+  R r;               // radius
+};
+
+template <class R>
+struct Vec3 {        // (x, y, rotation): forces during the force pass, then accelerations
+  R x, y, z;
+};
+
+struct PairIJ {      // a near pair, i < j; the list is sorted by (i, j)
+  uint32_t i, j;
+};
+
+enum : uint8_t { kTouching = 1, kSliding = 2 };
+
+template <class R>
+struct Wall {
+  R pos;             // x of a vertical wall, y of a horizontal one
+  R ux, uy;          // velocity: normal part moves the line, tangential part is a belt
+  R target;          // compaction target position (when has_target)
+  R fx, fy;          // force the discs exert on the wall, last force pass
+  uint8_t has_target;
+  uint8_t present;
+};
+
+template <class R>
+struct Params {      // dem_params converted to R, plus derived constants
+  R dt, cn, cs, ck, cv, cv_rot;
+  R skin, cell_size;
+  R period;          // box_right - box_left when periodic
+  int integrator, normal_law, lever, periodic_x, number;
+  uint64_t seed;
+};
+
+template <class R>
+struct Protocol {
+  R target_width, target_height, compact_speed, rest_speed, rest_max_time, shear_speed;
+};
+
+template <class R>
+struct World {
+  uint64_t magic;               // kWorldMagic once initialised
+  int32_t number;              // dem_number: first fields, same offset for every R
+  uint64_t epoch;              // bumped by every change (contact cursors check it)
+  Params<R> p;
+  dem_params def;              // the definition as given, returned by get_params
+
+  uint32_t n;                  // discs
+  uint64_t step;               // steps taken
+  Rng rng;
+  Wall<R> walls[kWalls];
+
+  // Protocol state machine.
+  Protocol<R> proto;
+  int phase;                   // dem_phase
+  uint64_t phase_start;        // step at which the phase began
+
+  // Near-pair list. Active buffer is pairs[cur]/pair_fs[cur]; the other one is
+  // written by a rebuild and swapped in only when the rebuild succeeds.
+  uint32_t np;
+  uint8_t cur;
+  uint8_t list_valid;          // 0: rebuild before the next step
+  R skin_used;                 // skin of the current list (>= p.skin)
+  R rebuild_limit2;            // rebuild when predicted displacement^2 reaches this
+  R pred_disp2;                // max over discs of |displacement after next move|^2
+  uint64_t n_rebuilds;
+
+  // Results of the last force pass.
+  uint32_t n_contacts, n_wall_contacts, n_sliding;
+  R max_speed2;                // max over discs of max(|v|^2, (omega r)^2)
+  uint32_t warnings;
+  uint64_t first_warning_step;
+  dem_status halted;           // DEM_OK, or the error that stopped the world
+
+  // Per disc.
+  Body<R> body[kMaxDiscs];
+  Vec3<R> acc[kMaxDiscs];
+  R theta[kMaxDiscs];
+  R mass[kMaxDiscs], inertia[kMaxDiscs], inv_mass[kMaxDiscs], inv_inertia[kMaxDiscs];
+  R disp_x[kMaxDiscs], disp_y[kMaxDiscs];  // displacement since the last rebuild
+  R wall_fs[kMaxDiscs][kWalls];            // tangential history of disc-wall contacts
+  uint8_t wall_flags[kMaxDiscs][kWalls];
+
+  // Per near pair (double-buffered for the history merge at rebuild).
+  PairIJ pairs[2][kMaxPairs];
+  R pair_fs[2][kMaxPairs];     // tangential force on i along t, with memory
+  uint8_t pair_flags[kMaxPairs];
+
+  // Uniform grid scratch (rebuilt from positions; also used by dem_fill_rsa).
+  uint32_t cell_start[kMaxCells + 1];
+  uint32_t cell_disc[kMaxDiscs];
+  uint32_t cell_of[kMaxDiscs];
+};
+
+static_assert(sizeof(World<double>) <= DEM_WORLD_BYTES, "DEM_WORLD_BYTES formula too small");
+
+}  // namespace dem
+#endif
