@@ -83,16 +83,13 @@ dem_status check_disc_def(const WorldD& w, const dem_disc_def* d, uint32_t repla
 }
 
 void write_disc(WorldD& w, uint32_t id, const dem_disc_def* d, double inertia) {
-  const uint8_t keep_flags[kWalls] = {w.wall_flags[id][0], w.wall_flags[id][1], w.wall_flags[id][2],
-                                      w.wall_flags[id][3]};
+  const uint8_t keep_mask = w.wall_mask[id];
   const double keep_fs[kWalls] = {w.wall_fs[id][0], w.wall_fs[id][1], w.wall_fs[id][2], w.wall_fs[id][3]};
   const bool existing = id < w.n;
   disc_init(w, id, d->x, d->y, d->r, d->m, inertia);
   if (existing) {  // dem_set_disc keeps the wall histories (see dem.h)
-    for (int k = 0; k < kWalls; ++k) {
-      w.wall_fs[id][k] = keep_fs[k];
-      w.wall_flags[id][k] = keep_flags[k];
-    }
+    for (int k = 0; k < kWalls; ++k) w.wall_fs[id][k] = keep_fs[k];
+    w.wall_mask[id] = keep_mask;
   }
   w.theta[id] = d->theta;
   w.body[id].vx = d->vx;
@@ -427,8 +424,10 @@ dem_status dem_get_stats(const dem_world* h, dem_stats* out) {
     const Body<double>& b = w->body[i];
     ke += 0.5 * w->mass[i] * (b.vx * b.vx + b.vy * b.vy) + 0.5 * w->inertia[i] * (b.w * b.w);
   }
+  double s2 = 0.0;
+  for (uint32_t i = 0; i < w->n; ++i) s2 = num_max(s2, disc_speed2(w->body[i]));
   out->kinetic_energy = ke;
-  out->max_speed = Num<double>::sqrt(w->max_speed2);
+  out->max_speed = Num<double>::sqrt(s2);
   out->warnings = w->warnings;
   out->first_warning_step = w->first_warning_step;
   return DEM_OK;
@@ -496,7 +495,7 @@ dem_status dem_contact_next(const dem_world* h, dem_contact_cursor* cur, dem_con
       const uint32_t i = cur->index / kWalls;
       const int k = static_cast<int>(cur->index % kWalls);
       ++cur->index;
-      if (!(w->wall_flags[i][k] & kTouching)) continue;
+      if (!(w->wall_mask[i] & (1u << k))) continue;
       const Body<double>& b = w->body[i];
       const Wall<double>& wall = w->walls[k];
       double hh, nx = 0.0, ny = 0.0;
@@ -518,7 +517,7 @@ dem_status dem_contact_next(const dem_world* h, dem_contact_cursor* cur, dem_con
       out->overlap = hh;
       out->fn = fn_of(hh);
       out->fs = w->wall_fs[i][k];
-      out->sliding = (w->wall_flags[i][k] & kSliding) ? 1 : 0;
+      out->sliding = (w->wall_mask[i] & (16u << k)) ? 1 : 0;
       return DEM_OK;
     }
     cur->stage = 2;

@@ -41,10 +41,8 @@ void disc_init(World<R>& w, uint32_t i, R x, R y, R r, R m, R inertia) {
   w.inv_inertia[i] = Num<R>::from_int(1) / inertia;
   w.disp_x[i] = R(0);
   w.disp_y[i] = R(0);
-  for (int k = 0; k < kWalls; ++k) {
-    w.wall_fs[i][k] = R(0);
-    w.wall_flags[i][k] = 0;
-  }
+  for (int k = 0; k < kWalls; ++k) w.wall_fs[i][k] = R(0);
+  w.wall_mask[i] = 0;
 }
 
 template <class R>

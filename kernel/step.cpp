@@ -21,10 +21,11 @@ void integrate(World<R>& w) {
   const R dt = w.p.dt;
   const R x0 = w.walls[DEM_WALL_LEFT].pos, x1 = w.walls[DEM_WALL_RIGHT].pos, period = w.p.period;
   Body<R>* body = w.body;
-  const Vec3<R>* acc = w.acc;
+  Vec3<R>* acc = w.acc;
   for (uint32_t i = 0, n = w.n; i < n; ++i) {
     Body<R>& b = body[i];
-    const Vec3<R>& a = acc[i];
+    const Vec3<R> a = acc[i];
+    acc[i] = Vec3<R>{R(0), R(0), R(0)};  // becomes the force accumulator of step 2
     R mx, my;
     if constexpr (kEuler) {  // eq (2) as printed: positions move with the old velocity
       mx = b.vx * dt;
@@ -127,14 +128,14 @@ void pair_pass(World<R>& w, PassCounts* pc) {
     flags[k] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
     ++contacts;
     sliding += slide;
-    // Force on i: -fn n + fs t.
-    const R fx = -(fn * nx) - fs * ny;
-    const R fy = fs * nx - fn * ny;
-    f[i].x += fx;
-    f[i].y += fy;
+    // Force on j: fn n - fs t; on i the opposite, -fn n + fs t.
+    const R gx = fn * nx + fs * ny;
+    const R gy = fn * ny - fs * nx;
+    f[i].x -= gx;
+    f[i].y -= gy;
     f[i].z += ai * fs;
-    f[j].x -= fx;
-    f[j].y -= fy;
+    f[j].x += gx;
+    f[j].y += gy;
     f[j].z += aj * fs;
   }
   pc->contacts = contacts;
@@ -146,7 +147,7 @@ void pair_pass(World<R>& w, PassCounts* pc) {
 // wall; t = (-ny, nx). (ux, uy) is the wall surface velocity (its belt speed enters the
 // slip; its normal speed is along n and drops out of the tangential projection).
 template <class R, int kLaw, int kLever, int kWall>
-inline void wall_contact(World<R>& w, uint32_t i, R h, PassCounts* pc) {
+inline void wall_contact(World<R>& w, uint32_t i, R h, uint8_t* mask, PassCounts* pc) {
   constexpr int nxi = kWall == DEM_WALL_LEFT ? -1 : kWall == DEM_WALL_RIGHT ? 1 : 0;
   constexpr int nyi = kWall == DEM_WALL_BOTTOM ? -1 : kWall == DEM_WALL_TOP ? 1 : 0;
   const Body<R>& b = w.body[i];
@@ -164,7 +165,7 @@ inline void wall_contact(World<R>& w, uint32_t i, R h, PassCounts* pc) {
   bool slide;
   const R fs = tangential_force(w.wall_fs[i][kWall], vt, w.p.dt, w.p.cs, w.p.ck * fn, &slide);
   w.wall_fs[i][kWall] = fs;
-  w.wall_flags[i][kWall] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
+  *mask |= static_cast<uint8_t>((1u << kWall) | (slide ? 16u << kWall : 0u));
   ++pc->wall_contacts;
   pc->sliding += slide;
   // Force on the disc: -fn n + fs t.
@@ -184,39 +185,37 @@ inline void wall_contact(World<R>& w, uint32_t i, R h, PassCounts* pc) {
   wall.fy -= fy;
 }
 
-template <class R, int kWall>
-inline void wall_apart(World<R>& w, uint32_t i) {
-  w.wall_fs[i][kWall] = R(0);
-  w.wall_flags[i][kWall] = 0;
-}
-
 template <class R, bool kPeriodic, int kLaw, int kLever>
 void wall_pass(World<R>& w, PassCounts* pc) {
   const R wl = w.walls[DEM_WALL_LEFT].pos, wr = w.walls[DEM_WALL_RIGHT].pos;
   const R wb = w.walls[DEM_WALL_BOTTOM].pos, wt = w.walls[DEM_WALL_TOP].pos;
   for (uint32_t i = 0, n = w.n; i < n; ++i) {
     const Body<R>& b = w.body[i];
+    uint8_t mask = 0;
     if constexpr (!kPeriodic) {
       const R hl = b.r - (b.x - wl);
-      if (hl > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_LEFT>(w, i, hl, pc);
-      else wall_apart<R, DEM_WALL_LEFT>(w, i);
+      if (hl > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_LEFT>(w, i, hl, &mask, pc);
       const R hr = b.r - (wr - b.x);
-      if (hr > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_RIGHT>(w, i, hr, pc);
-      else wall_apart<R, DEM_WALL_RIGHT>(w, i);
+      if (hr > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_RIGHT>(w, i, hr, &mask, pc);
     }
     const R hb = b.r - (b.y - wb);
-    if (hb > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_BOTTOM>(w, i, hb, pc);
-    else wall_apart<R, DEM_WALL_BOTTOM>(w, i);
+    if (hb > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_BOTTOM>(w, i, hb, &mask, pc);
     const R ht = b.r - (wt - b.y);
-    if (ht > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_TOP>(w, i, ht, pc);
-    else wall_apart<R, DEM_WALL_TOP>(w, i);
+    if (ht > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_TOP>(w, i, ht, &mask, pc);
+    // Contacts that opened lose their history (only discs that had one are written).
+    const uint8_t opened = static_cast<uint8_t>(w.wall_mask[i] & ~mask & 15u);
+    if (opened) {
+      for (int k = 0; k < kWalls; ++k)
+        if (opened & (1u << k)) w.wall_fs[i][k] = R(0);
+    }
+    w.wall_mask[i] = mask;
   }
 }
 
 // Viscous terms (eq 10), accelerations (eqs 13-14), and what the next step needs to
 // know: the largest predicted displacement since the last rebuild, and the largest
 // speed (rest criterion). Returns false when the state is no longer finite.
-template <class R, bool kEuler>
+template <class R, bool kEuler, bool kRest>
 bool finish_pass(World<R>& w) {
   const R dt = w.p.dt, cv = w.p.cv, cvr = w.p.cv_rot, huge = Num<R>::huge();
   R pred = R(0), speed2 = R(0);
@@ -240,20 +239,19 @@ bool finish_pass(World<R>& w) {
     }
     const R px = w.disp_x[i] + mx, py = w.disp_y[i] + my;
     const R p2 = px * px + py * py;
-    const R rw = b.w * b.r;
-    const R s2 = num_max(b.vx * b.vx + b.vy * b.vy, rw * rw);
-    ok &= (p2 < huge) & (s2 < huge) & (Num<R>::abs(a.z) < huge);
+    // NaN and infinities fail the bounds (p2 carries v and a; a.z reaches w next step).
+    ok &= (p2 < huge) & (Num<R>::abs(b.w) < huge);
     pred = num_max(pred, p2);
-    speed2 = num_max(speed2, s2);
+    if constexpr (kRest) speed2 = num_max(speed2, disc_speed2(b));
   }
   w.pred_disp2 = pred;
-  w.max_speed2 = speed2;
+  if constexpr (kRest) w.max_speed2 = speed2;
   return ok;
 }
 
+// The accumulators w.acc were zeroed by integrate().
 template <class R, bool kPeriodic, int kLaw, int kLever>
 bool force_pass_t(World<R>& w) {
-  for (uint32_t i = 0, n = w.n; i < n; ++i) w.acc[i] = Vec3<R>{R(0), R(0), R(0)};
   for (int k = 0; k < kWalls; ++k) {
     w.walls[k].fx = R(0);
     w.walls[k].fy = R(0);
@@ -268,7 +266,9 @@ bool force_pass_t(World<R>& w) {
     if (!w.warnings) w.first_warning_step = w.step;
     w.warnings |= DEM_WARN_DEEP_OVERLAP;
   }
-  return w.p.integrator == DEM_INTEGRATOR_EULER ? finish_pass<R, true>(w) : finish_pass<R, false>(w);
+  const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
+  if (w.phase == DEM_PHASE_REST) return euler ? finish_pass<R, true, true>(w) : finish_pass<R, false, true>(w);
+  return euler ? finish_pass<R, true, false>(w) : finish_pass<R, false, false>(w);
 }
 
 template <class R>

@@ -100,7 +100,7 @@ struct World {
 
   // Results of the last force pass.
   uint32_t n_contacts, n_wall_contacts, n_sliding;
-  R max_speed2;                // max over discs of max(|v|^2, (omega r)^2)
+  R max_speed2;                // max over discs of disc_speed2, last step of the rest phase
   uint32_t warnings;
   uint64_t first_warning_step;
   dem_status halted;           // DEM_OK, or the error that stopped the world
@@ -112,7 +112,7 @@ struct World {
   R mass[kMaxDiscs], inertia[kMaxDiscs], inv_mass[kMaxDiscs], inv_inertia[kMaxDiscs];
   R disp_x[kMaxDiscs], disp_y[kMaxDiscs];  // displacement since the last rebuild
   R wall_fs[kMaxDiscs][kWalls];            // tangential history of disc-wall contacts
-  uint8_t wall_flags[kMaxDiscs][kWalls];
+  uint8_t wall_mask[kMaxDiscs];            // bit k: touching wall k; bit 4+k: sliding on it
 
   // Per near pair (double-buffered for the history merge at rebuild).
   PairIJ pairs[2][kMaxPairs];
@@ -124,6 +124,13 @@ struct World {
   uint32_t cell_disc[kMaxDiscs];
   uint32_t cell_of[kMaxDiscs];
 };
+
+// max(|v|^2, (omega r)^2): the rest criterion's measure of a disc's motion.
+template <class R>
+inline R disc_speed2(const Body<R>& b) {
+  const R rw = b.w * b.r;
+  return num_max(b.vx * b.vx + b.vy * b.vy, rw * rw);
+}
 
 static_assert(sizeof(World<double>) <= DEM_WORLD_BYTES, "DEM_WORLD_BYTES formula too small");
 
