@@ -1,0 +1,270 @@
+// keys.cpp - the table of run keys and the parsing of key=value arguments.
+#include "keys.h"
+
+#include <cstdlib>
+#include <cstring>
+
+#include "errors.h"
+#include "numfmt.h"
+
+namespace demsim {
+namespace {
+
+constexpr uint64_t kU32 = 0xffffffffu;
+constexpr uint64_t kU64 = ~uint64_t{0};
+
+KeySpec real_key(const char* name, const char* def, double min, bool min_open,
+                 const char* meaning, const char* default_from = nullptr) {
+  KeySpec k{name, KeyKind::Real, def, meaning};
+  k.min = min;
+  k.min_open = min_open;
+  k.default_from = default_from;
+  return k;
+}
+
+KeySpec whole_key(const char* name, const char* def, uint64_t min, uint64_t max,
+                  const char* meaning) {
+  KeySpec k{name, KeyKind::Whole, def, meaning};
+  k.min = static_cast<double>(min);
+  k.max = max;
+  return k;
+}
+
+KeySpec choice_key(const char* name, const char* def, const char* choices,
+                   const char* meaning) {
+  KeySpec k{name, KeyKind::Choice, def, meaning};
+  k.choices = choices;
+  return k;
+}
+
+KeySpec path_key(const char* name, const char* meaning) {
+  return KeySpec{name, KeyKind::Path, nullptr, meaning};
+}
+
+std::vector<KeySpec> make_table() {
+  const bool open = true, closed = false;
+  return {
+      whole_key("seed", "1", 0, kU64, "seed of the world's PRNG (random sequential addition)"),
+      real_key("U", "5", 0, closed, "shear speed: bottom wall belt +U, top wall -U"),
+      real_key("dt", "1e-3", 0, open, "time step"),
+      real_key("cn", "1e4", 0, open, "normal stiffness Cn"),
+      real_key("cs", "1e4", 0, closed, "tangential stiffness Cs (0: frictionless)"),
+      real_key("ck", "0.5", 0, closed, "Coulomb friction coefficient Ck"),
+      real_key("cv", "10", 0, closed, "viscous force coefficient: f = -cv v"),
+      real_key("cv_rot", nullptr, 0, closed,
+               "viscous torque coefficient: torque = -cv_rot omega (default: the value of cv)",
+               "cv"),
+      real_key("box0", "20", 0, open,
+               "initial box side: walls at [0,box0]x[0,box0] (periodic: [0,box1]x[0,box0^2/box1])"),
+      real_key("box1", "14", 0, open,
+               "box side after consolidation (periodic: also the period); <= box0"),
+      real_key("radius", "1", 0, open, "disc radius (RSA)"),
+      real_key("mass", "1", 0, open, "disc mass (RSA; init discs without an m column)"),
+      real_key("inertia", "0", 0, closed,
+               "disc moment of inertia, 0 = uniform disc m r^2/2 (RSA; init without I)"),
+      whole_key("rsa_failures", "1000", 1, kU32,
+                "RSA stops after this many consecutive failed throws"),
+      real_key("compact_speed", "1", 0, open, "speed of each wall during consolidation"),
+      real_key("rest_speed", "1e-3", 0, closed,
+               "at rest when every disc has |v| and |omega| r below this"),
+      real_key("rest_max_time", "20", 0, closed,
+               "longest rest phase; shear then starts anyway, with a warning"),
+      real_key("shear_time", "3", 0, closed, "duration of the shear phase; the run then stops"),
+      whole_key("periodic_x", "0", 0, 1, "1: x periodic with period box1 (no left/right walls)"),
+      whole_key("output_every", "10", 1, kU32, "steps between output rows (stdout and discs=)"),
+      choice_key("integrator", "central", "central|euler",
+                 "central: central difference (Cundall); euler: eq 2 as printed"),
+      choice_key("normal_law", "linear", "linear|hertz", "normal force: cn h (linear) or cn h^1.5 (hertz)"),
+      choice_key("lever", "radius", "radius|contact",
+                 "lever arm of the tangential force: r_i, or r_i - h/2 (contact point)"),
+      real_key("skin", "0.2", 0, closed, "near-pair margin (results do not depend on it)"),
+      real_key("cell_size", "0", 0, closed,
+               "grid cell size, 0 = automatic (results do not depend on it)"),
+      path_key("init", "read discs from this CSV (header: x,y,r[,m,I,vx,vy,omega]) instead of RSA"),
+      path_key("discs", "write step,t,id,x,y,theta,vx,vy,omega,r to this CSV at every output row"),
+      whole_key("max_steps", "10000000", 1, kU64 >> 1,
+                "safety cap on the steps of a run; reaching it is an error"),
+  };
+}
+
+// Parses text for key k into v; returns a reason on failure.
+std::string parse_value(const KeySpec& k, std::string_view text, KeyValue& v) {
+  switch (k.kind) {
+    case KeyKind::Real: {
+      double x = 0.0;
+      if (const char* why = parse_real(text, x)) return why;
+      if (k.min_open ? !(x > k.min) : !(x >= k.min)) {
+        return std::string("must be ") + (k.min_open ? "> " : ">= ") + format_double(k.min);
+      }
+      v.real = x;
+      v.text = format_double(x);
+      return "";
+    }
+    case KeyKind::Whole: {
+      uint64_t u = 0;
+      if (const char* why = parse_whole(text, k.max, u)) {
+        if (std::strcmp(why, "too large") == 0) {
+          std::string s = "must be <= ";
+          append_u64(s, k.max);
+          return s;
+        }
+        return why;
+      }
+      if (static_cast<double>(u) < k.min) {
+        std::string s = "must be >= ";
+        append_u64(s, static_cast<uint64_t>(k.min));
+        return s;
+      }
+      v.whole = u;
+      v.text.clear();
+      append_u64(v.text, u);
+      return "";
+    }
+    case KeyKind::Choice: {
+      std::string_view all(k.choices);
+      int i = 0;
+      for (size_t start = 0;; ++i) {
+        size_t bar = all.find('|', start);
+        std::string_view word = all.substr(start, bar == std::string_view::npos ? bar : bar - start);
+        if (word == text) {
+          v.choice = i;
+          v.text = std::string(word);
+          return "";
+        }
+        if (bar == std::string_view::npos) break;
+        start = bar + 1;
+      }
+      return std::string("must be one of ") + k.choices;
+    }
+    case KeyKind::Path:
+      if (text.empty()) return "empty file name";
+      v.path = std::string(text);
+      v.text = v.path;
+      return "";
+  }
+  return "unknown key kind";
+}
+
+[[noreturn]] void bad_lookup(const char* key) {
+  std::fprintf(stderr, "demsim: internal error: no key '%s' of that type\n", key);
+  std::abort();
+}
+
+}  // namespace
+
+const std::vector<KeySpec>& key_table() {
+  static const std::vector<KeySpec> table = make_table();
+  return table;
+}
+
+void print_key_help(std::FILE* out) {
+  for (const KeySpec& k : key_table()) {
+    std::string lhs = k.name;
+    lhs += '=';
+    if (k.def) {
+      lhs += k.def;
+    } else if (k.default_from) {
+      lhs += k.default_from;
+    } else {
+      lhs += "FILE";
+    }
+    std::string rhs = k.meaning;
+    if (k.kind == KeyKind::Choice) rhs = std::string(k.choices) + ": " + rhs;
+    std::fprintf(out, "  %-22s %s\n", lhs.c_str(), rhs.c_str());
+  }
+}
+
+Settings::Settings() : values_(key_table().size()) {
+  const std::vector<KeySpec>& t = key_table();
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (!t[i].def) continue;
+    std::string why = parse_value(t[i], t[i].def, values_[i]);
+    if (!why.empty()) {
+      std::fprintf(stderr, "demsim: internal error: default of %s: %s\n", t[i].name, why.c_str());
+      std::abort();
+    }
+  }
+}
+
+void Settings::apply(std::string_view arg) {
+  size_t eq = arg.find('=');
+  if (eq == std::string_view::npos || eq == 0) {
+    throw UsageError("malformed argument '" + std::string(arg) + "': expected key=value");
+  }
+  std::string_view name = arg.substr(0, eq), text = arg.substr(eq + 1);
+  const std::vector<KeySpec>& t = key_table();
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (name != t[i].name) continue;
+    if (values_[i].given) {
+      throw UsageError("key '" + std::string(name) + "' given twice");
+    }
+    KeyValue v;
+    std::string why = parse_value(t[i], text, v);
+    if (!why.empty()) {
+      throw UsageError("bad value for key '" + std::string(name) + "': '" + std::string(text) +
+                       "': " + why);
+    }
+    v.given = true;
+    values_[i] = v;
+    return;
+  }
+  throw UsageError("unknown key '" + std::string(name) + "' (demsim help lists the keys)");
+}
+
+void Settings::apply_all(const std::vector<std::string>& args) {
+  for (const std::string& a : args) apply(a);
+  resolve_derived();
+}
+
+void Settings::resolve_derived() {
+  const std::vector<KeySpec>& t = key_table();
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (!t[i].default_from || values_[i].given) continue;
+    size_t from = index(t[i].default_from, t[i].kind);
+    KeyValue v = values_[from];
+    v.given = false;
+    values_[i] = v;
+  }
+}
+
+size_t Settings::index(const char* key, KeyKind kind) const {
+  const std::vector<KeySpec>& t = key_table();
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (std::strcmp(t[i].name, key) == 0) {
+      if (t[i].kind != kind) bad_lookup(key);
+      return i;
+    }
+  }
+  bad_lookup(key);
+}
+
+bool Settings::given(const char* key) const {
+  const std::vector<KeySpec>& t = key_table();
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (std::strcmp(t[i].name, key) == 0) return values_[i].given;
+  }
+  bad_lookup(key);
+}
+
+double Settings::real(const char* key) const { return values_[index(key, KeyKind::Real)].real; }
+uint64_t Settings::whole(const char* key) const {
+  return values_[index(key, KeyKind::Whole)].whole;
+}
+int Settings::choice(const char* key) const {
+  return values_[index(key, KeyKind::Choice)].choice;
+}
+const std::string& Settings::path(const char* key) const {
+  return values_[index(key, KeyKind::Path)].path;
+}
+
+std::vector<std::string> Settings::assignments() const {
+  std::vector<std::string> out;
+  const std::vector<KeySpec>& t = key_table();
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (t[i].kind == KeyKind::Path && !values_[i].given) continue;
+    out.push_back(std::string(t[i].name) + "=" + values_[i].text);
+  }
+  return out;
+}
+
+}  // namespace demsim
