@@ -93,20 +93,25 @@ typedef enum dem_phase {
 const char* dem_phase_str(dem_phase phase); /* "idle", "compact", "rest", "shear" */
 
 /* ---- World definition ------------------------------------------------------------ */
+/* Allowed ranges are given as [..]; every double must be finite (else
+ * DEM_ERR_NOT_FINITE), a value outside its range gives DEM_ERR_RANGE. */
 typedef struct dem_params {
-  double dt;       /* time step (paper: 1e-3) */
-  double cn;       /* normal stiffness (1e4) */
-  double cs;       /* tangential stiffness (1e4) */
-  double ck;       /* Coulomb friction coefficient (0.5) */
-  double cv;       /* viscous force coefficient, f = -cv v (10) */
-  double cv_rot;   /* viscous torque coefficient, torque = -cv_rot omega (10) */
+  double dt;       /* time step (paper: 1e-3)                              [> 0] */
+  double cn;       /* normal stiffness (1e4)                               [> 0] */
+  double cs;       /* tangential stiffness (1e4); 0: frictionless          [>= 0] */
+  double ck;       /* Coulomb friction coefficient (0.5)                   [>= 0] */
+  double cv;       /* viscous force coefficient, f = -cv v (10)            [>= 0] */
+  double cv_rot;   /* viscous torque coefficient, torque = -cv_rot omega (10) [>= 0];
+                      set it with cv: it does not follow cv by itself */
   dem_integrator integrator;
   dem_normal_law normal_law;
   dem_lever lever;
-  int periodic_x;  /* 1: no left/right walls, x periodic over [box_left, box_right) */
-  double box_left, box_right, box_bottom, box_top; /* initial wall positions */
-  double skin;      /* near-pair margin beyond r_i + r_j (0.2); results do not depend on it */
-  double cell_size; /* grid cell size, 0 = automatic; results do not depend on it */
+  int periodic_x;  /* 1: no left/right walls, x periodic over [box_left, box_right) [0 or 1] */
+  double box_left, box_right, box_bottom, box_top; /* initial wall positions
+                      [box_right > box_left, box_top > box_bottom] */
+  double skin;      /* near-pair margin beyond r_i + r_j (0.2); results do not depend on it
+                      [>= 0; periodic: 2 (2 r_max + skin) < period] */
+  double cell_size; /* grid cell size, 0 = automatic; results do not depend on it [>= 0] */
   uint64_t seed;    /* seed of the world's PRNG (used by dem_fill_rsa) */
   dem_number number;
 } dem_params;
@@ -135,9 +140,9 @@ dem_status dem_world_get_params(const dem_world* w, dem_params* out);
 /* ---- Discs ------------------------------------------------------------------------- */
 typedef struct dem_disc_def {
   double x, y;       /* centre, inside the box (x in [left, right) when periodic) */
-  double r;          /* radius > 0 */
-  double m;          /* mass > 0 */
-  double inertia;    /* moment of inertia > 0; 0 means a uniform disc, m r^2 / 2 */
+  double r;          /* radius                                        [> 0] */
+  double m;          /* mass                                          [> 0] */
+  double inertia;    /* moment of inertia; 0 means a uniform disc, m r^2 / 2 [>= 0] */
   double theta;      /* rotation angle */
   double vx, vy;     /* velocity */
   double omega;      /* angular velocity, counter-clockwise positive */
@@ -182,7 +187,7 @@ dem_status dem_set_wall_velocity(dem_world* w, dem_wall wall, double ux, double 
  * right within a band) and appended with zero velocity. */
 typedef struct dem_rsa_def {
   double r, m, inertia;   /* as in dem_disc_def (inertia 0: uniform disc) */
-  uint32_t max_failures;  /* 1000 (the paper) */
+  uint32_t max_failures;  /* 1000 (the paper)                    [>= 1] */
   uint32_t max_discs;     /* stop after this many accepted discs (DEM_MAX_DISCS) */
 } dem_rsa_def;
 
@@ -197,11 +202,11 @@ dem_status dem_fill_rsa(dem_world* w, const dem_rsa_def* def, uint32_t* out_adde
  * |omega| r < rest_speed, or rest_max_time has passed (then a warning is raised).
  * Shear then slides the bottom wall at +shear_speed and the top at -shear_speed along x. */
 typedef struct dem_protocol_def {
-  double target_width, target_height; /* 14 x 14 */
-  double compact_speed;               /* 1.0 per wall */
-  double rest_speed;                  /* 1e-3 */
-  double rest_max_time;               /* 20 */
-  double shear_speed;                 /* U, 5 */
+  double target_width, target_height; /* 14 x 14                     [> 0] */
+  double compact_speed;               /* 1.0 per wall                [> 0] */
+  double rest_speed;                  /* 1e-3                        [>= 0] */
+  double rest_max_time;               /* 20                          [>= 0] */
+  double shear_speed;                 /* U, 5; negative reverses the shear [any] */
 } dem_protocol_def;
 
 dem_protocol_def dem_default_protocol_def(void);

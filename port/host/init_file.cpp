@@ -13,9 +13,9 @@
 namespace demsim {
 namespace {
 
-enum Column { kX, kY, kR, kM, kI, kVx, kVy, kOmega, kColumnCount };
-const char* const kColumnNames[kColumnCount] = {"x", "y", "r", "m", "I", "vx", "vy", "omega"};
-const bool kRequired[kColumnCount] = {true, true, true, false, false, false, false, false};
+enum Column { kX, kY, kR, kM, kI, kTheta, kVx, kVy, kOmega, kColumnCount };
+const char* const kColumnNames[kColumnCount] = {"x", "y", "r", "m", "I", "theta", "vx", "vy", "omega"};
+const bool kRequired[kColumnCount] = {true, true, true, false, false, false, false, false, false};
 
 std::vector<std::string_view> split_fields(std::string_view line) {
   std::vector<std::string_view> out;
@@ -65,7 +65,7 @@ std::vector<InitDisc> read_init_csv(const std::string& path, double default_m,
         while (c < kColumnCount && name != kColumnNames[c]) ++c;
         if (c == kColumnCount) {
           fail(path, line_no,
-               "unknown column '" + std::string(name) + "' (known: x,y,r,m,I,vx,vy,omega)");
+               "unknown column '" + std::string(name) + "' (known: x,y,r,m,I,theta,vx,vy,omega)");
         }
         if (seen[c]) fail(path, line_no, "column '" + std::string(name) + "' given twice");
         seen[c] = true;
@@ -100,6 +100,7 @@ std::vector<InitDisc> read_init_csv(const std::string& path, double default_m,
         case kR: d.def.r = v; break;
         case kM: d.def.m = v; break;
         case kI: d.def.inertia = v; break;
+        case kTheta: d.def.theta = v; break;
         case kVx: d.def.vx = v; break;
         case kVy: d.def.vy = v; break;
         case kOmega: d.def.omega = v; break;

@@ -80,7 +80,7 @@ std::vector<KeySpec> make_table() {
       real_key("skin", "0.2", 0, closed, "near-pair margin (results do not depend on it)"),
       real_key("cell_size", "0", 0, closed,
                "grid cell size, 0 = automatic (results do not depend on it)"),
-      path_key("init", "read discs from this CSV (header: x,y,r[,m,I,vx,vy,omega]) instead of RSA"),
+      path_key("init", "read discs from this CSV (header: x,y,r[,m,I,theta,vx,vy,omega]) instead of RSA"),
       path_key("discs", "write step,t,id,x,y,theta,vx,vy,omega,r to this CSV at every output row"),
       whole_key("max_steps", "10000000", 1, kU64 >> 1,
                 "safety cap on the steps of a run; reaching it is an error"),
