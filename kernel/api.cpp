@@ -394,6 +394,7 @@ dem_status dem_step(dem_world* h, uint32_t n, uint32_t* out_done) {
   WorldD* w = as_world(h);
   if (out_done) *out_done = 0;
   if (!w) return world_error(h);
+  if (w->halted != DEM_OK) return w->halted;  // nothing done
   uint32_t done = 0;
   dem_status s = DEM_OK;
   while (done < n) {

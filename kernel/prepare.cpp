@@ -203,9 +203,12 @@ dem_status protocol_start(World<R>& w, const Protocol<R>& def) {
   const R half = Num<R>::from_double(0.5);
   Wall<R>* wl = w.walls;
   R targets[kWalls];
+  // Consolidation moves walls inward: a target larger than the box is refused.
+  if (def.target_height > wl[DEM_WALL_TOP].pos - wl[DEM_WALL_BOTTOM].pos) return DEM_ERR_RANGE;
   if (w.p.periodic_x) {
     if (!(def.target_width == w.p.period)) return DEM_ERR_RANGE;
   } else {
+    if (def.target_width > wl[DEM_WALL_RIGHT].pos - wl[DEM_WALL_LEFT].pos) return DEM_ERR_RANGE;
     const R cx = (wl[DEM_WALL_LEFT].pos + wl[DEM_WALL_RIGHT].pos) * half;
     targets[DEM_WALL_LEFT] = cx - def.target_width * half;
     targets[DEM_WALL_RIGHT] = cx + def.target_width * half;

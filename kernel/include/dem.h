@@ -197,8 +197,8 @@ dem_status dem_fill_rsa(dem_world* w, const dem_rsa_def* def, uint32_t* out_adde
 
 /* Consolidation, rest and shear (MODEL.md, experiments 2-3). Compaction moves every
  * present wall toward the box centre at compact_speed until the box is
- * target_width x target_height (periodic: only bottom and top move; target_width must
- * equal the period). Rest holds the walls until every disc has |v| < rest_speed and
+ * target_width x target_height, no larger than the current box (periodic: only bottom
+ * and top move; target_width must equal the period). Rest holds the walls until every disc has |v| < rest_speed and
  * |omega| r < rest_speed, or rest_max_time has passed (then a warning is raised).
  * Shear then slides the bottom wall at +shear_speed and the top at -shear_speed along x. */
 typedef struct dem_protocol_def {
