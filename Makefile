@@ -35,7 +35,7 @@ BENCH     := $(BUILD)/bench
 
 CEXAMPLE  := $(BUILD)/c_example
 
-.PHONY: all run test check-freestanding c-example bench clean help
+.PHONY: all run test check-freestanding c-example bench clean help deps compare-lammps
 all: $(LIB) $(DEMSIM) $(TESTS) $(CEXAMPLE)
 
 help:
@@ -43,6 +43,8 @@ help:
 	@echo "make run        build and run the paper's default case (CSV on stdout)"
 	@echo "make test       build and run every test and check"
 	@echo "make bench      Google Benchmark: time per step for 60 .. 1e5 discs"
+	@echo "make deps       install the optional tools (Debian: lammps) with apt-get"
+	@echo "make compare-lammps  side-by-side check of the contact law against LAMMPS"
 
 $(BUILD)/kernel/%.o: kernel/%.cpp $(KERNEL_HDR) Makefile
 	@mkdir -p $(dir $@)
@@ -96,6 +98,13 @@ test: $(LIB) $(TESTS) $(CEXAMPLE) $(DEMSIM)
 
 bench: $(BENCH)
 	./$(BENCH) --benchmark_counters_tabular=true
+
+# Optional tools, not needed by make test.
+deps:
+	apt-get update && apt-get install -y lammps
+
+compare-lammps: $(DEMSIM)
+	bash tools/lammps_compare/run.sh
 
 clean:
 	rm -rf $(BUILD)
