@@ -212,6 +212,7 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
   w.max_speed2 = 0.0;
   w.warnings = 0;
   w.first_warning_step = 0;
+  w.warning_step[0] = w.warning_step[1] = 0;
   w.halted = DEM_OK;
   w.magic = kWorldMagic;
   *out = reinterpret_cast<dem_world*>(&w);
@@ -431,6 +432,8 @@ dem_status dem_get_stats(const dem_world* h, dem_stats* out) {
   out->max_speed = Num<double>::sqrt(s2);
   out->warnings = w->warnings;
   out->first_warning_step = w->first_warning_step;
+  out->deep_overlap_step = w->warning_step[0];
+  out->rest_timeout_step = w->warning_step[1];
   return DEM_OK;
 }
 

@@ -74,6 +74,14 @@ void move_walls(World<R>& w) {
 
 // ---- Step 2: forces -------------------------------------------------------------------
 
+template <class R>
+void raise_warning(World<R>& w, uint32_t bit) {
+  if (w.warnings & bit) return;
+  if (!w.warnings) w.first_warning_step = w.step;
+  w.warning_step[bit == DEM_WARN_DEEP_OVERLAP ? 0 : 1] = w.step;
+  w.warnings |= bit;
+}
+
 struct PassCounts {
   uint32_t contacts = 0, wall_contacts = 0, sliding = 0;
   bool deep = false;
@@ -262,10 +270,7 @@ bool force_pass_t(World<R>& w) {
   w.n_contacts = pc.contacts;
   w.n_wall_contacts = pc.wall_contacts;
   w.n_sliding = pc.sliding;
-  if (pc.deep && !(w.warnings & DEM_WARN_DEEP_OVERLAP)) {
-    if (!w.warnings) w.first_warning_step = w.step;
-    w.warnings |= DEM_WARN_DEEP_OVERLAP;
-  }
+  if (pc.deep) raise_warning(w, DEM_WARN_DEEP_OVERLAP);
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
   if (w.phase == DEM_PHASE_REST) return euler ? finish_pass<R, true, true>(w) : finish_pass<R, false, true>(w);
   return euler ? finish_pass<R, true, false>(w) : finish_pass<R, false, false>(w);
@@ -282,13 +287,6 @@ bool force_pass(World<R>& w) {
   }
   if (hertz) return contact ? force_pass_t<R, false, 1, 1>(w) : force_pass_t<R, false, 1, 0>(w);
   return contact ? force_pass_t<R, false, 0, 1>(w) : force_pass_t<R, false, 0, 0>(w);
-}
-
-template <class R>
-void raise_warning(World<R>& w, uint32_t bit) {
-  if (w.warnings & bit) return;
-  if (!w.warnings) w.first_warning_step = w.step;
-  w.warnings |= bit;
 }
 
 // Phase transitions, checked after the forces of a step.

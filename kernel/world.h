@@ -103,6 +103,7 @@ struct World {
   R max_speed2;                // max over discs of disc_speed2, last step of the rest phase
   uint32_t warnings;
   uint64_t first_warning_step;
+  uint64_t warning_step[2];    // step each DEM_WARN_* bit (1 << k) was first raised
   dem_status halted;           // DEM_OK, or the error that stopped the world
 
   // Per disc.

@@ -243,7 +243,9 @@ typedef struct dem_stats {
   double kinetic_energy;    /* sum m v^2/2 + I omega^2/2 with the stored velocities */
   double max_speed;         /* max over discs of max(|v|, |omega| r) */
   uint32_t warnings;        /* DEM_WARN_* bits raised so far */
-  uint64_t first_warning_step;
+  uint64_t first_warning_step; /* step at which the first of them was raised */
+  uint64_t deep_overlap_step;  /* step of the first DEM_WARN_DEEP_OVERLAP (0: none) */
+  uint64_t rest_timeout_step;  /* step of DEM_WARN_REST_TIMEOUT (0: none) */
 } dem_stats;
 
 dem_status dem_get_stats(const dem_world* w, dem_stats* out);

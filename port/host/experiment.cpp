@@ -47,14 +47,14 @@ void print_warnings(const dem_world* w) {
   if (s.warnings & DEM_WARN_DEEP_OVERLAP) {
     std::fprintf(stderr,
                  "demsim: warning: an overlap exceeded a disc radius: the run is unstable "
-                 "(first warning at step %llu)\n",
-                 static_cast<unsigned long long>(s.first_warning_step));
+                 "(first at step %llu)\n",
+                 static_cast<unsigned long long>(s.deep_overlap_step));
   }
   if (s.warnings & DEM_WARN_REST_TIMEOUT) {
     std::fprintf(stderr,
                  "demsim: warning: the rest phase ended on rest_max_time, not at rest "
-                 "(first warning at step %llu)\n",
-                 static_cast<unsigned long long>(s.first_warning_step));
+                 "(at step %llu)\n",
+                 static_cast<unsigned long long>(s.rest_timeout_step));
   }
 }
 
