@@ -4,6 +4,7 @@
 // that returns an error has left the world exactly as it was.
 #include "contact_law.h"
 #include "dem.h"
+#include "measure.h"
 #include "neighbor.h"
 #include "prepare.h"
 #include "step.h"
@@ -96,6 +97,7 @@ void write_disc(WorldD& w, uint32_t id, const dem_disc_def* d, double inertia) {
   w.body[id].vy = d->vy;
   w.body[id].w = d->omega;
   w.list_valid = 0;
+  w.ledger.started = 0;
   ++w.epoch;
 }
 
@@ -214,6 +216,7 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
   w.first_warning_step = 0;
   w.warning_step[0] = w.warning_step[1] = 0;
   w.halted = DEM_OK;
+  w.ledger = Ledger<double>{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   w.magic = kWorldMagic;
   *out = reinterpret_cast<dem_world*>(&w);
   return DEM_OK;
@@ -448,47 +451,26 @@ dem_status dem_contact_next(const dem_world* h, dem_contact_cursor* cur, dem_con
   } else if (cur->stamp != w->epoch) {
     return DEM_ERR_STATE;
   }
-  const bool per = w->p.periodic_x != 0;
-  const double half = 0.5 * w->p.period;
-  const bool hertz = w->p.normal_law == DEM_NORMAL_HERTZ;
-  const bool contact_lever = w->p.lever == DEM_LEVER_CONTACT;
-  auto fn_of = [&](double h_) {
-    return hertz ? normal_force<double, DEM_NORMAL_HERTZ>(w->p.cn, h_) : normal_force<double, DEM_NORMAL_LINEAR>(w->p.cn, h_);
-  };
-  auto lever_of = [&](double r, double h_) {
-    return contact_lever ? lever_arm<double, DEM_LEVER_CONTACT>(r, h_) : lever_arm<double, DEM_LEVER_RADIUS>(r, h_);
-  };
+  ContactGeom<double> g;
   if (cur->stage == 0) {
-    const PairIJ* pairs = w->pairs[w->cur];
     while (cur->index < w->np) {
       const uint32_t k = cur->index++;
-      if (!(w->pair_flags[k] & kTouching)) continue;
-      const Body<double>& a = w->body[pairs[k].i];
-      const Body<double>& b = w->body[pairs[k].j];
-      double dx = b.x - a.x;
-      if (per) dx = wrap_dx(dx, w->p.period, half);
-      const double dy = b.y - a.y;
-      const double d2 = dx * dx + dy * dy, rs = a.r + b.r;
-      if (!(d2 < rs * rs)) continue;  // moved by dem_set_disc since the last step
-      double d = 0.0, nx = 1.0, ny = 0.0;
-      if (d2 > 0.0) {
-        d = Num<double>::sqrt(d2);
-        nx = dx * (1.0 / d);
-        ny = dy * (1.0 / d);
-      }
-      const double hh = rs - d;
-      const double la = lever_of(a.r, hh);
+      double aj;
+      if (!(w->pair_flags[k] & kTouching) || !pair_contact(*w, k, &g, &aj)) continue;
+      const PairIJ pr = w->pairs[w->cur][k];
+      const Body<double>& a = w->body[pr.i];
       out->kind = DEM_CONTACT_DISC;
-      out->i = pairs[k].i;
-      out->j = pairs[k].j;
-      out->cx = a.x + la * nx;
-      out->cy = a.y + la * ny;
-      out->nx = nx;
-      out->ny = ny;
-      out->overlap = hh;
-      out->fn = fn_of(hh);
-      out->fs = w->pair_fs[w->cur][k];
+      out->i = pr.i;
+      out->j = pr.j;
+      out->cx = a.x + g.a * g.nx;
+      out->cy = a.y + g.a * g.ny;
+      out->nx = g.nx;
+      out->ny = g.ny;
+      out->overlap = g.h;
+      out->fn = g.fn;
+      out->fs = g.fs;
       out->sliding = (w->pair_flags[k] & kSliding) ? 1 : 0;
+      out->dissipation = w->pair_diss[w->cur][k];
       return DEM_OK;
     }
     cur->stage = 1;
@@ -499,34 +481,75 @@ dem_status dem_contact_next(const dem_world* h, dem_contact_cursor* cur, dem_con
       const uint32_t i = cur->index / kWalls;
       const int k = static_cast<int>(cur->index % kWalls);
       ++cur->index;
-      if (!(w->wall_mask[i] & (1u << k))) continue;
+      if (!(w->wall_mask[i] & (1u << k)) || !wall_contact_geom(*w, i, k, &g)) continue;
       const Body<double>& b = w->body[i];
-      const Wall<double>& wall = w->walls[k];
-      double hh, nx = 0.0, ny = 0.0;
-      switch (k) {
-        case DEM_WALL_LEFT: hh = b.r - (b.x - wall.pos); nx = -1.0; break;
-        case DEM_WALL_RIGHT: hh = b.r - (wall.pos - b.x); nx = 1.0; break;
-        case DEM_WALL_BOTTOM: hh = b.r - (b.y - wall.pos); ny = -1.0; break;
-        default: hh = b.r - (wall.pos - b.y); ny = 1.0; break;
-      }
-      if (!(hh > 0.0)) continue;
-      const double la = lever_of(b.r, hh);
       out->kind = DEM_CONTACT_WALL;
       out->i = i;
       out->j = static_cast<uint32_t>(k);
-      out->cx = b.x + la * nx;
-      out->cy = b.y + la * ny;
-      out->nx = nx;
-      out->ny = ny;
-      out->overlap = hh;
-      out->fn = fn_of(hh);
-      out->fs = w->wall_fs[i][k];
+      out->cx = b.x + g.a * g.nx;
+      out->cy = b.y + g.a * g.ny;
+      out->nx = g.nx;
+      out->ny = g.ny;
+      out->overlap = g.h;
+      out->fn = g.fn;
+      out->fs = g.fs;
       out->sliding = (w->wall_mask[i] & (16u << k)) ? 1 : 0;
+      out->dissipation = w->wall_diss[i][k];
       return DEM_OK;
     }
     cur->stage = 2;
   }
   return DEM_END;
+}
+
+dem_status dem_reset_contact_dissipation(dem_world* h) {
+  WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  for (uint32_t k = 0; k < w->np; ++k) w->pair_diss[w->cur][k] = 0.0;
+  for (uint32_t i = 0; i < w->n; ++i)
+    for (int k = 0; k < kWalls; ++k) w->wall_diss[i][k] = 0.0;
+  ++w->epoch;
+  return DEM_OK;
+}
+
+dem_status dem_get_stresses(const dem_world* h, dem_stress* out, uint32_t count) {
+  const WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!out && w->n > 0) return DEM_ERR_NULL;
+  if (count < w->n) return DEM_ERR_BUFFER;
+  disc_stresses(*w, out);
+  return DEM_OK;
+}
+
+dem_status dem_get_box_stress(const dem_world* h, double out[4]) {
+  const WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!out) return DEM_ERR_NULL;
+  box_stress(*w, out);
+  return DEM_OK;
+}
+
+dem_status dem_get_ledger(const dem_world* h, dem_ledger* out) {
+  const WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!out) return DEM_ERR_NULL;
+  const Ledger<double>& L = w->ledger;
+  const bool on = L.started != 0;
+  out->start_step = on ? L.start_step : w->step;
+  out->e_kinetic = kinetic_energy(*w);
+  out->e_elastic = elastic_energy(*w);
+  out->e_initial = on ? L.e_initial : out->e_kinetic + out->e_elastic;
+  out->w_walls = on ? L.w_walls : 0.0;
+  out->d_friction_dd = on ? L.d_dd : 0.0;
+  out->d_friction_dw = on ? L.d_dw : 0.0;
+  out->d_viscous = on ? L.d_visc : 0.0;
+  out->step_w_walls = on ? L.step_w_walls : 0.0;
+  out->step_d_friction_dd = on ? L.step_d_dd : 0.0;
+  out->step_d_friction_dw = on ? L.step_d_dw : 0.0;
+  out->step_d_viscous = on ? L.step_d_visc : 0.0;
+  out->e_residual = out->w_walls - (out->e_kinetic + out->e_elastic - out->e_initial) - out->d_friction_dd -
+                    out->d_friction_dw - out->d_viscous;
+  return DEM_OK;
 }
 
 }  // extern "C"

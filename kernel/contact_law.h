@@ -38,17 +38,30 @@ inline R lever_arm(R r, R h) {
 }
 
 // Incremental tangential force with the Coulomb cap. vt is the tangential slip rate
-// (v_i - v_j).t + omega_i a_i + omega_j a_j; returns Fs and sets *sliding.
+// (v_i - v_j).t + omega_i a_i + omega_j a_j; returns Fs, sets *sliding and, when
+// sliding, adds the exact plastic work of the step, cap (|Fs*| - cap) / cs (the slip
+// beyond the elastic part, at the force cap; MODEL.md "Energy"), to *plastic.
 template <class R>
-inline R tangential_force(R fs_old, R vt, R dt, R cs, R cap, bool* sliding) {
+inline R tangential_force(R fs_old, R vt, R dt, R cs, R cap, bool* sliding, R* plastic) {
   const R dd = dt * vt;
   const R trial = fs_old - cs * dd;
-  if (Num<R>::abs(trial) <= cap) {
+  const R mag = Num<R>::abs(trial);
+  if (mag <= cap) {
     *sliding = false;
     return trial;
   }
   *sliding = true;
+  *plastic = cap * (mag - cap) / cs;  // mag > cap >= 0 implies cs > 0 or fs_old != 0
   return trial < R(0) ? -cap : cap;
+}
+
+// Elastic energy of a contact: normal cn h^2/2 (Hertz: 2 cn h^2.5/5) + Fs^2/(2 cs).
+template <class R>
+inline R contact_energy(int law, R cn, R cs, R h, R fs) {
+  const R half = Num<R>::from_double(0.5);
+  R e = law == DEM_NORMAL_HERTZ ? Num<R>::from_double(0.4) * cn * h * h * Num<R>::sqrt(h) : half * cn * h * h;
+  if (cs > R(0)) e = e + half * fs * fs / cs;
+  return e;
 }
 
 }  // namespace dem

@@ -98,6 +98,7 @@ dem_status rebuild_pairs(World<R>& w) {
   const uint8_t nb = static_cast<uint8_t>(1 - w.cur);
   PairIJ* out = w.pairs[nb];
   R* out_fs = w.pair_fs[nb];
+  R* out_diss = w.pair_diss[nb];
   uint32_t count = 0;
 
   if (n > 0) {
@@ -134,6 +135,7 @@ dem_status rebuild_pairs(World<R>& w) {
 
     const PairIJ* old = w.pairs[w.cur];
     const R* old_fs = w.pair_fs[w.cur];
+    const R* old_diss = w.pair_diss[w.cur];
     const uint32_t old_n = w.np;
     uint32_t oc = 0;
 
@@ -185,7 +187,9 @@ dem_status rebuild_pairs(World<R>& w) {
       for (uint32_t a = row; a < count; ++a) {
         const uint32_t j = out[a].j;
         while (oc < old_n && (old[oc].i < i || (old[oc].i == i && old[oc].j < j))) ++oc;
-        out_fs[a] = (oc < old_n && old[oc].i == i && old[oc].j == j) ? old_fs[oc] : R(0);
+        const bool kept = oc < old_n && old[oc].i == i && old[oc].j == j;
+        out_fs[a] = kept ? old_fs[oc] : R(0);
+        out_diss[a] = kept ? old_diss[oc] : R(0);
       }
     }
   }

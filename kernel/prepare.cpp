@@ -41,7 +41,10 @@ void disc_init(World<R>& w, uint32_t i, R x, R y, R r, R m, R inertia) {
   w.inv_inertia[i] = Num<R>::from_int(1) / inertia;
   w.disp_x[i] = R(0);
   w.disp_y[i] = R(0);
-  for (int k = 0; k < kWalls; ++k) w.wall_fs[i][k] = R(0);
+  for (int k = 0; k < kWalls; ++k) {
+    w.wall_fs[i][k] = R(0);
+    w.wall_diss[i][k] = R(0);
+  }
   w.wall_mask[i] = 0;
 }
 
@@ -193,6 +196,7 @@ dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uin
   w.rng = rng;
   w.n = n0 + added;
   w.list_valid = 0;
+  w.ledger.started = 0;
   ++w.epoch;
   if (out_added) *out_added = added;
   return DEM_OK;

@@ -8,6 +8,7 @@
 #include "step.h"
 
 #include "contact_law.h"
+#include "measure.h"
 #include "neighbor.h"
 
 namespace dem {
@@ -16,9 +17,13 @@ namespace {
 
 // ---- Step 1: move discs and walls ---------------------------------------------------
 
+// Also books the viscous dissipation: the viscous force of the last force pass,
+// -cv v_old, works over this kick on (v_old + v_new)/2 (the kinetic-energy identity of
+// the scheme: K(new) - K(old) = dt sum F . (v_old + v_new)/2 exactly).
 template <class R, bool kEuler, bool kPeriodic>
 void integrate(World<R>& w) {
   const R dt = w.p.dt;
+  R lin = R(0), rot = R(0);  // sum v_old.(v_old + v_new), sum omega_old (omega_old + omega_new)
   const R x0 = w.walls[DEM_WALL_LEFT].pos, x1 = w.walls[DEM_WALL_RIGHT].pos, period = w.p.period;
   Body<R>* body = w.body;
   Vec3<R>* acc = w.acc;
@@ -26,6 +31,7 @@ void integrate(World<R>& w) {
     Body<R>& b = body[i];
     const Vec3<R> a = acc[i];
     acc[i] = Vec3<R>{R(0), R(0), R(0)};  // becomes the force accumulator of step 2
+    const R vx0 = b.vx, vy0 = b.vy, w0 = b.w;
     R mx, my;
     if constexpr (kEuler) {  // eq (2) as printed: positions move with the old velocity
       mx = b.vx * dt;
@@ -42,6 +48,8 @@ void integrate(World<R>& w) {
       my = b.vy * dt;
       w.theta[i] += b.w * dt;
     }
+    lin = lin + (vx0 * (vx0 + b.vx) + vy0 * (vy0 + b.vy));
+    rot = rot + w0 * (w0 + b.w);
     b.x += mx;
     b.y += my;
     w.disp_x[i] += mx;
@@ -55,6 +63,9 @@ void integrate(World<R>& w) {
       }
     }
   }
+  const R half_dt = dt * Num<R>::from_double(0.5);
+  w.ledger.step_d_visc = (w.p.cv * lin + w.p.cv_rot * rot) * half_dt;
+  w.ledger.d_visc = w.ledger.d_visc + w.ledger.step_d_visc;
 }
 
 // Eq (3): the normal velocity moves a wall line; a compaction target stops it exactly.
@@ -82,18 +93,22 @@ void raise_warning(World<R>& w, uint32_t bit) {
   w.warnings |= bit;
 }
 
+template <class R>
 struct PassCounts {
   uint32_t contacts = 0, wall_contacts = 0, sliding = 0;
   bool deep = false;
+  R plastic_dd = R(0), plastic_dw = R(0);  // friction dissipation of this step
 };
 
 template <class R, bool kPeriodic, int kLaw, int kLever>
-void pair_pass(World<R>& w, PassCounts* pc) {
+void pair_pass(World<R>& w, PassCounts<R>* pc) {
   const R dt = w.p.dt, cn = w.p.cn, cs = w.p.cs, ck = w.p.ck;
   const R period = w.p.period, half = period * Num<R>::from_double(0.5);
   const PairIJ* pairs = w.pairs[w.cur];
   R* pfs = w.pair_fs[w.cur];
+  R* pdiss = w.pair_diss[w.cur];
   uint8_t* flags = w.pair_flags;
+  R plastic = R(0);
   const Body<R>* body = w.body;
   Vec3<R>* f = w.acc;
   uint32_t contacts = 0, sliding = 0;
@@ -109,6 +124,7 @@ void pair_pass(World<R>& w, PassCounts* pc) {
     const R d2 = dx * dx + dy * dy;
     if (!(d2 < rs * rs)) {  // apart: the history is dropped (MODEL.md, eq 9 paragraph)
       pfs[k] = R(0);
+      pdiss[k] = R(0);
       flags[k] = 0;
       continue;
     }
@@ -131,11 +147,16 @@ void pair_pass(World<R>& w, PassCounts* pc) {
     const R dvx = a.vx - b.vx, dvy = a.vy - b.vy;
     const R vt = (dvy * nx - dvx * ny) + a.w * ai + b.w * aj;
     bool slide;
-    const R fs = tangential_force(pfs[k], vt, dt, cs, ck * fn, &slide);
+    R work = R(0);
+    const R fs = tangential_force(pfs[k], vt, dt, cs, ck * fn, &slide, &work);
     pfs[k] = fs;
     flags[k] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
     ++contacts;
-    sliding += slide;
+    if (slide) {
+      ++sliding;
+      pdiss[k] = pdiss[k] + work;
+      plastic = plastic + work;
+    }
     // Force on j: fn n - fs t; on i the opposite, -fn n + fs t.
     const R gx = fn * nx + fs * ny;
     const R gy = fn * ny - fs * nx;
@@ -149,13 +170,14 @@ void pair_pass(World<R>& w, PassCounts* pc) {
   pc->contacts = contacts;
   pc->sliding += sliding;
   pc->deep |= deep;
+  pc->plastic_dd = plastic;
 }
 
 // One disc-wall contact. The wall's inward normal is -n; n points from the disc to the
 // wall; t = (-ny, nx). (ux, uy) is the wall surface velocity (its belt speed enters the
 // slip; its normal speed is along n and drops out of the tangential projection).
 template <class R, int kLaw, int kLever, int kWall>
-inline void wall_contact(World<R>& w, uint32_t i, R h, uint8_t* mask, PassCounts* pc) {
+inline void wall_contact(World<R>& w, uint32_t i, R h, uint8_t* mask, PassCounts<R>* pc) {
   constexpr int nxi = kWall == DEM_WALL_LEFT ? -1 : kWall == DEM_WALL_RIGHT ? 1 : 0;
   constexpr int nyi = kWall == DEM_WALL_BOTTOM ? -1 : kWall == DEM_WALL_TOP ? 1 : 0;
   const Body<R>& b = w.body[i];
@@ -171,11 +193,16 @@ inline void wall_contact(World<R>& w, uint32_t i, R h, uint8_t* mask, PassCounts
   else vt_lin = wall.ux - b.vx;                                          // t = (-1, 0)
   const R vt = vt_lin + b.w * a;
   bool slide;
-  const R fs = tangential_force(w.wall_fs[i][kWall], vt, w.p.dt, w.p.cs, w.p.ck * fn, &slide);
+  R work = R(0);
+  const R fs = tangential_force(w.wall_fs[i][kWall], vt, w.p.dt, w.p.cs, w.p.ck * fn, &slide, &work);
   w.wall_fs[i][kWall] = fs;
   *mask |= static_cast<uint8_t>((1u << kWall) | (slide ? 16u << kWall : 0u));
   ++pc->wall_contacts;
-  pc->sliding += slide;
+  if (slide) {
+    ++pc->sliding;
+    w.wall_diss[i][kWall] = w.wall_diss[i][kWall] + work;
+    pc->plastic_dw = pc->plastic_dw + work;
+  }
   // Force on the disc: -fn n + fs t.
   R fx, fy;
   if constexpr (nxi != 0) {
@@ -194,7 +221,7 @@ inline void wall_contact(World<R>& w, uint32_t i, R h, uint8_t* mask, PassCounts
 }
 
 template <class R, bool kPeriodic, int kLaw, int kLever>
-void wall_pass(World<R>& w, PassCounts* pc) {
+void wall_pass(World<R>& w, PassCounts<R>* pc) {
   const R wl = w.walls[DEM_WALL_LEFT].pos, wr = w.walls[DEM_WALL_RIGHT].pos;
   const R wb = w.walls[DEM_WALL_BOTTOM].pos, wt = w.walls[DEM_WALL_TOP].pos;
   for (uint32_t i = 0, n = w.n; i < n; ++i) {
@@ -214,7 +241,10 @@ void wall_pass(World<R>& w, PassCounts* pc) {
     const uint8_t opened = static_cast<uint8_t>(w.wall_mask[i] & ~mask & 15u);
     if (opened) {
       for (int k = 0; k < kWalls; ++k)
-        if (opened & (1u << k)) w.wall_fs[i][k] = R(0);
+        if (opened & (1u << k)) {
+          w.wall_fs[i][k] = R(0);
+          w.wall_diss[i][k] = R(0);
+        }
     }
     w.wall_mask[i] = mask;
   }
@@ -264,13 +294,27 @@ bool force_pass_t(World<R>& w) {
     w.walls[k].fx = R(0);
     w.walls[k].fy = R(0);
   }
-  PassCounts pc;
+  PassCounts<R> pc;
   pair_pass<R, kPeriodic, kLaw, kLever>(w, &pc);
   wall_pass<R, kPeriodic, kLaw, kLever>(w, &pc);
   w.n_contacts = pc.contacts;
   w.n_wall_contacts = pc.wall_contacts;
   w.n_sliding = pc.sliding;
   if (pc.deep) raise_warning(w, DEM_WARN_DEEP_OVERLAP);
+  // Ledger: friction of this step, and the work of the wall forces F_w (on the discs,
+  // the opposite of the stored reaction) over the surface velocity of each wall.
+  Ledger<R>& L = w.ledger;
+  R ww = R(0);
+  for (int k = 0; k < kWalls; ++k) {
+    const Wall<R>& wall = w.walls[k];
+    if (wall.present) ww = ww - (wall.fx * wall.ux + wall.fy * wall.uy);
+  }
+  L.step_w_walls = ww * w.p.dt;
+  L.step_d_dd = pc.plastic_dd;
+  L.step_d_dw = pc.plastic_dw;
+  L.w_walls = L.w_walls + L.step_w_walls;
+  L.d_dd = L.d_dd + L.step_d_dd;
+  L.d_dw = L.d_dw + L.step_d_dw;
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
   if (w.phase == DEM_PHASE_REST) return euler ? finish_pass<R, true, true>(w) : finish_pass<R, false, true>(w);
   return euler ? finish_pass<R, true, false>(w) : finish_pass<R, false, false>(w);
@@ -336,6 +380,7 @@ dem_status world_step(World<R>& w) {
     const dem_status s = rebuild_pairs(w);
     if (s != DEM_OK) return s;
   }
+  if (!w.ledger.started) ledger_start(w);  // after the rebuild: every contact is listed
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
   if (w.p.periodic_x) {
     euler ? integrate<R, true, true>(w) : integrate<R, false, true>(w);

@@ -71,6 +71,14 @@ struct Protocol {
 };
 
 template <class R>
+struct Ledger {      // energy bookkeeping (dem_ledger); cumulative since start_step
+  uint8_t started;   // 0: starts (e_initial measured) at the next step
+  uint64_t start_step;
+  R e_initial, w_walls, d_dd, d_dw, d_visc;
+  R step_w_walls, step_d_dd, step_d_dw, step_d_visc;
+};
+
+template <class R>
 struct World {
   uint64_t magic;               // kWorldMagic once initialised
   int32_t number;              // dem_number: first fields, same offset for every R
@@ -105,6 +113,7 @@ struct World {
   uint64_t first_warning_step;
   uint64_t warning_step[2];    // step each DEM_WARN_* bit (1 << k) was first raised
   dem_status halted;           // DEM_OK, or the error that stopped the world
+  Ledger<R> ledger;
 
   // Per disc.
   Body<R> body[kMaxDiscs];
@@ -113,11 +122,13 @@ struct World {
   R mass[kMaxDiscs], inertia[kMaxDiscs], inv_mass[kMaxDiscs], inv_inertia[kMaxDiscs];
   R disp_x[kMaxDiscs], disp_y[kMaxDiscs];  // displacement since the last rebuild
   R wall_fs[kMaxDiscs][kWalls];            // tangential history of disc-wall contacts
+  R wall_diss[kMaxDiscs][kWalls];          // their plastic work (dem_contact.dissipation)
   uint8_t wall_mask[kMaxDiscs];            // bit k: touching wall k; bit 4+k: sliding on it
 
   // Per near pair (double-buffered for the history merge at rebuild).
   PairIJ pairs[2][kMaxPairs];
   R pair_fs[2][kMaxPairs];     // tangential force on i along t, with memory
+  R pair_diss[2][kMaxPairs];   // plastic work of the contact (dem_contact.dissipation)
   uint8_t pair_flags[kMaxPairs];
 
   // Uniform grid scratch (rebuilt from positions; also used by dem_fill_rsa).

@@ -263,6 +263,8 @@ typedef struct dem_contact {
   double fn;         /* normal force magnitude (repulsive, >= 0) */
   double fs;         /* tangential force on i along t = (-ny, nx) */
   int sliding;       /* 1 when at the Coulomb limit in the last step */
+  double dissipation; /* plastic work of this contact since it began or since the last
+                         dem_reset_contact_dissipation, whichever is later */
 } dem_contact;
 
 /* Iterate the contacts of the last force evaluation: disc-disc pairs in (i, j) order,
@@ -275,6 +277,54 @@ typedef struct dem_contact_cursor {
 } dem_contact_cursor;
 
 dem_status dem_contact_next(const dem_world* w, dem_contact_cursor* cursor, dem_contact* out);
+
+/* Zero every contact's dissipation counter (e.g. after writing them out). */
+dem_status dem_reset_contact_dissipation(dem_world* w);
+
+/* ---- Stress (MODEL.md eqs 16-22) ------------------------------------------------------ */
+/* Mean stress over a disc, tension positive:
+ *   sigma_ik = (1/V) [ sum_c F_i^c (x_k^c - x_k) - M_ik ],   V = pi r^2,
+ * with F^c the contact forces on the disc at its contact points x^c = x + lever n, and
+ * M = (I/2) [[-omega^2, -alpha], [alpha, -omega^2]] the inertial term. Not symmetric when
+ * a viscous torque acts: sigma_12 - sigma_21 = -cv_rot omega / V. */
+typedef struct dem_stress {
+  double s11, s12, s21, s22;
+  double p1, p2;       /* principal values of the symmetric part, p1 >= p2 */
+  double dir_x, dir_y; /* unit direction of p2 (the principal compression when p2 < 0),
+                          dir_y >= 0 (and dir_x > 0 when dir_y == 0): angle in [0, pi) */
+} dem_stress;
+
+/* Stress of every disc into out[0 .. n_discs-1]; count is the array's length. Refused
+ * (DEM_ERR_BUFFER) when count < n_discs. Computed from the state after the last step. */
+dem_status dem_get_stresses(const dem_world* w, dem_stress* out, uint32_t count);
+
+/* Box stress from the walls: (1/A) sum over disc-wall contacts of F (x) x^c, with F the
+ * force of the wall on the disc and A the box area; out = {s11, s12, s21, s22}. In a
+ * periodic world only bottom and top walls contribute (s11 then lacks the side walls). */
+dem_status dem_get_box_stress(const dem_world* w, double out[4]);
+
+/* ---- Energy ledger (MODEL.md eq 23 and "Energy") ------------------------------------ */
+/* Cumulative since the ledger started: at the first step, and again whenever discs are
+ * added or changed (dem_add_disc, dem_set_disc, dem_fill_rsa), when it restarts at zero.
+ *   e_residual = w_walls - (e_kinetic + e_elastic - e_initial)
+ *                - d_friction_dd - d_friction_dw - d_viscous
+ * is the integrator's error. Discrete bookkeeping (central difference, v at half steps):
+ *   e_kinetic  = sum m v^2/2 + I omega^2/2 with the stored velocities v(n-1/2);
+ *   e_elastic  = sum over contacts cn h^2/2 (Hertz: 2 cn h^2.5/5) + Fs^2/(2 cs);
+ *   d_friction = sum over sliding steps of ck Fn (|Fs*| - ck Fn) / cs (exact plastic work);
+ *   d_viscous  = sum over steps of dt (cv v_old.(v_old + v_new)/2 + cv_rot likewise), the
+ *                work of the viscous force of step n over the kick around it;
+ *   w_walls    = sum over steps of dt sum_walls F_w . u_w, F_w the force of wall w on the
+ *                discs at the force pass, u_w its surface velocity (normal and belt). */
+typedef struct dem_ledger {
+  uint64_t start_step;  /* step at which the ledger started */
+  double w_walls, e_kinetic, e_elastic, e_initial;
+  double d_friction_dd, d_friction_dw, d_viscous, e_residual;
+  /* the last step's increments */
+  double step_w_walls, step_d_friction_dd, step_d_friction_dw, step_d_viscous;
+} dem_ledger;
+
+dem_status dem_get_ledger(const dem_world* w, dem_ledger* out);
 
 #ifdef __cplusplus
 }

@@ -29,7 +29,7 @@
 /* Upper bound on the bytes of a world, usable at compile time for a static buffer
  * (see dem_world_storage in dem.h). The kernel checks sizeof(world) <= this. */
 #define DEM_WORLD_BYTES \
-  (4096u + 192u * (unsigned long long)(DEM_MAX_DISCS) + \
-   40u * (unsigned long long)(DEM_MAX_PAIRS) + 4u * ((unsigned long long)(DEM_MAX_CELLS) + 1u))
+  (4096u + 224u * (unsigned long long)(DEM_MAX_DISCS) + \
+   56u * (unsigned long long)(DEM_MAX_PAIRS) + 4u * ((unsigned long long)(DEM_MAX_CELLS) + 1u))
 
 #endif
