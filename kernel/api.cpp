@@ -58,8 +58,8 @@ dem_status check_disc_constants(double r, double m, double inertia, double* out_
   return DEM_OK;
 }
 
-// A disc definition against world w (radius r may replace disc `replacing`).
-dem_status check_disc_def(const WorldD& w, const dem_disc_def* d, uint32_t replacing, double* out_inertia) {
+// A disc definition against world w.
+dem_status check_disc_def(const WorldD& w, const dem_disc_def* d, double* out_inertia) {
   const double v[] = {d->x, d->y, d->theta, d->vx, d->vy, d->omega};
   for (double x : v)
     if (!fin(x)) return DEM_ERR_NOT_FINITE;
@@ -71,10 +71,10 @@ dem_status check_disc_def(const WorldD& w, const dem_disc_def* d, uint32_t repla
   const Wall<double>* wl = w.walls;
   if (w.p.periodic_x) {
     if (!(d->x >= wl[DEM_WALL_LEFT].pos && d->x < wl[DEM_WALL_RIGHT].pos)) return DEM_ERR_GEOMETRY;
-    // Minimum image must be unique for the largest pair cut-off.
-    double rmax = d->r;
-    for (uint32_t i = 0; i < w.n; ++i)
-      if (i != replacing) rmax = num_max(rmax, w.body[i].r);
+    // Minimum image must be unique for the largest pair cut-off (r_bound bounds the
+    // other radii in O(1); it may exceed them after a disc shrank, which only errs on
+    // the side of refusing).
+    const double rmax = num_max(d->r, w.r_bound);
     if (!(2.0 * (2.0 * rmax + w.p.skin) < w.p.period)) return DEM_ERR_GEOMETRY;
   } else if (!(d->x >= wl[DEM_WALL_LEFT].pos && d->x <= wl[DEM_WALL_RIGHT].pos)) {
     return DEM_ERR_GEOMETRY;
@@ -92,6 +92,7 @@ void write_disc(WorldD& w, uint32_t id, const dem_disc_def* d, double inertia) {
     for (int k = 0; k < kWalls; ++k) w.wall_fs[id][k] = keep_fs[k];
     w.wall_mask[id] = keep_mask;
   }
+  w.r_bound = num_max(w.r_bound, d->r);
   w.theta[id] = d->theta;
   w.body[id].vx = d->vx;
   w.body[id].vy = d->vy;
@@ -190,6 +191,7 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
   p.number = params->number;
   p.seed = params->seed;
   w.n = 0;
+  w.r_bound = 0.0;
   w.step = 0;
   rng_seed(&w.rng, params->seed);
   const double pos[kWalls] = {params->box_left, params->box_right, params->box_bottom, params->box_top};
@@ -246,7 +248,7 @@ dem_status dem_add_disc(dem_world* h, const dem_disc_def* def, uint32_t* out_id)
   if (!def) return DEM_ERR_NULL;
   if (w->halted != DEM_OK) return DEM_ERR_STATE;
   double inertia;
-  const dem_status s = check_disc_def(*w, def, 0xffffffffu, &inertia);
+  const dem_status s = check_disc_def(*w, def, &inertia);
   if (s != DEM_OK) return s;
   if (w->n >= kMaxDiscs) return DEM_ERR_CAPACITY;
   const uint32_t id = w->n;
@@ -263,7 +265,7 @@ dem_status dem_set_disc(dem_world* h, uint32_t id, const dem_disc_def* def) {
   if (id >= w->n) return DEM_ERR_INDEX;
   if (w->halted != DEM_OK) return DEM_ERR_STATE;
   double inertia;
-  const dem_status s = check_disc_def(*w, def, id, &inertia);
+  const dem_status s = check_disc_def(*w, def, &inertia);
   if (s != DEM_OK) return s;
   write_disc(*w, id, def, inertia);
   return DEM_OK;
@@ -341,7 +343,7 @@ dem_status dem_fill_rsa(dem_world* h, const dem_rsa_def* def, uint32_t* out_adde
   const dem_status s = check_disc_constants(def->r, def->m, def->inertia, &inertia);
   if (s != DEM_OK) return s;
   if (def->max_failures == 0) return DEM_ERR_RANGE;
-  if (w->p.periodic_x && !(2.0 * (2.0 * num_max(def->r, max_radius(*w)) + w->p.skin) < w->p.period))
+  if (w->p.periodic_x && !(2.0 * (2.0 * num_max(def->r, w->r_bound) + w->p.skin) < w->p.period))
     return DEM_ERR_GEOMETRY;
   return fill_rsa(*w, def->r, def->m, inertia, def->max_failures, def->max_discs, out_added);
 }

@@ -59,7 +59,7 @@ dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uin
   const uint32_t n0 = w.n;
 
   // Grid: any disc that can overlap a new one is in a neighbouring cell.
-  const R rmax = num_max(max_radius(w), r);
+  const R rmax = num_max(w.r_bound, r);
   R c = (r + rmax) * Num<R>::from_double(1.0 + 1.0 / 1048576.0);
   int32_t ncx, ncy;
   for (;;) {
@@ -194,6 +194,7 @@ dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uin
     disc_init(w, id, w.body[id].x, w.body[id].y, r, m, inertia);
   }
   w.rng = rng;
+  if (added) w.r_bound = num_max(w.r_bound, r);
   w.n = n0 + added;
   w.list_valid = 0;
   w.ledger.started = 0;

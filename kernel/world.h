@@ -87,6 +87,7 @@ struct World {
   dem_params def;              // the definition as given, returned by get_params
 
   uint32_t n;                  // discs
+  R r_bound;                   // >= every radius (raised on add/set, never lowered)
   uint64_t step;               // steps taken
   Rng rng;
   Wall<R> walls[kWalls];
