@@ -17,8 +17,16 @@ namespace {
 using WorldD = World<double>;
 
 inline bool fin(double v) { return is_finite(v); }
-inline bool positive(double v) { return fin(v) && v > 0.0; }
-inline bool nonneg(double v) { return fin(v) && v >= 0.0; }
+
+// The integer in an enum field written by a C caller: reading it as the C++ enum type
+// would be undefined for values outside the enumerators, so copy its bytes.
+template <class E>
+inline int enum_int(const E& e) {
+  static_assert(sizeof(E) == sizeof(int), "C enums are int-sized");
+  int v;
+  __builtin_memcpy(&v, &e, sizeof v);
+  return v;
+}
 
 // The world behind a handle, or null when the memory does not hold one.
 inline WorldD* as_world(dem_world* w) {
@@ -40,11 +48,12 @@ dem_status check_params(const dem_params* p) {
     return DEM_ERR_RANGE;
   if (!(p->box_right > p->box_left) || !(p->box_top > p->box_bottom)) return DEM_ERR_RANGE;
   if (p->skin < 0.0 || p->cell_size < 0.0) return DEM_ERR_RANGE;
-  if (p->integrator != DEM_INTEGRATOR_CENTRAL && p->integrator != DEM_INTEGRATOR_EULER) return DEM_ERR_RANGE;
-  if (p->normal_law != DEM_NORMAL_LINEAR && p->normal_law != DEM_NORMAL_HERTZ) return DEM_ERR_RANGE;
-  if (p->lever != DEM_LEVER_RADIUS && p->lever != DEM_LEVER_CONTACT) return DEM_ERR_RANGE;
+  const int integ = enum_int(p->integrator), law = enum_int(p->normal_law), lever = enum_int(p->lever);
+  if (integ != DEM_INTEGRATOR_CENTRAL && integ != DEM_INTEGRATOR_EULER) return DEM_ERR_RANGE;
+  if (law != DEM_NORMAL_LINEAR && law != DEM_NORMAL_HERTZ) return DEM_ERR_RANGE;
+  if (lever != DEM_LEVER_RADIUS && lever != DEM_LEVER_CONTACT) return DEM_ERR_RANGE;
   if (p->periodic_x != 0 && p->periodic_x != 1) return DEM_ERR_RANGE;
-  if (p->number != DEM_NUMBER_DOUBLE) return DEM_ERR_RANGE;
+  if (enum_int(p->number) != DEM_NUMBER_DOUBLE) return DEM_ERR_RANGE;
   return DEM_OK;
 }
 
@@ -191,6 +200,7 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
   p.number = params->number;
   p.seed = params->seed;
   w.n = 0;
+  w.any_unforced = 0;
   w.r_bound = 0.0;
   w.step = 0;
   rng_seed(&w.rng, params->seed);

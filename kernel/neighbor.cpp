@@ -5,8 +5,6 @@ namespace dem {
 
 namespace {
 
-constexpr uint32_t kNone = 0xffffffffu;
-
 // Grid geometry for one rebuild.
 template <class R>
 struct Grid {

@@ -46,6 +46,8 @@ void disc_init(World<R>& w, uint32_t i, R x, R y, R r, R m, R inertia) {
     w.wall_diss[i][k] = R(0);
   }
   w.wall_mask[i] = 0;
+  w.unforced[i] = 1;  // its a = 0 holds no viscous force: the ledger must not book one
+  w.any_unforced = 1;
 }
 
 template <class R>

@@ -20,7 +20,7 @@ namespace {
 // Also books the viscous dissipation: the viscous force of the last force pass,
 // -cv v_old, works over this kick on (v_old + v_new)/2 (the kinetic-energy identity of
 // the scheme: K(new) - K(old) = dt sum F . (v_old + v_new)/2 exactly).
-template <class R, bool kEuler, bool kPeriodic>
+template <class R, bool kEuler, bool kPeriodic, bool kUnforced>
 void integrate(World<R>& w) {
   const R dt = w.p.dt;
   R lin = R(0), rot = R(0);  // sum v_old.(v_old + v_new), sum omega_old (omega_old + omega_new)
@@ -48,8 +48,11 @@ void integrate(World<R>& w) {
       my = b.vy * dt;
       w.theta[i] += b.w * dt;
     }
-    lin = lin + (vx0 * (vx0 + b.vx) + vy0 * (vy0 + b.vy));
-    rot = rot + w0 * (w0 + b.w);
+    if (!kUnforced || !w.unforced[i]) {  // a disc added since the last force pass had no
+      lin = lin + (vx0 * (vx0 + b.vx) + vy0 * (vy0 + b.vy));  // viscous force in its a
+      rot = rot + w0 * (w0 + b.w);
+    }
+    if constexpr (kUnforced) w.unforced[i] = 0;
     b.x += mx;
     b.y += my;
     w.disp_x[i] += mx;
@@ -382,10 +385,14 @@ dem_status world_step(World<R>& w) {
   }
   if (!w.ledger.started) ledger_start(w);  // after the rebuild: every contact is listed
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
-  if (w.p.periodic_x) {
-    euler ? integrate<R, true, true>(w) : integrate<R, false, true>(w);
+  if (w.any_unforced) {  // first step after discs were added or changed
+    if (w.p.periodic_x) euler ? integrate<R, true, true, true>(w) : integrate<R, false, true, true>(w);
+    else euler ? integrate<R, true, false, true>(w) : integrate<R, false, false, true>(w);
+    w.any_unforced = 0;
+  } else if (w.p.periodic_x) {
+    euler ? integrate<R, true, true, false>(w) : integrate<R, false, true, false>(w);
   } else {
-    euler ? integrate<R, true, false>(w) : integrate<R, false, false>(w);
+    euler ? integrate<R, true, false, false>(w) : integrate<R, false, false, false>(w);
   }
   move_walls(w);
   ++w.step;

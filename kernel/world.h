@@ -102,6 +102,7 @@ struct World {
   uint32_t np;
   uint8_t cur;
   uint8_t list_valid;          // 0: rebuild before the next step
+  uint8_t any_unforced;        // some disc has unforced[i] = 1
   R skin_used;                 // skin of the current list (>= p.skin)
   R rebuild_limit2;            // rebuild when predicted displacement^2 reaches this
   R pred_disp2;                // max over discs of |displacement after next move|^2
@@ -125,6 +126,7 @@ struct World {
   R wall_fs[kMaxDiscs][kWalls];            // tangential history of disc-wall contacts
   R wall_diss[kMaxDiscs][kWalls];          // their plastic work (dem_contact.dissipation)
   uint8_t wall_mask[kMaxDiscs];            // bit k: touching wall k; bit 4+k: sliding on it
+  uint8_t unforced[kMaxDiscs];             // 1: a was set by add/set (0), not by a force pass
 
   // Per near pair (double-buffered for the history merge at rebuild).
   PairIJ pairs[2][kMaxPairs];

@@ -138,6 +138,7 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
 dem_status dem_world_get_params(const dem_world* w, dem_params* out);
 
 /* ---- Discs ------------------------------------------------------------------------- */
+/* Every number must be finite and of magnitude below 1e150 (DEM_ERR_RANGE beyond). */
 typedef struct dem_disc_def {
   double x, y;       /* centre, inside the box (x in [left, right) when periodic) */
   double r;          /* radius                                        [> 0] */
@@ -313,7 +314,9 @@ dem_status dem_get_box_stress(const dem_world* w, double out[4]);
  *   e_elastic  = sum over contacts cn h^2/2 (Hertz: 2 cn h^2.5/5) + Fs^2/(2 cs);
  *   d_friction = sum over sliding steps of ck Fn (|Fs*| - ck Fn) / cs (exact plastic work);
  *   d_viscous  = sum over steps of dt (cv v_old.(v_old + v_new)/2 + cv_rot likewise), the
- *                work of the viscous force of step n over the kick around it;
+ *                work of the viscous force of step n over the kick around it (not booked
+ *                for a disc on its first kick after dem_add_disc / dem_set_disc, whose
+ *                a = 0 holds no viscous force);
  *   w_walls    = sum over steps of dt sum_walls F_w . u_w, F_w the force of wall w on the
  *                discs at the force pass, u_w its surface velocity (normal and belt). */
 typedef struct dem_ledger {

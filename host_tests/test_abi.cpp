@@ -1,0 +1,674 @@
+// test_abi.cpp - the C ABI's contract: defaults, memory, argument checking ("a call that
+// returns an error has changed nothing"), capacity, halting on non-finite states.
+#include <functional>
+#include <memory>
+#include <set>
+
+#include "test_world.h"
+
+using namespace demtest;
+
+// ---- Defaults ---------------------------------------------------------------------------------
+TEST(Abi, DefaultsAreThePapersSet) {
+  dem_params p = dem_default_params();
+  EXPECT_EQ(p.dt, 1e-3);
+  EXPECT_EQ(p.cn, 1e4);
+  EXPECT_EQ(p.cs, 1e4);
+  EXPECT_EQ(p.ck, 0.5);
+  EXPECT_EQ(p.cv, 10.0);
+  EXPECT_EQ(p.cv_rot, 10.0);
+  EXPECT_EQ(p.integrator, DEM_INTEGRATOR_CENTRAL);
+  EXPECT_EQ(p.normal_law, DEM_NORMAL_LINEAR);
+  EXPECT_EQ(p.lever, DEM_LEVER_RADIUS);
+  EXPECT_EQ(p.periodic_x, 0);
+  EXPECT_EQ(p.box_left, 0.0);
+  EXPECT_EQ(p.box_right, 20.0);
+  EXPECT_EQ(p.box_bottom, 0.0);
+  EXPECT_EQ(p.box_top, 20.0);
+  EXPECT_EQ(p.skin, 0.2);
+  EXPECT_EQ(p.cell_size, 0.0);
+  EXPECT_EQ(p.seed, 1u);
+  EXPECT_EQ(p.number, DEM_NUMBER_DOUBLE);
+
+  dem_disc_def d = dem_default_disc_def();
+  EXPECT_EQ(d.r, 1.0);
+  EXPECT_EQ(d.m, 1.0);
+  EXPECT_EQ(d.inertia, 0.0);
+  EXPECT_EQ(d.x, 0.0);
+  EXPECT_EQ(d.y, 0.0);
+  EXPECT_EQ(d.theta, 0.0);
+  EXPECT_EQ(d.vx, 0.0);
+  EXPECT_EQ(d.vy, 0.0);
+  EXPECT_EQ(d.omega, 0.0);
+
+  dem_rsa_def r = dem_default_rsa_def();
+  EXPECT_EQ(r.r, 1.0);
+  EXPECT_EQ(r.m, 1.0);
+  EXPECT_EQ(r.inertia, 0.0);
+  EXPECT_EQ(r.max_failures, 1000u);
+  EXPECT_EQ(r.max_discs, uint32_t(DEM_MAX_DISCS));
+
+  dem_protocol_def q = dem_default_protocol_def();
+  EXPECT_EQ(q.target_width, 14.0);
+  EXPECT_EQ(q.target_height, 14.0);
+  EXPECT_EQ(q.compact_speed, 1.0);
+  EXPECT_EQ(q.rest_speed, 1e-3);
+  EXPECT_EQ(q.rest_max_time, 20.0);
+  EXPECT_EQ(q.shear_speed, 5.0);
+}
+
+TEST(Abi, WorldSizeAndAlignment) {
+  const size_t a = dem_world_align();
+  EXPECT_EQ(a, 8u);
+  EXPECT_EQ(a & (a - 1), 0u);
+  EXPECT_GT(dem_world_size(), 0u);
+  EXPECT_LE(dem_world_size(), size_t(DEM_WORLD_BYTES));
+  EXPECT_GE(alignof(dem_world_storage), a);
+}
+
+TEST(Abi, InitInTheStaticStorageTypeAndReadParamsBack) {
+  std::unique_ptr<dem_world_storage> mem(new dem_world_storage);  // uninitialised
+  dem_params p = dem_default_params();
+  p.dt = 5e-4;
+  p.ck = 0.3;
+  p.cv_rot = 2.5;
+  p.lever = DEM_LEVER_CONTACT;
+  p.normal_law = DEM_NORMAL_HERTZ;
+  p.box_left = -1;
+  p.box_top = 30;
+  p.skin = 0.3;
+  p.cell_size = 4.0;
+  p.seed = 99;
+  dem_world* w = nullptr;
+  ASSERT_EQ(dem_world_init(mem.get(), sizeof *mem, &p, &w), DEM_OK);
+  ASSERT_NE(w, nullptr);
+  EXPECT_GE(reinterpret_cast<unsigned char*>(w), mem->bytes);
+  EXPECT_LT(reinterpret_cast<unsigned char*>(w), mem->bytes + sizeof *mem);
+  // Params read back bitwise (compared through the snapshot's params fields only).
+  Snapshot a = take_snapshot(w), b = a;
+  b.params = p;
+  EXPECT_EQ(diff(a, b), "");
+  EXPECT_EQ(dem_disc_count(w), 0u);
+  dem_stats st = stats(w);
+  EXPECT_EQ(st.step, 0u);
+  EXPECT_EQ(st.n_discs, 0u);
+  EXPECT_EQ(st.phase, DEM_PHASE_IDLE);
+  EXPECT_EQ(st.warnings, 0u);
+  EXPECT_EQ(dem_world_phase(w), DEM_PHASE_IDLE);
+  EXPECT_EQ(wall(w, DEM_WALL_LEFT).position, -1.0);
+  EXPECT_EQ(wall(w, DEM_WALL_TOP).position, 30.0);
+}
+
+TEST(Abi, StatusAndPhaseStrings) {
+  std::set<std::string> seen;
+  for (int s = 0; s < DEM_STATUS_COUNT; ++s) {
+    const char* t = dem_status_str(dem_status(s));
+    ASSERT_NE(t, nullptr) << s;
+    EXPECT_GT(std::strlen(t), 0u) << s;
+    EXPECT_TRUE(seen.insert(t).second) << "duplicate message for status " << s << ": " << t;
+  }
+  EXPECT_NE(dem_status_str(DEM_STATUS_COUNT), nullptr);
+  // Values that are no enumerator. (C++ can only form values inside the enumeration's
+  // range, 0..15 for dem_status, without undefined behaviour; C callers can pass any int.)
+  EXPECT_NE(dem_status_str(enum_value<dem_status>(13)), nullptr);
+  EXPECT_NE(dem_status_str(enum_value<dem_status>(15)), nullptr);
+  EXPECT_STREQ(dem_phase_str(DEM_PHASE_IDLE), "idle");
+  EXPECT_STREQ(dem_phase_str(DEM_PHASE_COMPACT), "compact");
+  EXPECT_STREQ(dem_phase_str(DEM_PHASE_REST), "rest");
+  EXPECT_STREQ(dem_phase_str(DEM_PHASE_SHEAR), "shear");
+}
+
+TEST(Abi, AddDiscReadsBackAndNumbersInOrder) {
+  TestWorld& tw = shared_world();
+  ASSERT_EQ(tw.init(dem_default_params()), DEM_OK);
+  dem_disc_def d = disc_def(3.0, 4.0, 0.75, 2.0);
+  d.theta = 0.5;
+  d.vx = 1.25;
+  d.vy = -0.5;
+  d.omega = 3.0;
+  uint32_t id = 77;
+  ASSERT_EQ(dem_add_disc(tw, &d, &id), DEM_OK);
+  EXPECT_EQ(id, 0u);
+  d.inertia = 0.1;
+  d.x = 15.0;
+  ASSERT_EQ(dem_add_disc(tw, &d, &id), DEM_OK);
+  EXPECT_EQ(id, 1u);
+  ASSERT_EQ(dem_add_disc(tw, &d, nullptr), DEM_OK);  // out_id may be null
+  EXPECT_EQ(dem_disc_count(tw), 3u);
+  EXPECT_EQ(stats(tw).n_discs, 3u);
+  dem_disc_state s = disc(tw, 0);
+  EXPECT_EQ(s.x, 3.0);
+  EXPECT_EQ(s.y, 4.0);
+  EXPECT_EQ(s.theta, 0.5);
+  EXPECT_EQ(s.vx, 1.25);
+  EXPECT_EQ(s.vy, -0.5);
+  EXPECT_EQ(s.omega, 3.0);
+  EXPECT_EQ(s.ax, 0.0);
+  EXPECT_EQ(s.ay, 0.0);
+  EXPECT_EQ(s.alpha, 0.0);
+  EXPECT_EQ(s.r, 0.75);
+  EXPECT_EQ(s.m, 2.0);
+  EXPECT_EQ(s.inertia, 0.5 * 2.0 * 0.75 * 0.75);
+  EXPECT_EQ(disc(tw, 1).inertia, 0.1);
+  EXPECT_EQ(disc(tw, 1).x, 15.0);
+  // dem_set_disc replaces the state.
+  dem_disc_def e = disc_def(9.0, 8.0, 0.5, 4.0);
+  e.vy = 2.0;
+  ASSERT_EQ(dem_set_disc(tw, 1, &e), DEM_OK);
+  s = disc(tw, 1);
+  EXPECT_EQ(s.x, 9.0);
+  EXPECT_EQ(s.y, 8.0);
+  EXPECT_EQ(s.vy, 2.0);
+  EXPECT_EQ(s.r, 0.5);
+  EXPECT_EQ(s.m, 4.0);
+  EXPECT_EQ(s.inertia, 0.5 * 4.0 * 0.25);
+  EXPECT_EQ(dem_disc_count(tw), 3u);
+}
+
+TEST(Abi, StepCountsStepsAndTime) {
+  TestWorld& tw = shared_world();
+  dem_params p = dem_default_params();
+  ASSERT_EQ(tw.init(p), DEM_OK);
+  add(tw, disc_def(10, 10));
+  uint32_t done = 99;
+  ASSERT_EQ(dem_step(tw, 7, &done), DEM_OK);
+  EXPECT_EQ(done, 7u);
+  ASSERT_EQ(dem_step(tw, 0, &done), DEM_OK);
+  EXPECT_EQ(done, 0u);
+  ASSERT_EQ(dem_step(tw, 3, nullptr), DEM_OK);  // out_done may be null
+  dem_stats st = stats(tw);
+  EXPECT_EQ(st.step, 10u);
+  EXPECT_NEAR(st.time, 10 * p.dt, 16 * kEps * 10 * p.dt);
+}
+
+// ---- Memory -----------------------------------------------------------------------------------
+namespace {
+bool all_bytes(const void* mem, size_t n, unsigned char v) {
+  const unsigned char* b = static_cast<const unsigned char*>(mem);
+  for (size_t i = 0; i < n; ++i)
+    if (b[i] != v) return false;
+  return true;
+}
+}  // namespace
+
+TEST(Abi, InitRefusesBadMemoryAndWritesNothing) {
+  TestWorld& tw = shared_world(1);
+  const size_t size = dem_world_size();
+  unsigned char* mem = static_cast<unsigned char*>(tw.raw());
+  std::memset(mem, 0xA5, tw.capacity());
+  dem_params p = dem_default_params();
+  dem_world* const sentinel = reinterpret_cast<dem_world*>(&p);
+  dem_world* out = sentinel;
+  EXPECT_EQ(dem_world_init(nullptr, size, &p, &out), DEM_ERR_NULL);
+  EXPECT_EQ(dem_world_init(mem, size, &p, nullptr), DEM_ERR_NULL);
+  EXPECT_EQ(dem_world_init(mem, size, nullptr, &out), DEM_ERR_NULL);
+  EXPECT_EQ(dem_world_init(mem, size - 1, &p, &out), DEM_ERR_BUFFER);
+  EXPECT_EQ(dem_world_init(mem, 0, &p, &out), DEM_ERR_BUFFER);
+  EXPECT_EQ(dem_world_init(mem, 64, &p, &out), DEM_ERR_BUFFER);
+  EXPECT_EQ(dem_world_init(mem + 1, size, &p, &out), DEM_ERR_BUFFER);
+  EXPECT_EQ(dem_world_init(mem + 4, size, &p, &out), DEM_ERR_BUFFER);
+  EXPECT_EQ(out, sentinel);
+  EXPECT_TRUE(all_bytes(mem, tw.capacity(), 0xA5)) << "a refused init wrote to the memory";
+  // And the memory still is not a world.
+  EXPECT_EQ(dem_disc_count(reinterpret_cast<dem_world*>(mem)), 0u);
+  dem_stats st;
+  EXPECT_EQ(dem_get_stats(reinterpret_cast<dem_world*>(mem), &st), DEM_ERR_NOT_WORLD);
+  // A larger, aligned buffer is fine; so is an aligned offset into it.
+  EXPECT_EQ(dem_world_init(mem + 8, size, &p, &out), DEM_OK);
+  EXPECT_NE(out, sentinel);
+}
+
+namespace {
+struct BadParams {
+  const char* what;
+  std::function<void(dem_params&)> mutate;
+  std::set<dem_status> expected;
+};
+
+std::vector<BadParams> bad_params() {
+  // dem.h: every double must be finite, else DEM_ERR_NOT_FINITE; outside its range
+  // ([..] in dem.h), DEM_ERR_RANGE.
+  const std::set<dem_status> R = {DEM_ERR_RANGE}, F = {DEM_ERR_NOT_FINITE};
+  return {
+      {"dt 0", [](dem_params& p) { p.dt = 0; }, R},
+      {"dt < 0", [](dem_params& p) { p.dt = -1e-3; }, R},
+      {"dt NaN", [](dem_params& p) { p.dt = kNaN; }, F},
+      {"dt inf", [](dem_params& p) { p.dt = kInf; }, F},
+      {"cn < 0", [](dem_params& p) { p.cn = -1; }, R},
+      {"cn NaN", [](dem_params& p) { p.cn = kNaN; }, F},
+      {"cs < 0", [](dem_params& p) { p.cs = -1; }, R},
+      {"cs inf", [](dem_params& p) { p.cs = kInf; }, F},
+      {"ck < 0", [](dem_params& p) { p.ck = -0.5; }, R},
+      {"ck NaN", [](dem_params& p) { p.ck = kNaN; }, F},
+      {"cv < 0", [](dem_params& p) { p.cv = -10; }, R},
+      {"cv_rot < 0", [](dem_params& p) { p.cv_rot = -1; }, R},
+      {"cv_rot -inf", [](dem_params& p) { p.cv_rot = -kInf; }, F},
+      {"integrator 2", [](dem_params& p) { set_enum(&p.integrator, 2); }, R},
+      {"integrator -1", [](dem_params& p) { set_enum(&p.integrator, -1); }, R},
+      {"normal_law 2", [](dem_params& p) { set_enum(&p.normal_law, 2); }, R},
+      {"lever 2", [](dem_params& p) { set_enum(&p.lever, 2); }, R},
+      {"number 1", [](dem_params& p) { set_enum(&p.number, 1); }, R},
+      {"periodic_x 2", [](dem_params& p) { p.periodic_x = 2; }, R},
+      {"periodic_x -1", [](dem_params& p) { p.periodic_x = -1; }, R},
+      {"box_left NaN", [](dem_params& p) { p.box_left = kNaN; }, F},
+      {"box_top inf", [](dem_params& p) { p.box_top = kInf; }, F},
+      {"box_right < box_left", [](dem_params& p) { p.box_right = -5; }, R},
+      {"box_top == box_bottom", [](dem_params& p) { p.box_top = p.box_bottom; }, R},
+      {"cn 0", [](dem_params& p) { p.cn = 0; }, R},
+      {"skin < 0", [](dem_params& p) { p.skin = -0.1; }, R},
+      {"skin NaN", [](dem_params& p) { p.skin = kNaN; }, F},
+      {"cell_size < 0", [](dem_params& p) { p.cell_size = -1; }, R},
+      {"cell_size NaN", [](dem_params& p) { p.cell_size = kNaN; }, F},
+  };
+}
+
+// A world with some history: discs with contacts (and tangential springs), moving walls,
+// a partly used PRNG. Deterministic.
+void build_busy_world(TestWorld& tw) {
+  dem_params p = dem_default_params();
+  p.seed = 11;
+  ASSERT_EQ(tw.init(p), DEM_OK);
+  dem_rsa_def r = dem_default_rsa_def();
+  r.max_discs = 40;
+  ASSERT_EQ(dem_fill_rsa(tw, &r, nullptr), DEM_OK);
+  for (uint32_t i = 0; i < dem_disc_count(tw); ++i) {
+    dem_disc_state s = disc(tw, i);
+    dem_disc_def d = disc_def(s.x, s.y, s.r, s.m);
+    d.vx = std::sin(1.7 * i) * 3;
+    d.vy = std::cos(2.3 * i) * 3;
+    d.omega = std::sin(0.9 * i) * 2;
+    ASSERT_EQ(dem_set_disc(tw, i, &d), DEM_OK);
+  }
+  ASSERT_EQ(dem_set_wall_velocity(tw, DEM_WALL_BOTTOM, 0.4, 0.2), DEM_OK);
+  ASSERT_EQ(dem_set_wall_velocity(tw, DEM_WALL_LEFT, 0.1, -0.3), DEM_OK);
+  step(tw, 300);
+}
+
+// After the busy world: more RSA (uses the PRNG) and more steps.
+Snapshot continue_busy_world(TestWorld& tw) {
+  dem_rsa_def r = dem_default_rsa_def();
+  r.max_discs = 5;
+  uint32_t added = 0;
+  EXPECT_EQ(dem_fill_rsa(tw, &r, &added), DEM_OK);
+  EXPECT_GT(added, 0u);
+  uint32_t done = 0;
+  EXPECT_EQ(dem_step(tw, 100, &done), DEM_OK);
+  return take_snapshot(tw);
+}
+}  // namespace
+
+TEST(Abi, InitRefusesBadParamsAndLeavesALiveWorldAlone) {
+  TestWorld& tw = shared_world();
+  build_busy_world(tw);
+  ASSERT_FALSE(HasFatalFailure());
+  const Snapshot before = take_snapshot(tw);
+  for (const BadParams& b : bad_params()) {
+    SCOPED_TRACE(b.what);
+    dem_params p = dem_default_params();
+    b.mutate(p);
+    dem_world* const sentinel = reinterpret_cast<dem_world*>(&p);
+    dem_world* out = sentinel;
+    const dem_status s = dem_world_init(tw.raw(), dem_world_size(), &p, &out);
+    EXPECT_TRUE(b.expected.count(s)) << "got " << dem_status_str(s);
+    EXPECT_EQ(out, sentinel);
+    EXPECT_EQ(diff(before, take_snapshot(tw)), "");
+  }
+}
+
+TEST(Abi, NotAWorld) {
+  TestWorld& tw = shared_world(1);
+  for (unsigned char fill : {0x00, 0xA5}) {
+    SCOPED_TRACE("fill " + std::to_string(int(fill)));
+    std::memset(tw.raw(), fill, tw.capacity());
+    dem_world* w = static_cast<dem_world*>(tw.raw());
+    dem_params p;
+    dem_disc_def d = disc_def(5, 5);
+    dem_disc_state ds;
+    dem_wall_state ws;
+    dem_rsa_def r = dem_default_rsa_def();
+    dem_protocol_def q = dem_default_protocol_def();
+    dem_stats st;
+    dem_contact_cursor cur;
+    std::memset(&cur, 0, sizeof cur);
+    dem_contact c;
+    uint32_t u = 0;
+    EXPECT_EQ(dem_world_get_params(w, &p), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_add_disc(w, &d, &u), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_set_disc(w, 0, &d), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_disc_count(w), 0u);
+    EXPECT_EQ(dem_get_disc(w, 0, &ds), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_get_wall(w, DEM_WALL_LEFT, &ws), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_set_wall_velocity(w, DEM_WALL_LEFT, 0, 0), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_fill_rsa(w, &r, &u), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_protocol_start(w, &q), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_step(w, 1, &u), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_get_stats(w, &st), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_contact_next(w, &cur, &c), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_protocol_stop(w), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_reset_contact_dissipation(w), DEM_ERR_NOT_WORLD);
+    dem_stress sig[4];
+    double box[4];
+    dem_ledger led;
+    EXPECT_EQ(dem_get_stresses(w, sig, 4), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_get_box_stress(w, box), DEM_ERR_NOT_WORLD);
+    EXPECT_EQ(dem_get_ledger(w, &led), DEM_ERR_NOT_WORLD);
+    EXPECT_TRUE(all_bytes(tw.raw(), tw.capacity(), fill)) << "a call wrote into a non-world";
+  }
+}
+
+TEST(Abi, NullWorldAndNullOutputs) {
+  dem_params p;
+  dem_disc_def d = disc_def(5, 5);
+  dem_disc_state ds;
+  dem_wall_state ws;
+  dem_rsa_def r = dem_default_rsa_def();
+  dem_protocol_def q = dem_default_protocol_def();
+  dem_stats st;
+  dem_contact_cursor cur;
+  std::memset(&cur, 0, sizeof cur);
+  dem_contact c;
+  uint32_t u = 0;
+  EXPECT_EQ(dem_world_get_params(nullptr, &p), DEM_ERR_NULL);
+  EXPECT_EQ(dem_add_disc(nullptr, &d, &u), DEM_ERR_NULL);
+  EXPECT_EQ(dem_set_disc(nullptr, 0, &d), DEM_ERR_NULL);
+  EXPECT_EQ(dem_disc_count(nullptr), 0u);
+  EXPECT_EQ(dem_get_disc(nullptr, 0, &ds), DEM_ERR_NULL);
+  EXPECT_EQ(dem_get_wall(nullptr, DEM_WALL_LEFT, &ws), DEM_ERR_NULL);
+  EXPECT_EQ(dem_set_wall_velocity(nullptr, DEM_WALL_LEFT, 0, 0), DEM_ERR_NULL);
+  EXPECT_EQ(dem_fill_rsa(nullptr, &r, &u), DEM_ERR_NULL);
+  EXPECT_EQ(dem_protocol_start(nullptr, &q), DEM_ERR_NULL);
+  EXPECT_EQ(dem_step(nullptr, 1, &u), DEM_ERR_NULL);
+  EXPECT_EQ(dem_get_stats(nullptr, &st), DEM_ERR_NULL);
+  EXPECT_EQ(dem_contact_next(nullptr, &cur, &c), DEM_ERR_NULL);
+  EXPECT_EQ(dem_protocol_stop(nullptr), DEM_ERR_NULL);
+  EXPECT_EQ(dem_reset_contact_dissipation(nullptr), DEM_ERR_NULL);
+  dem_stress sig[4];
+  double box[4];
+  dem_ledger led;
+  EXPECT_EQ(dem_get_stresses(nullptr, sig, 4), DEM_ERR_NULL);
+  EXPECT_EQ(dem_get_box_stress(nullptr, box), DEM_ERR_NULL);
+  EXPECT_EQ(dem_get_ledger(nullptr, &led), DEM_ERR_NULL);
+}
+
+// Every refused call on a busy world: the right status, and the whole observable state
+// bitwise unchanged. At the end the world must continue exactly as a world that never
+// saw the refused calls (this also covers state the ABI does not show: contact
+// histories, the PRNG, the near-pair list).
+TEST(Abi, RefusedCallsChangeNothing) {
+  TestWorld& tw = shared_world();
+  build_busy_world(tw);
+  ASSERT_FALSE(HasFatalFailure());
+  ASSERT_GT(stats(tw).n_contacts + stats(tw).n_wall_contacts, 0u) << "test setup: want contacts";
+  const Snapshot reference_end = continue_busy_world(tw);
+
+  build_busy_world(tw);
+  ASSERT_FALSE(HasFatalFailure());
+  dem_world* w = tw;
+  const Snapshot before = take_snapshot(w);
+  const uint32_t n = dem_disc_count(w);
+  int calls = 0;
+  auto refused = [&](const char* what, dem_status expected, dem_status got) {
+    ++calls;
+    EXPECT_EQ(got, expected) << what << ": got " << dem_status_str(got);
+    EXPECT_EQ(diff(before, take_snapshot(w)), "") << what;
+  };
+
+  // Outputs.
+  refused("get_params out null", DEM_ERR_NULL, dem_world_get_params(w, nullptr));
+  refused("get_disc out null", DEM_ERR_NULL, dem_get_disc(w, 0, nullptr));
+  refused("get_wall out null", DEM_ERR_NULL, dem_get_wall(w, DEM_WALL_TOP, nullptr));
+  refused("get_stats out null", DEM_ERR_NULL, dem_get_stats(w, nullptr));
+  dem_contact c;
+  dem_contact_cursor cur;
+  std::memset(&cur, 0, sizeof cur);
+  refused("contact_next cursor null", DEM_ERR_NULL, dem_contact_next(w, nullptr, &c));
+  refused("contact_next out null", DEM_ERR_NULL, dem_contact_next(w, &cur, nullptr));
+  std::vector<dem_stress> sig(n);
+  refused("get_stresses out null", DEM_ERR_NULL, dem_get_stresses(w, nullptr, n));
+  refused("get_stresses count < n", DEM_ERR_BUFFER, dem_get_stresses(w, sig.data(), n - 1));
+  refused("get_box_stress out null", DEM_ERR_NULL, dem_get_box_stress(w, nullptr));
+  refused("get_ledger out null", DEM_ERR_NULL, dem_get_ledger(w, nullptr));
+
+  // Indices.
+  dem_disc_state ds;
+  dem_wall_state ws;
+  refused("get_disc n", DEM_ERR_INDEX, dem_get_disc(w, n, &ds));
+  refused("get_disc max", DEM_ERR_INDEX, dem_get_disc(w, 0xFFFFFFFFu, &ds));
+  refused("get_wall 4", DEM_ERR_INDEX, dem_get_wall(w, enum_value<dem_wall>(4), &ws));
+  // 7: the largest value C++ can form for dem_wall (range 0..7) without undefined behaviour.
+  refused("get_wall 7", DEM_ERR_INDEX, dem_get_wall(w, enum_value<dem_wall>(7), &ws));
+  refused("set_wall_velocity 4", DEM_ERR_INDEX, dem_set_wall_velocity(w, enum_value<dem_wall>(4), 0, 0));
+  refused("set_wall_velocity 7", DEM_ERR_INDEX,
+          dem_set_wall_velocity(w, enum_value<dem_wall>(7), 0, 0));
+  dem_disc_def good = disc_def(10, 10);
+  refused("set_disc n", DEM_ERR_INDEX, dem_set_disc(w, n, &good));
+  refused("set_disc max", DEM_ERR_INDEX, dem_set_disc(w, 0xFFFFFFFFu, &good));
+
+  // Wall velocities.
+  refused("wall ux NaN", DEM_ERR_NOT_FINITE, dem_set_wall_velocity(w, DEM_WALL_LEFT, kNaN, 0));
+  refused("wall uy inf", DEM_ERR_NOT_FINITE, dem_set_wall_velocity(w, DEM_WALL_TOP, 0, kInf));
+  refused("wall ux -inf", DEM_ERR_NOT_FINITE, dem_set_wall_velocity(w, DEM_WALL_RIGHT, -kInf, 1));
+
+  // Disc definitions, through dem_add_disc (out_id untouched) and dem_set_disc.
+  struct BadDisc {
+    const char* what;
+    std::function<void(dem_disc_def&)> mutate;
+    dem_status expected;
+  };
+  const BadDisc bad_discs[] = {
+      {"x NaN", [](dem_disc_def& d) { d.x = kNaN; }, DEM_ERR_NOT_FINITE},
+      {"y inf", [](dem_disc_def& d) { d.y = kInf; }, DEM_ERR_NOT_FINITE},
+      {"r NaN", [](dem_disc_def& d) { d.r = kNaN; }, DEM_ERR_NOT_FINITE},
+      {"m inf", [](dem_disc_def& d) { d.m = kInf; }, DEM_ERR_NOT_FINITE},
+      {"inertia NaN", [](dem_disc_def& d) { d.inertia = kNaN; }, DEM_ERR_NOT_FINITE},
+      {"theta inf", [](dem_disc_def& d) { d.theta = kInf; }, DEM_ERR_NOT_FINITE},
+      {"vx NaN", [](dem_disc_def& d) { d.vx = kNaN; }, DEM_ERR_NOT_FINITE},
+      {"vy -inf", [](dem_disc_def& d) { d.vy = -kInf; }, DEM_ERR_NOT_FINITE},
+      {"omega NaN", [](dem_disc_def& d) { d.omega = kNaN; }, DEM_ERR_NOT_FINITE},
+      {"r 0", [](dem_disc_def& d) { d.r = 0; }, DEM_ERR_RANGE},
+      {"r < 0", [](dem_disc_def& d) { d.r = -1; }, DEM_ERR_RANGE},
+      {"m 0", [](dem_disc_def& d) { d.m = 0; }, DEM_ERR_RANGE},
+      {"m < 0", [](dem_disc_def& d) { d.m = -2; }, DEM_ERR_RANGE},
+      {"inertia < 0", [](dem_disc_def& d) { d.inertia = -0.5; }, DEM_ERR_RANGE},
+      {"x left of the box", [](dem_disc_def& d) { d.x = -1; }, DEM_ERR_GEOMETRY},
+      {"x right of the box", [](dem_disc_def& d) { d.x = 25; }, DEM_ERR_GEOMETRY},
+      {"y below the box", [](dem_disc_def& d) { d.y = -0.5; }, DEM_ERR_GEOMETRY},
+      {"y above the box", [](dem_disc_def& d) { d.y = 1e9; }, DEM_ERR_GEOMETRY},
+  };
+  for (const BadDisc& b : bad_discs) {
+    dem_disc_def d = good;
+    b.mutate(d);
+    uint32_t id = 12345;
+    refused((std::string("add_disc ") + b.what).c_str(), b.expected, dem_add_disc(w, &d, &id));
+    EXPECT_EQ(id, 12345u) << b.what << ": out_id written by a refused call";
+    refused((std::string("set_disc ") + b.what).c_str(), b.expected, dem_set_disc(w, 3, &d));
+  }
+  refused("add_disc def null", DEM_ERR_NULL, dem_add_disc(w, nullptr, nullptr));
+  refused("set_disc def null", DEM_ERR_NULL, dem_set_disc(w, 0, nullptr));
+
+  // RSA definitions.
+  struct BadRsa {
+    const char* what;
+    std::function<void(dem_rsa_def&)> mutate;
+    dem_status expected;
+  };
+  const BadRsa bad_rsa[] = {
+      {"r 0", [](dem_rsa_def& r) { r.r = 0; }, DEM_ERR_RANGE},
+      {"r < 0", [](dem_rsa_def& r) { r.r = -1; }, DEM_ERR_RANGE},
+      {"r NaN", [](dem_rsa_def& r) { r.r = kNaN; }, DEM_ERR_NOT_FINITE},
+      {"m 0", [](dem_rsa_def& r) { r.m = 0; }, DEM_ERR_RANGE},
+      {"m inf", [](dem_rsa_def& r) { r.m = kInf; }, DEM_ERR_NOT_FINITE},
+      {"inertia < 0", [](dem_rsa_def& r) { r.inertia = -1; }, DEM_ERR_RANGE},
+      {"max_failures 0", [](dem_rsa_def& r) { r.max_failures = 0; }, DEM_ERR_RANGE},
+  };
+  for (const BadRsa& b : bad_rsa) {
+    dem_rsa_def r = dem_default_rsa_def();
+    b.mutate(r);
+    refused((std::string("fill_rsa ") + b.what).c_str(), b.expected, dem_fill_rsa(w, &r, nullptr));
+  }
+  refused("fill_rsa def null", DEM_ERR_NULL, dem_fill_rsa(w, nullptr, nullptr));
+
+  // Protocol definitions.
+  struct BadProtocol {
+    const char* what;
+    std::function<void(dem_protocol_def&)> mutate;
+    std::set<dem_status> expected;
+  };
+  const BadProtocol bad_protocols[] = {
+      {"target_width NaN", [](dem_protocol_def& q) { q.target_width = kNaN; }, {DEM_ERR_NOT_FINITE}},
+      {"target_height inf", [](dem_protocol_def& q) { q.target_height = kInf; }, {DEM_ERR_NOT_FINITE}},
+      {"compact_speed NaN", [](dem_protocol_def& q) { q.compact_speed = kNaN; }, {DEM_ERR_NOT_FINITE}},
+      {"shear_speed inf", [](dem_protocol_def& q) { q.shear_speed = kInf; }, {DEM_ERR_NOT_FINITE}},
+      {"target_width 0", [](dem_protocol_def& q) { q.target_width = 0; }, {DEM_ERR_RANGE}},
+      {"target_height < 0", [](dem_protocol_def& q) { q.target_height = -14; }, {DEM_ERR_RANGE}},
+      {"compact_speed < 0", [](dem_protocol_def& q) { q.compact_speed = -1; }, {DEM_ERR_RANGE}},
+      {"compact_speed 0", [](dem_protocol_def& q) { q.compact_speed = 0; }, {DEM_ERR_RANGE}},
+      {"rest_speed < 0", [](dem_protocol_def& q) { q.rest_speed = -1e-3; }, {DEM_ERR_RANGE}},
+      {"rest_max_time < 0", [](dem_protocol_def& q) { q.rest_max_time = -1; }, {DEM_ERR_RANGE}},
+  };
+  for (const BadProtocol& b : bad_protocols) {
+    dem_protocol_def q = dem_default_protocol_def();
+    b.mutate(q);
+    const dem_status s = dem_protocol_start(w, &q);
+    ++calls;
+    EXPECT_TRUE(b.expected.count(s)) << "protocol " << b.what << ": got " << dem_status_str(s);
+    EXPECT_EQ(diff(before, take_snapshot(w)), "") << "protocol " << b.what;
+  }
+  refused("protocol_start def null", DEM_ERR_NULL, dem_protocol_start(w, nullptr));
+  refused("world_get_params null world", DEM_ERR_NULL, dem_world_get_params(nullptr, nullptr));
+
+  EXPECT_GT(calls, 60);
+  // The world continues exactly like one that never saw the refused calls.
+  EXPECT_EQ(diff(reference_end, continue_busy_world(tw)), "");
+}
+
+// A world at capacity: dem_add_disc and dem_fill_rsa refuse with DEM_ERR_CAPACITY and
+// add nothing. Filling 1e5 discs one by one is fast (~1e5 checked appends).
+TEST(Abi, CapacityOfDiscs) {
+  TestWorld& tw = shared_world();
+  ASSERT_EQ(tw.init(dem_default_params()), DEM_OK);
+  dem_disc_def tiny = disc_def(0.5, 0.5, 0.01);
+  for (uint32_t i = 0; i + 5 < DEM_MAX_DISCS; ++i) {
+    ASSERT_EQ(dem_add_disc(tw, &tiny, nullptr), DEM_OK) << i;
+  }
+  ASSERT_EQ(dem_disc_count(tw), uint32_t(DEM_MAX_DISCS - 5));
+  // RSA would accept ~58 discs of radius 1: more than the 5 that fit. Refused, nothing added.
+  dem_rsa_def r = dem_default_rsa_def();
+  Snapshot before = take_snapshot(tw);
+  EXPECT_EQ(dem_fill_rsa(tw, &r, nullptr), DEM_ERR_CAPACITY);
+  EXPECT_EQ(diff(before, take_snapshot(tw)), "");
+  // With max_discs = 5 they fit.
+  r.max_discs = 5;
+  uint32_t added = 0;
+  ASSERT_EQ(dem_fill_rsa(tw, &r, &added), DEM_OK);
+  EXPECT_EQ(added, 5u);
+  ASSERT_EQ(dem_disc_count(tw), uint32_t(DEM_MAX_DISCS));
+  before = take_snapshot(tw);
+  uint32_t id = 4242;
+  EXPECT_EQ(dem_add_disc(tw, &tiny, &id), DEM_ERR_CAPACITY);
+  EXPECT_EQ(id, 4242u);
+  r.max_discs = 1;
+  EXPECT_EQ(dem_fill_rsa(tw, &r, nullptr), DEM_ERR_CAPACITY);
+  EXPECT_EQ(diff(before, take_snapshot(tw)), "");
+}
+
+// A state that becomes non-finite halts the world: DEM_ERR_UNSTABLE, then for every
+// later dem_step, with nothing done. With cn = 1e300 two discs overlapping by 1 get
+// a = 1e300: after the next step they are ~1e297 apart in overlap terms and cn h
+// overflows to infinity (the run goes non-finite within a few steps).
+TEST(Abi, NonFiniteRunHalts) {
+  TestWorld& tw = shared_world();
+  dem_params p = undamped_params();
+  p.cn = 1e300;
+  ASSERT_EQ(tw.init(p), DEM_OK);
+  add(tw, disc_def(10, 10));
+  add(tw, disc_def(11, 10));
+  uint32_t done = 99;
+  dem_status s = dem_step(tw, 10, &done);
+  EXPECT_EQ(s, DEM_ERR_UNSTABLE);
+  EXPECT_LT(done, 10u);
+  const Snapshot halted = take_snapshot(tw);
+  // The failing step may or may not count as done; the step counter agrees with one.
+  EXPECT_GE(halted.st.step, uint64_t(done));
+  EXPECT_LE(halted.st.step, uint64_t(done) + 1);
+  for (int k = 0; k < 3; ++k) {
+    done = 99;
+    EXPECT_EQ(dem_step(tw, 5, &done), DEM_ERR_UNSTABLE);
+    EXPECT_EQ(done, 0u);
+  }
+  EXPECT_EQ(diff(halted, take_snapshot(tw)), "");
+}
+
+// A protocol drives the walls: the caller cannot set wall velocities (DEM_ERR_STATE),
+// whatever the phase.
+TEST(Abi, ProtocolOwnsTheWalls) {
+  TestWorld& tw = shared_world();
+  prepare_sheared(tw, dem_default_params(), fast_protocol(), 5);
+  ASSERT_FALSE(HasFatalFailure());
+  Snapshot before = take_snapshot(tw);
+  for (int k = 0; k < DEM_WALL_COUNT; ++k)
+    EXPECT_EQ(dem_set_wall_velocity(tw, dem_wall(k), 1.0, 0.0), DEM_ERR_STATE);
+  EXPECT_EQ(diff(before, take_snapshot(tw)), "");
+}
+
+// A periodic box narrower than a disc cannot hold it (DEM_ERR_GEOMETRY): refused either
+// when the world is made or when the disc arrives.
+TEST(Abi, PeriodicBoxTooNarrow) {
+  TestWorld& tw = shared_world();
+  dem_params p = dem_default_params();
+  p.periodic_x = 1;
+  p.box_right = 1.5;
+  const dem_status s = tw.init(p);
+  if (s == DEM_OK) {
+    Snapshot before = take_snapshot(tw);
+    dem_disc_def d = disc_def(0.7, 10.0);
+    EXPECT_EQ(dem_add_disc(tw, &d, nullptr), DEM_ERR_GEOMETRY);
+    dem_rsa_def r = dem_default_rsa_def();
+    // RSA cannot place a disc either (it would overlap its own image): refused, or
+    // nothing added.
+    const dem_status f = dem_fill_rsa(tw, &r, nullptr);
+    EXPECT_TRUE(f == DEM_OK || f == DEM_ERR_GEOMETRY) << dem_status_str(f);
+    EXPECT_EQ(diff(before, take_snapshot(tw)), "");
+  } else {
+    EXPECT_EQ(s, DEM_ERR_GEOMETRY);
+  }
+}
+
+// Compaction moves the walls toward the box centre until the target box: a target
+// larger than the current box cannot be reached that way and must be refused.
+TEST(Abi, ProtocolTargetLargerThanTheBoxIsRefused) {
+  TestWorld& tw = shared_world();
+  const double targets[][2] = {{30.0, 14.0}, {14.0, 25.0}};
+  for (const auto& t : targets) {
+    ASSERT_EQ(tw.init(dem_default_params()), DEM_OK);
+    dem_rsa_def r = dem_default_rsa_def();
+    r.max_discs = 10;
+    ASSERT_EQ(dem_fill_rsa(tw, &r, nullptr), DEM_OK);
+    const Snapshot before = take_snapshot(tw);
+    dem_protocol_def q = dem_default_protocol_def();
+    q.target_width = t[0];
+    q.target_height = t[1];
+    const dem_status s = dem_protocol_start(tw, &q);
+    EXPECT_TRUE(s == DEM_ERR_RANGE || s == DEM_ERR_GEOMETRY)
+        << "target " << q.target_width << " x " << q.target_height << " in a 20 x 20 box: got "
+        << dem_status_str(s);
+    EXPECT_EQ(diff(before, take_snapshot(tw)), "");
+  }
+}
+
+// Periodic: the target width must equal the period.
+TEST(Abi, PeriodicProtocolTargetWidthMustBeThePeriod) {
+  TestWorld& tw = shared_world();
+  ASSERT_EQ(tw.init(periodic_params()), DEM_OK);
+  dem_rsa_def r = dem_default_rsa_def();
+  r.max_discs = 10;
+  ASSERT_EQ(dem_fill_rsa(tw, &r, nullptr), DEM_OK);
+  const Snapshot before = take_snapshot(tw);
+  dem_protocol_def q = dem_default_protocol_def();
+  q.target_width = 12.0;
+  const dem_status s = dem_protocol_start(tw, &q);
+  EXPECT_TRUE(s == DEM_ERR_RANGE || s == DEM_ERR_GEOMETRY) << dem_status_str(s);
+  EXPECT_EQ(diff(before, take_snapshot(tw)), "");
+  q.target_width = 14.0;
+  EXPECT_EQ(dem_protocol_start(tw, &q), DEM_OK);
+}
