@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #include "csv_out.h"
 #include "errors.h"
@@ -130,8 +131,23 @@ RunPlan plan_run(const Settings& k) {
   p.shear_time = k.real("shear_time");
   p.output_every = static_cast<uint32_t>(k.whole("output_every"));
   p.max_steps = k.whole("max_steps");
+  p.stress_every = static_cast<uint32_t>(k.whole("stress_every"));
+  p.contacts_every = static_cast<uint32_t>(k.whole("contacts_every"));
   p.discs_path = k.path("discs");
+  p.stress_path = k.path("stress");
+  p.contacts_path = k.path("contacts");
   p.init_path = k.path("init");
+  // Two outputs in one file would interleave; an output over init would destroy it.
+  const char* files[] = {"init", "discs", "stress", "contacts"};
+  for (size_t a = 0; a < 4; ++a) {
+    for (size_t b = a + 1; b < 4; ++b) {
+      const std::string& pa = k.path(files[a]);
+      if (!pa.empty() && pa == k.path(files[b])) {
+        throw UsageError(std::string("keys '") + files[a] + "' and '" + files[b] +
+                         "' name the same file '" + pa + "'");
+      }
+    }
+  }
   if (!p.init_path.empty()) {
     p.init = read_init_csv(p.init_path, k.real("mass"), k.real("inertia"));
   }
@@ -142,17 +158,29 @@ int execute_run(const RunPlan& plan) {
   WorldMemory mem;
   dem_world* w = build_world(plan, mem);
 
-  CsvSink series, discs;
-  if (!plan.discs_path.empty()) discs.open(plan.discs_path, "discs");
+  CsvSink series, discs, stress, contacts;
+  try {
+    if (!plan.discs_path.empty()) discs.open(plan.discs_path, "discs");
+    if (!plan.stress_path.empty()) stress.open(plan.stress_path, "stress");
+    if (!plan.contacts_path.empty()) contacts.open(plan.contacts_path, "contacts");
+  } catch (const UsageError&) {  // nothing written: leave no half set of files behind
+    discs.discard();
+    stress.discard();
+    contacts.discard();
+    throw;
+  }
   series.use_stdout();
+  // Stress rows need one dem_stress per disc; the run never adds discs.
+  std::vector<dem_stress> stress_buf(stress.active() ? dem_disc_count(w) : 0);
   // From here on, output has started: errors are RunErrors.
 
   Progress progress;
   try {
     std::string buf;
+    SeriesMemory memory;
     auto write_rows = [&] {
       buf.clear();
-      append_series_row(buf, w);
+      append_series_row(buf, w, memory);
       series.write(buf);
       if (discs.active()) {
         buf.clear();
@@ -160,8 +188,25 @@ int execute_run(const RunPlan& plan) {
         discs.write(buf);
       }
     };
+    // stress= and contacts= blocks at step 0 and at multiples of their intervals.
+    auto write_blocks = [&](uint64_t at) {
+      if (stress.active() && at % plan.stress_every == 0) {
+        buf.clear();
+        append_stress_rows(buf, w, stress_buf);
+        stress.write(buf);
+      }
+      if (contacts.active() && at % plan.contacts_every == 0) {
+        buf.clear();
+        append_contact_rows(buf, w);
+        contacts.write(buf);
+        // The next block's dissipation covers the time since this one.
+        check(dem_reset_contact_dissipation(w), "dem_reset_contact_dissipation", at);
+      }
+    };
     series.write(std::string(kSeriesHeader) + "\n");
     if (discs.active()) discs.write(std::string(kDiscsHeader) + "\n");
+    if (stress.active()) stress.write(std::string(kStressHeader) + "\n");
+    if (contacts.active()) contacts.write(std::string(kContactsHeader) + "\n");
 
     dem_stats stats;
     check(dem_get_stats(w, &stats), "dem_get_stats", 0);
@@ -171,6 +216,7 @@ int execute_run(const RunPlan& plan) {
       return static_cast<double>(step - dem_phase_start_step(w)) * dt;
     };
     write_rows();
+    write_blocks(step);
     uint64_t last_row = step;
     bool capped = false;
     for (;;) {
@@ -188,12 +234,15 @@ int execute_run(const RunPlan& plan) {
         write_rows();
         last_row = step;
       }
+      write_blocks(step);
       progress.tick(step, static_cast<double>(step) * dt, phase,
                     phase == DEM_PHASE_SHEAR ? shear_elapsed() : 0.0, plan.shear_time);
     }
     if (last_row != step) write_rows();
     series.finish();
     discs.finish();
+    stress.finish();
+    contacts.finish();
     progress.clear();
     if (capped) {
       throw RunError("max_steps=" + std::to_string(plan.max_steps) +

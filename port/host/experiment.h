@@ -23,14 +23,18 @@ struct RunPlan {
   uint32_t output_every = 1;
   uint64_t max_steps = 0;
   std::string discs_path;       // "" : no per-disc output
+  std::string stress_path;      // "" : no stress output
+  std::string contacts_path;    // "" : no contacts output
+  uint32_t stress_every = 10;
+  uint32_t contacts_every = 10;
 };
 
 // Checks cross-key constraints and reads init=FILE. Throws UsageError.
 RunPlan plan_run(const Settings& settings);
 
-// Runs the plan: CSV on stdout (and discs=FILE), then the kernel's warnings on
+// Runs the plan: CSV on stdout (and discs=, stress=, contacts=FILE), then the kernel's warnings on
 // stderr. Throws UsageError for a problem found before any output (an unwritable
-// discs file, an init disc the kernel refuses) and RunError when building the world
+// output file, an init disc the kernel refuses) and RunError when building the world
 // fails. Once output has started, a failure is reported on stderr (message, then
 // warnings) and the result is kExitRunError; success returns 0.
 int execute_run(const RunPlan& plan);

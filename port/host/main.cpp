@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "csv_out.h"
 #include "errors.h"
 #include "experiment.h"
 #include "keys.h"
@@ -21,6 +22,25 @@ void print_usage(std::FILE* out) {
       out);
 }
 
+// "  what:" then the header's columns, wrapped to lines of at most 80 characters.
+void print_columns(std::FILE* out, const char* what, const char* header) {
+  std::fprintf(out, "  %s:\n", what);
+  std::string line = "    ";
+  for (const char* p = header;;) {
+    const char* comma = std::strchr(p, ',');
+    std::string word(p, comma ? static_cast<size_t>(comma - p) : std::strlen(p));
+    if (comma) word += ',';
+    if (line.size() + word.size() > 80 && line.size() > 4) {
+      std::fprintf(out, "%s\n", line.c_str());
+      line = "    ";
+    }
+    line += word;
+    if (!comma) break;
+    p = comma + 1;
+  }
+  std::fprintf(out, "%s\n", line.c_str());
+}
+
 void print_help(std::FILE* out) {
   print_usage(out);
   std::fputs(
@@ -30,13 +50,19 @@ void print_help(std::FILE* out) {
       "+U, top wall -U) for shear_time. With no keys it runs the paper's case (seed 1,\n"
       "U 5, box 20 -> 14, constants (15), 3 s of shear).\n"
       "\n"
-      "stdout: step,t,phase,n_discs,n_contacts,n_wall_contacts,n_sliding,kinetic_energy,\n"
-      "        max_speed,wall_{left,right}_x,wall_{bottom,top}_y,f{x,y}_{left,right,bottom,top}\n"
-      "        (forces the discs exert on each wall), a row every output_every steps.\n"
-      "\n"
       "keys (key=default  meaning):\n",
       out);
   demsim::print_key_help(out);
+  std::fputs(
+      "\n"
+      "columns (README.md explains each one, its units and signs; wall forces are those\n"
+      "the discs exert on the walls; stresses are tension positive):\n",
+      out);
+  print_columns(out, "stdout, every output_every steps and the last step", demsim::kSeriesHeader);
+  print_columns(out, "discs=FILE, with each stdout row", demsim::kDiscsHeader);
+  print_columns(out, "stress=FILE, at step 0 and multiples of stress_every", demsim::kStressHeader);
+  print_columns(out, "contacts=FILE, at step 0 and multiples of contacts_every",
+                demsim::kContactsHeader);
 }
 
 int run_command(int argc, char** argv) {
