@@ -13,8 +13,8 @@ failed=0
 ok()  { echo "ok   $1"; passed=$((passed + 1)); }
 bad() { echo "FAIL $1${2:+: $2}"; failed=$((failed + 1)); }
 
-HEADER='step,t,phase,n_discs,n_contacts,n_wall_contacts,n_sliding,kinetic_energy,max_speed,wall_left_x,wall_right_x,wall_bottom_y,wall_top_y,fx_left,fy_left,fx_right,fy_right,fx_bottom,fy_bottom,fx_top,fy_top,sxx_box,sxy_box,syx_box,syy_box,w_walls,e_kinetic,e_elastic,d_friction_dd,d_friction_dw,d_viscous,e_residual,friction_rate'
-NCOLS=33
+HEADER='step,t,phase,n_discs,n_contacts,n_wall_contacts,n_sliding,kinetic_energy,max_speed,wall_left_x,wall_right_x,wall_bottom_y,wall_top_y,fx_left,fy_left,fx_right,fy_right,fx_bottom,fy_bottom,fx_top,fy_top,sxx_box,sxy_box,syx_box,syy_box,w_walls,e_kinetic,e_elastic,d_friction_dd,d_friction_dw,d_viscous,e_residual,friction_rate,e_initial'
+NCOLS=34
 DISCS_HEADER='step,t,id,x,y,theta,vx,vy,omega,r'
 STRESS_HEADER='step,t,id,x,y,r,s11,s12,s21,s22,p1,p2,compression_angle'
 CONTACTS_HEADER='step,t,i,j,kind,cx,cy,nx,ny,overlap,fn,fs,sliding,dissipation'
@@ -88,12 +88,12 @@ msg=$(awk -F, "$AWK_FUNCS"'
   END { if (!moved) { print "friction_rate is 0 everywhere"; exit 1 } }' run.csv)
 if [ $? -eq 0 ]; then ok "friction_rate = finite difference of d_friction_dd + d_friction_dw"; else bad "friction_rate = finite difference of d_friction_dd + d_friction_dw" "$msg"; fi
 # e_residual = w_walls - (e_kinetic + e_elastic - e_initial) - d_friction_dd - d_friction_dw - d_viscous,
-# e_initial = e_kinetic + e_elastic of the step-0 row (RSA: discs at rest, no overlaps).
+# e_initial (its own column) = e_kinetic + e_elastic of the step-0 row: the ledger starts there.
 msg=$(awk -F, "$AWK_FUNCS"'
   NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
   { ek = $c["e_kinetic"]; ee = $c["e_elastic"]; w = $c["w_walls"]
-    if (NR == 2) e0 = ek + ee
-    e = w - (ek + ee - e0) - $c["d_friction_dd"] - $c["d_friction_dw"] - $c["d_viscous"]
+    if (NR == 2 && !rel_ok($c["e_initial"], ek + ee, 1e-12)) { print "e_initial " $c["e_initial"] " is not the step-0 energy " ek + ee; exit 1 }
+    e = w - (ek + ee - $c["e_initial"]) - $c["d_friction_dd"] - $c["d_friction_dw"] - $c["d_viscous"]
     if (abs($c["e_residual"] - e) > 1e-9 * abs(w) && abs($c["e_residual"] - e) > 1e-9) {
       print "line " NR ": " $c["e_residual"] " vs " e; exit 1 }
     if (!rel_ok($c["kinetic_energy"], ek, 1e-12)) { print "line " NR ": kinetic_energy " $c["kinetic_energy"] " e_kinetic " ek; exit 1 }

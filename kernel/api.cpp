@@ -92,6 +92,14 @@ dem_status check_disc_def(const WorldD& w, const dem_disc_def* d, double* out_in
   return DEM_OK;
 }
 
+// The near-pair list is a cache of the positions, not state: a reader rebuilds it when a
+// change (or the absence of any step yet) left it stale, so it sees every contact.
+// Results never depend on when the list was built.
+dem_status ensure_list(const WorldD* w) {
+  if (w->list_valid) return DEM_OK;
+  return rebuild_pairs(*const_cast<WorldD*>(w));
+}
+
 void write_disc(WorldD& w, uint32_t id, const dem_disc_def* d, double inertia) {
   const uint8_t keep_mask = w.wall_mask[id];
   const double keep_fs[kWalls] = {w.wall_fs[id][0], w.wall_fs[id][1], w.wall_fs[id][2], w.wall_fs[id][3]};
@@ -436,11 +444,7 @@ dem_status dem_get_stats(const dem_world* h, dem_stats* out) {
   out->n_sliding = w->n_sliding;
   out->n_pairs = w->np;
   out->n_rebuilds = w->n_rebuilds;
-  double ke = 0.0;
-  for (uint32_t i = 0; i < w->n; ++i) {
-    const Body<double>& b = w->body[i];
-    ke += 0.5 * w->mass[i] * (b.vx * b.vx + b.vy * b.vy) + 0.5 * w->inertia[i] * (b.w * b.w);
-  }
+  const double ke = kinetic_energy(*w);
   double s2 = 0.0;
   for (uint32_t i = 0; i < w->n; ++i) s2 = num_max(s2, disc_speed2(w->body[i]));
   out->kinetic_energy = ke;
@@ -463,12 +467,14 @@ dem_status dem_contact_next(const dem_world* h, dem_contact_cursor* cur, dem_con
   } else if (cur->stamp != w->epoch) {
     return DEM_ERR_STATE;
   }
+  const dem_status ls = ensure_list(w);
+  if (ls != DEM_OK) return ls;
   ContactGeom<double> g;
   if (cur->stage == 0) {
     while (cur->index < w->np) {
       const uint32_t k = cur->index++;
       double aj;
-      if (!(w->pair_flags[k] & kTouching) || !pair_contact(*w, k, &g, &aj)) continue;
+      if (!pair_contact(*w, k, &g, &aj)) continue;
       const PairIJ pr = w->pairs[w->cur][k];
       const Body<double>& a = w->body[pr.i];
       out->kind = DEM_CONTACT_DISC;
@@ -493,7 +499,7 @@ dem_status dem_contact_next(const dem_world* h, dem_contact_cursor* cur, dem_con
       const uint32_t i = cur->index / kWalls;
       const int k = static_cast<int>(cur->index % kWalls);
       ++cur->index;
-      if (!(w->wall_mask[i] & (1u << k)) || !wall_contact_geom(*w, i, k, &g)) continue;
+      if (!wall_contact_geom(*w, i, k, &g)) continue;
       const Body<double>& b = w->body[i];
       out->kind = DEM_CONTACT_WALL;
       out->i = i;
@@ -529,6 +535,8 @@ dem_status dem_get_stresses(const dem_world* h, dem_stress* out, uint32_t count)
   if (!w) return world_error(h);
   if (!out && w->n > 0) return DEM_ERR_NULL;
   if (count < w->n) return DEM_ERR_BUFFER;
+  const dem_status ls = ensure_list(w);
+  if (ls != DEM_OK) return ls;
   disc_stresses(*w, out);
   return DEM_OK;
 }
@@ -545,6 +553,8 @@ dem_status dem_get_ledger(const dem_world* h, dem_ledger* out) {
   const WorldD* w = as_world(h);
   if (!w) return world_error(h);
   if (!out) return DEM_ERR_NULL;
+  const dem_status ls = ensure_list(w);
+  if (ls != DEM_OK) return ls;
   const Ledger<double>& L = w->ledger;
   const bool on = L.started != 0;
   out->start_step = on ? L.start_step : w->step;

@@ -268,8 +268,9 @@ typedef struct dem_contact {
                          dem_reset_contact_dissipation, whichever is later */
 } dem_contact;
 
-/* Iterate the contacts of the last force evaluation: disc-disc pairs in (i, j) order,
- * then disc-wall contacts in (disc, wall) order. Start with a zeroed cursor; each call
+/* Iterate the contacts of the current positions (those of the last force evaluation,
+ * or of the initial state before any step, when tangential forces are still 0):
+ * disc-disc pairs in (i, j) order, then disc-wall contacts in (disc, wall) order. Start with a zeroed cursor; each call
  * returns DEM_OK and fills *out, or DEM_END. Stepping the world during an iteration
  * makes the next call return DEM_ERR_STATE. */
 typedef struct dem_contact_cursor {

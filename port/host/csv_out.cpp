@@ -17,7 +17,7 @@ const char* const kSeriesHeader =
     "fx_left,fy_left,fx_right,fy_right,fx_bottom,fy_bottom,fx_top,fy_top,"
     "sxx_box,sxy_box,syx_box,syy_box,"
     "w_walls,e_kinetic,e_elastic,d_friction_dd,d_friction_dw,d_viscous,e_residual,"
-    "friction_rate";
+    "friction_rate,e_initial";
 
 const char* const kDiscsHeader = "step,t,id,x,y,theta,vx,vy,omega,r";
 
@@ -93,6 +93,7 @@ void append_series_row(std::string& out, const dem_world* w, SeriesMemory& mem) 
   const double friction = L.d_friction_dd + L.d_friction_dw;
   const double rate = mem.have_prev ? (friction - mem.friction) / (s.time - mem.t) : 0.0;
   field(out, rate);
+  field(out, L.e_initial);
   out += '\n';
   mem.have_prev = true;
   mem.t = s.time;
