@@ -198,6 +198,7 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
   p.ck = params->ck;
   p.cv = params->cv;
   p.cv_rot = params->cv_rot;
+  p.inv_cs = params->cs > 0.0 ? 1.0 / params->cs : 0.0;
   p.skin = params->skin;
   p.cell_size = params->cell_size;
   p.period = params->box_right - params->box_left;

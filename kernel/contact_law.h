@@ -39,10 +39,12 @@ inline R lever_arm(R r, R h) {
 
 // Incremental tangential force with the Coulomb cap. vt is the tangential slip rate
 // (v_i - v_j).t + omega_i a_i + omega_j a_j; returns Fs, sets *sliding and, when
-// sliding, adds the exact plastic work of the step, cap (|Fs*| - cap) / cs (the slip
-// beyond the elastic part, at the force cap; MODEL.md "Energy"), to *plastic.
+// sliding, sets *plastic to the exact plastic work of the step, cap (|Fs*| - cap) / cs
+// (the slip beyond the elastic part, at the force cap; MODEL.md "Energy"), computed with
+// inv_cs = 1/cs (a measurement: a multiplication is cheaper than a division per sliding
+// contact, and the dynamics never read it).
 template <class R>
-inline R tangential_force(R fs_old, R vt, R dt, R cs, R cap, bool* sliding, R* plastic) {
+inline R tangential_force(R fs_old, R vt, R dt, R cs, R inv_cs, R cap, bool* sliding, R* plastic) {
   const R dd = dt * vt;
   const R trial = fs_old - cs * dd;
   const R mag = Num<R>::abs(trial);
@@ -51,7 +53,7 @@ inline R tangential_force(R fs_old, R vt, R dt, R cs, R cap, bool* sliding, R* p
     return trial;
   }
   *sliding = true;
-  *plastic = cap * (mag - cap) / cs;  // mag > cap >= 0 implies cs > 0 or fs_old != 0
+  *plastic = cap * (mag - cap) * inv_cs;  // sliding needs cs > 0: with cs = 0, |Fs*| = 0
   return trial < R(0) ? -cap : cap;
 }
 

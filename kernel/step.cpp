@@ -105,7 +105,7 @@ struct PassCounts {
 
 template <class R, bool kPeriodic, int kLaw, int kLever>
 void pair_pass(World<R>& w, PassCounts<R>* pc) {
-  const R dt = w.p.dt, cn = w.p.cn, cs = w.p.cs, ck = w.p.ck;
+  const R dt = w.p.dt, cn = w.p.cn, cs = w.p.cs, ck = w.p.ck, inv_cs = w.p.inv_cs;
   const R period = w.p.period, half = period * Num<R>::from_double(0.5);
   const PairIJ* pairs = w.pairs[w.cur];
   R* pfs = w.pair_fs[w.cur];
@@ -151,7 +151,7 @@ void pair_pass(World<R>& w, PassCounts<R>* pc) {
     const R vt = (dvy * nx - dvx * ny) + a.w * ai + b.w * aj;
     bool slide;
     R work = R(0);
-    const R fs = tangential_force(pfs[k], vt, dt, cs, ck * fn, &slide, &work);
+    const R fs = tangential_force(pfs[k], vt, dt, cs, inv_cs, ck * fn, &slide, &work);
     pfs[k] = fs;
     flags[k] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
     ++contacts;
@@ -197,7 +197,7 @@ inline void wall_contact(World<R>& w, uint32_t i, R h, uint8_t* mask, PassCounts
   const R vt = vt_lin + b.w * a;
   bool slide;
   R work = R(0);
-  const R fs = tangential_force(w.wall_fs[i][kWall], vt, w.p.dt, w.p.cs, w.p.ck * fn, &slide, &work);
+  const R fs = tangential_force(w.wall_fs[i][kWall], vt, w.p.dt, w.p.cs, w.p.inv_cs, w.p.ck * fn, &slide, &work);
   w.wall_fs[i][kWall] = fs;
   *mask |= static_cast<uint8_t>((1u << kWall) | (slide ? 16u << kWall : 0u));
   ++pc->wall_contacts;

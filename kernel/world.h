@@ -59,6 +59,7 @@ struct Wall {
 template <class R>
 struct Params {      // dem_params converted to R, plus derived constants
   R dt, cn, cs, ck, cv, cv_rot;
+  R inv_cs;          // 1 / cs (0 when cs = 0: frictionless, never sliding)
   R skin, cell_size;
   R period;          // box_right - box_left when periodic
   int integrator, normal_law, lever, periodic_x, number;
