@@ -546,9 +546,16 @@ TEST(Abi, RefusedCallsChangeNothing) {
 // add nothing. Filling 1e5 discs one by one is fast (~1e5 checked appends).
 TEST(Abi, CapacityOfDiscs) {
   TestWorld& tw = shared_world();
-  ASSERT_EQ(tw.init(dem_default_params()), DEM_OK);
+  // Tiny discs on a grid with a small skin: no near pairs, so the readers used by the
+  // snapshots can list the (empty) contacts within DEM_MAX_PAIRS.
+  dem_params p = dem_default_params();
+  p.skin = 1e-3;
+  ASSERT_EQ(tw.init(p), DEM_OK);
   dem_disc_def tiny = disc_def(0.5, 0.5, 0.01);
+  const uint32_t side = 400;  // 400 x 400 grid points, spacing 0.0475 > 2 r + skin
   for (uint32_t i = 0; i + 5 < DEM_MAX_DISCS; ++i) {
+    tiny.x = 0.5 + 0.0475 * (i % side);
+    tiny.y = 0.5 + 0.0475 * (i / side);
     ASSERT_EQ(dem_add_disc(tw, &tiny, nullptr), DEM_OK) << i;
   }
   ASSERT_EQ(dem_disc_count(tw), uint32_t(DEM_MAX_DISCS - 5));

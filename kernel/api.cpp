@@ -217,7 +217,7 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
   for (int k = 0; k < kWalls; ++k) {
     Wall<double>& wall = w.walls[k];
     wall.pos = pos[k];
-    wall.ux = wall.uy = wall.target = wall.fx = wall.fy = 0.0;
+    wall.ux = wall.uy = wall.target = wall.fx = wall.fy = wall.moved = 0.0;
     wall.has_target = 0;
     wall.present = !(params->periodic_x && (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT));
   }

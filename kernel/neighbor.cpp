@@ -205,7 +205,6 @@ dem_status rebuild_pairs(World<R>& w) {
   w.rebuild_limit2 = lim * lim;
   w.pred_disp2 = max_step2;
   w.list_valid = 1;
-  ++w.n_rebuilds;
   return DEM_OK;
 }
 

@@ -82,6 +82,7 @@ void move_walls(World<R>& w) {
     if (wall.has_target) {
       if ((u > R(0) && pos > wall.target) || (u < R(0) && pos < wall.target)) pos = wall.target;
     }
+    wall.moved = pos - wall.pos;  // the ledger books the normal work over the actual move
     wall.pos = pos;
   }
 }
@@ -305,14 +306,20 @@ bool force_pass_t(World<R>& w) {
   w.n_sliding = pc.sliding;
   if (pc.deep) raise_warning(w, DEM_WARN_DEEP_OVERLAP);
   // Ledger: friction of this step, and the work of the wall forces F_w (on the discs,
-  // the opposite of the stored reaction) over the surface velocity of each wall.
+  // the opposite of the stored reaction): the normal part over the wall's actual move
+  // this step (a compaction stops exactly on its target), the tangential part over the
+  // belt's travel u_t dt.
   Ledger<R>& L = w.ledger;
   R ww = R(0);
   for (int k = 0; k < kWalls; ++k) {
     const Wall<R>& wall = w.walls[k];
-    if (wall.present) ww = ww - (wall.fx * wall.ux + wall.fy * wall.uy);
+    if (!wall.present) continue;
+    const bool vertical = k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT;
+    const R fn = vertical ? wall.fx : wall.fy, ft = vertical ? wall.fy : wall.fx;
+    const R ut = vertical ? wall.uy : wall.ux;
+    ww = ww - (fn * wall.moved + ft * (ut * w.p.dt));
   }
-  L.step_w_walls = ww * w.p.dt;
+  L.step_w_walls = ww;
   L.step_d_dd = pc.plastic_dd;
   L.step_d_dw = pc.plastic_dw;
   L.w_walls = L.w_walls + L.step_w_walls;
@@ -382,6 +389,7 @@ dem_status world_step(World<R>& w) {
   if (!w.list_valid || !(w.pred_disp2 < w.rebuild_limit2)) {
     const dem_status s = rebuild_pairs(w);
     if (s != DEM_OK) return s;
+    ++w.n_rebuilds;  // counted here: a reader's rebuild of a stale list is not a step's
   }
   if (!w.ledger.started) ledger_start(w);  // after the rebuild: every contact is listed
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;

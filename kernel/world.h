@@ -52,6 +52,7 @@ struct Wall {
   R ux, uy;          // velocity: normal part moves the line, tangential part is a belt
   R target;          // compaction target position (when has_target)
   R fx, fy;          // force the discs exert on the wall, last force pass
+  R moved;           // normal displacement of the last step's move
   uint8_t has_target;
   uint8_t present;
 };

@@ -318,8 +318,9 @@ dem_status dem_get_box_stress(const dem_world* w, double out[4]);
  *                work of the viscous force of step n over the kick around it (not booked
  *                for a disc on its first kick after dem_add_disc / dem_set_disc, whose
  *                a = 0 holds no viscous force);
- *   w_walls    = sum over steps of dt sum_walls F_w . u_w, F_w the force of wall w on the
- *                discs at the force pass, u_w its surface velocity (normal and belt). */
+ *   w_walls    = sum over steps of sum_walls F_w . (normal move of the step + belt speed
+ *                x dt), F_w the force of wall w on the discs at the force pass (the normal
+ *                move is u_n dt, or less on the step a compaction reaches its target). */
 typedef struct dem_ledger {
   uint64_t start_step;  /* step at which the ledger started */
   double w_walls, e_kinetic, e_elastic, e_initial;
