@@ -7,6 +7,7 @@
 #include "measure.h"
 #include "neighbor.h"
 #include "prepare.h"
+#include "snapshot.h"
 #include "step.h"
 #include "world.h"
 
@@ -119,6 +120,52 @@ void write_disc(WorldD& w, uint32_t id, const dem_disc_def* d, double inertia) {
   ++w.epoch;
 }
 
+// The world's computing parameters from its definition (init and snapshot load).
+void params_from_def(WorldD& w, const dem_params& d) {
+  w.def = d;
+  Params<double>& p = w.p;
+  p.dt = d.dt;
+  p.cn = d.cn;
+  p.cs = d.cs;
+  p.ck = d.ck;
+  p.cv = d.cv;
+  p.cv_rot = d.cv_rot;
+  p.inv_cs = d.cs > 0.0 ? 1.0 / d.cs : 0.0;
+  p.skin = d.skin;
+  p.cell_size = d.cell_size;
+  p.period = d.box_right - d.box_left;
+  p.integrator = enum_int(d.integrator);
+  p.normal_law = enum_int(d.normal_law);
+  p.lever = enum_int(d.lever);
+  p.periodic_x = d.periodic_x;
+  p.number = enum_int(d.number);
+  p.seed = d.seed;
+}
+
+// Caches and bookkeeping that are not state, as after init (list rebuilt next step).
+void reset_caches(WorldD& w) {
+  w.epoch = 1;
+  w.list_valid = 0;
+  w.skin_used = w.p.skin;
+  w.rebuild_limit2 = 0.0;
+  w.pred_disp2 = 0.0;
+  w.n_rebuilds = 0;
+  w.max_speed2 = 0.0;
+  for (uint32_t i = 0; i < w.n; ++i) w.disp_x[i] = w.disp_y[i] = 0.0;
+}
+
+// MXCSR's flush-to-zero (bit 15) and denormals-are-zero (bit 6): either makes results
+// differ from a standard IEEE machine. (Other targets: no known flag to read.)
+bool fp_env_standard() {
+#if defined(__x86_64__) || (defined(__i386__) && defined(__SSE2__))
+  uint32_t csr = 0;
+  __asm__ volatile("stmxcsr %0" : "=m"(csr));
+  return (csr & ((1u << 15) | (1u << 6))) == 0;
+#else
+  return true;
+#endif
+}
+
 }  // namespace
 
 extern "C" {
@@ -137,6 +184,8 @@ const char* dem_status_str(dem_status s) {
     case DEM_ERR_STATE: return "the call is not valid in the world's current state";
     case DEM_ERR_GEOMETRY: return "a disc lies outside the box, or the periodic box is too narrow";
     case DEM_ERR_UNSTABLE: return "the state became non-finite (unstable run): the world is halted";
+    case DEM_ERR_CORRUPT: return "the snapshot is truncated, padded or fails its checksum";
+    case DEM_ERR_VERSION: return "the snapshot has another format version or number type";
     case DEM_STATUS_COUNT: break;
   }
   return "unknown status";
@@ -188,26 +237,9 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
 
   WorldD& w = *static_cast<WorldD*>(mem);
   w.magic = 0;  // not a world until fully written
-  w.number = params->number;
+  w.number = enum_int(params->number);
   w.epoch = 1;
-  w.def = *params;
-  Params<double>& p = w.p;
-  p.dt = params->dt;
-  p.cn = params->cn;
-  p.cs = params->cs;
-  p.ck = params->ck;
-  p.cv = params->cv;
-  p.cv_rot = params->cv_rot;
-  p.inv_cs = params->cs > 0.0 ? 1.0 / params->cs : 0.0;
-  p.skin = params->skin;
-  p.cell_size = params->cell_size;
-  p.period = params->box_right - params->box_left;
-  p.integrator = params->integrator;
-  p.normal_law = params->normal_law;
-  p.lever = params->lever;
-  p.periodic_x = params->periodic_x;
-  p.number = params->number;
-  p.seed = params->seed;
+  params_from_def(w, *params);
   w.n = 0;
   w.any_unforced = 0;
   w.r_bound = 0.0;
@@ -227,7 +259,7 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
   w.np = 0;
   w.cur = 0;
   w.list_valid = 0;
-  w.skin_used = p.skin;
+  w.skin_used = w.p.skin;
   w.rebuild_limit2 = 0.0;
   w.pred_disp2 = 0.0;
   w.n_rebuilds = 0;
@@ -238,6 +270,7 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
   w.warning_step[0] = w.warning_step[1] = 0;
   w.halted = DEM_OK;
   w.ledger = Ledger<double>{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  if (!fp_env_standard()) w.warnings = DEM_WARN_FP_ENV;  // raised at step 0
   w.magic = kWorldMagic;
   *out = reinterpret_cast<dem_world*>(&w);
   return DEM_OK;
@@ -574,5 +607,60 @@ dem_status dem_get_ledger(const dem_world* h, dem_ledger* out) {
                     out->d_friction_dw - out->d_viscous;
   return DEM_OK;
 }
+
+dem_status dem_state_hash(const dem_world* h, uint64_t* out) {
+  const WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!out) return DEM_ERR_NULL;
+  *out = state_hash(*w);
+  return DEM_OK;
+}
+
+dem_status dem_snapshot_size(const dem_world* h, size_t* out) {
+  const WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!out) return DEM_ERR_NULL;
+  *out = static_cast<size_t>(snapshot_size(*w));
+  return DEM_OK;
+}
+
+dem_status dem_snapshot_save(const dem_world* h, void* buf, size_t cap, size_t* out_written) {
+  const WorldD* w = as_world(h);
+  if (!w) return world_error(h);
+  if (!buf) return DEM_ERR_NULL;
+  const uint64_t need = snapshot_size(*w);
+  if (cap < need) return DEM_ERR_BUFFER;
+  snapshot_write(*w, static_cast<uint8_t*>(buf), need);
+  if (out_written) *out_written = static_cast<size_t>(need);
+  return DEM_OK;
+}
+
+dem_status dem_snapshot_load(void* mem, size_t bytes, const void* snap, size_t len, dem_world** out) {
+  if (!mem || !snap || !out) return DEM_ERR_NULL;
+  if (bytes < sizeof(WorldD) || reinterpret_cast<uintptr_t>(mem) % alignof(WorldD) != 0) return DEM_ERR_BUFFER;
+  const uint8_t* in = static_cast<const uint8_t*>(snap);
+  dem_status s = snapshot_header(in, len);
+  if (s != DEM_OK) return s;
+  dem_params def;
+  s = snapshot_params(in, len, &def);
+  if (s != DEM_OK) return s;
+  s = check_params(&def);
+  if (s != DEM_OK) return DEM_ERR_CORRUPT;  // a checksummed snapshot with a bad definition
+  WorldD& w = *static_cast<WorldD*>(mem);
+  s = snapshot_read(w, in, len, false);  // checks everything, writes nothing
+  if (s != DEM_OK) return s;
+  w.magic = 0;
+  w.number = enum_int(def.number);
+  s = snapshot_read(w, in, len, true);
+  if (s != DEM_OK) return s;  // cannot happen after the same pass succeeded
+  params_from_def(w, w.def);
+  w.cur = 0;
+  reset_caches(w);
+  w.magic = kWorldMagic;
+  *out = reinterpret_cast<dem_world*>(&w);
+  return DEM_OK;
+}
+
+int dem_fp_env_ok(void) { return fp_env_standard() ? 1 : 0; }
 
 }  // extern "C"

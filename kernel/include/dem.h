@@ -46,6 +46,8 @@ typedef enum dem_status {
   DEM_ERR_STATE,        /* the call is not valid in the world's current state */
   DEM_ERR_GEOMETRY,     /* a disc outside the box, or a periodic box too narrow */
   DEM_ERR_UNSTABLE,     /* the run became non-finite: the world is halted */
+  DEM_ERR_CORRUPT,      /* a snapshot is truncated, padded or fails its checksum */
+  DEM_ERR_VERSION,      /* a snapshot of another format version or number type */
   DEM_STATUS_COUNT
 } dem_status;
 
@@ -228,7 +230,9 @@ dem_status dem_step(dem_world* w, uint32_t n, uint32_t* out_done);
 /* ---- Diagnostics --------------------------------------------------------------------- */
 enum {
   DEM_WARN_DEEP_OVERLAP = 1u, /* an overlap exceeded a disc radius: the run is unstable */
-  DEM_WARN_REST_TIMEOUT = 2u  /* the rest phase ended on rest_max_time, not at rest */
+  DEM_WARN_REST_TIMEOUT = 2u, /* the rest phase ended on rest_max_time, not at rest */
+  DEM_WARN_FP_ENV = 4u        /* at init, the floating-point unit flushed subnormals
+                                 (FTZ/DAZ): results will not match other machines */
 };
 
 typedef struct dem_stats {
@@ -330,6 +334,31 @@ typedef struct dem_ledger {
 } dem_ledger;
 
 dem_status dem_get_ledger(const dem_world* w, dem_ledger* out);
+
+/* ---- Bit-exact replay: state hash and snapshots -------------------------------------- */
+/* A 64-bit hash of the complete state, field by field in a defined order (not raw
+ * memory): the definition, step, PRNG, walls, protocol, warnings, ledger, every disc
+ * variable and constant, wall-contact histories, and every disc-disc contact with
+ * history in (i, j) order. Caches (near-pair list, skin in use, cell grid) are not part
+ * of the state, so the hash does not depend on the cell size, skin or capacities; nor
+ * are the per-contact dissipation counters, which a caller may reset. */
+dem_status dem_state_hash(const dem_world* w, uint64_t* out);
+
+/* Snapshots: the complete state (the hash's fields plus the dissipation counters) in a
+ * versioned, checksummed, little-endian byte format. dem_snapshot_size gives the bytes
+ * needed now (it grows with discs and contacts). */
+dem_status dem_snapshot_size(const dem_world* w, size_t* out_bytes);
+/* Refused with DEM_ERR_BUFFER (nothing written) when cap < the size. */
+dem_status dem_snapshot_save(const dem_world* w, void* buf, size_t cap, size_t* out_written);
+/* A world in mem (as dem_world_init) from a snapshot of len bytes. Continuing from it
+ * gives exactly the steps, hashes and outputs of the uninterrupted run. A truncated,
+ * corrupted or wrong-version snapshot is refused (DEM_ERR_CORRUPT, DEM_ERR_VERSION; its
+ * definition is checked like dem_world_init's) and mem is not written. */
+dem_status dem_snapshot_load(void* mem, size_t bytes, const void* snap, size_t len, dem_world** out);
+
+/* DEM_WARN_FP_ENV's test, for the caller: 1 when the floating-point environment is the
+ * one the determinism contract needs (no flush-to-zero, no denormals-are-zero). */
+int dem_fp_env_ok(void);
 
 #ifdef __cplusplus
 }

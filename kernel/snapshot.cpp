@@ -1,0 +1,251 @@
+// snapshot.cpp - the state hash and snapshots, both walking visit_state (state.h).
+//
+// Snapshot layout, every number little-endian whatever the host:
+//   0   "DEMSNAP1"            8 bytes
+//   8   version (1)           u32
+//   12  number type           u32 (dem_number)
+//   16  payload length L      u64
+//   24  payload               L bytes: the fields of visit_state in order; reals as
+//                             their 64-bit patterns, u8/u32/i32/u64 at their widths
+//   24+L checksum             u64: state_hash64 of bytes [0, 24+L)
+#include "snapshot.h"
+
+#include "state.h"
+
+namespace dem {
+
+namespace {
+
+constexpr uint8_t kMagic[8] = {'D', 'E', 'M', 'S', 'N', 'A', 'P', '1'};
+constexpr uint32_t kVersion = 1;
+constexpr uint64_t kHeader = 24, kTrailer = 8;
+
+inline uint64_t rotl(uint64_t v, int k) { return (v << k) | (v >> (64 - k)); }
+
+// Word-wise hash: integer operations only, so the same on every platform.
+struct Hash64 {
+  uint64_t h = 0x243F6A8885A308D3ull;
+  uint64_t words = 0;
+  void word(uint64_t v) {
+    h = rotl(h ^ (v * 0x9E3779B97F4A7C15ull), 29) * 0xBF58476D1CE4E5B9ull;
+    ++words;
+  }
+  uint64_t final() const {
+    uint64_t z = h ^ words;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+};
+
+template <class R>
+inline uint64_t real_bits(R v) {
+  uint64_t u;
+  static_assert(sizeof(R) == 8, "reals are 64-bit");
+  __builtin_memcpy(&u, &v, 8);
+  return u;
+}
+
+inline uint64_t f64_bits(double v) { return real_bits(v); }
+
+template <class R>
+struct HashVisitor {
+  static constexpr bool kLoads = false;
+  bool store() const { return false; }
+  bool ok() const { return true; }
+  Hash64 h;
+  void u64(uint64_t& v) { h.word(v); }
+  void u32(uint32_t& v) { h.word(v); }
+  void u8(uint8_t& v) { h.word(v); }
+  void i32(int32_t& v) { h.word(static_cast<uint32_t>(v)); }
+  void f64(double& v) { h.word(f64_bits(v)); }
+  void real(R& v) { h.word(real_bits(v)); }
+  void measure(R&) {}
+  void count(uint32_t& n, uint32_t) { h.word(n); }
+  void contact(uint32_t& i, uint32_t& j, uint32_t) {
+    h.word(i);
+    h.word(j);
+  }
+};
+
+template <class R>
+struct SizeVisitor {
+  static constexpr bool kLoads = false;
+  bool store() const { return false; }
+  bool ok() const { return true; }
+  uint64_t bytes = 0;
+  void u64(uint64_t&) { bytes += 8; }
+  void u32(uint32_t&) { bytes += 4; }
+  void u8(uint8_t&) { bytes += 1; }
+  void i32(int32_t&) { bytes += 4; }
+  void f64(double&) { bytes += 8; }
+  void real(R&) { bytes += 8; }
+  void measure(R&) { bytes += 8; }
+  void count(uint32_t&, uint32_t) { bytes += 4; }
+  void contact(uint32_t&, uint32_t&, uint32_t) { bytes += 8; }
+};
+
+inline void put_le(uint8_t* p, uint64_t v, int nbytes) {
+  for (int k = 0; k < nbytes; ++k) p[k] = static_cast<uint8_t>(v >> (8 * k));
+}
+inline uint64_t get_le(const uint8_t* p, int nbytes) {
+  uint64_t v = 0;
+  for (int k = 0; k < nbytes; ++k) v |= static_cast<uint64_t>(p[k]) << (8 * k);
+  return v;
+}
+
+template <class R>
+struct WriteVisitor {
+  static constexpr bool kLoads = false;
+  bool store() const { return false; }
+  bool ok() const { return true; }
+  uint8_t* p;
+  void put(uint64_t v, int nb) {
+    put_le(p, v, nb);
+    p += nb;
+  }
+  void u64(uint64_t& v) { put(v, 8); }
+  void u32(uint32_t& v) { put(v, 4); }
+  void u8(uint8_t& v) { put(v, 1); }
+  void i32(int32_t& v) { put(static_cast<uint32_t>(v), 4); }
+  void f64(double& v) { put(f64_bits(v), 8); }
+  void real(R& v) { put(real_bits(v), 8); }
+  void measure(R& v) { put(real_bits(v), 8); }
+  void count(uint32_t& n, uint32_t) { put(n, 4); }
+  void contact(uint32_t& i, uint32_t& j, uint32_t) {
+    put(i, 4);
+    put(j, 4);
+  }
+};
+
+// Reads a payload; with store == false it only checks it (writing nothing anywhere).
+template <class R>
+struct ReadVisitor {
+  static constexpr bool kLoads = true;
+  const uint8_t* p;
+  const uint8_t* end;
+  bool storing;
+  dem_status status = DEM_OK;
+  uint32_t last_i = 0, last_j = 0;
+  bool any_contact = false;
+  bool store() const { return storing; }
+  bool ok() const { return status == DEM_OK; }
+  void fail(dem_status s) {
+    if (status == DEM_OK) status = s;  // the first error wins
+  }
+  uint64_t get(int nb) {
+    if (end - p < nb) {
+      fail(DEM_ERR_CORRUPT);
+      return 0;
+    }
+    const uint64_t v = get_le(p, nb);
+    p += nb;
+    return v;
+  }
+  template <class T>
+  void set(T& field, T v) {
+    if (storing && ok()) field = v;
+  }
+  void u64(uint64_t& v) { set(v, get(8)); }
+  void u32(uint32_t& v) { set(v, static_cast<uint32_t>(get(4))); }
+  void u8(uint8_t& v) { set(v, static_cast<uint8_t>(get(1))); }
+  void i32(int32_t& v) {  // the caller's local: always written, it is not world memory
+    v = static_cast<int32_t>(static_cast<uint32_t>(get(4)));
+  }
+  R real_of(uint64_t bits) {
+    R v;
+    __builtin_memcpy(&v, &bits, 8);
+    if (!is_finite(Num<R>::to_double(v))) fail(DEM_ERR_CORRUPT);
+    return v;
+  }
+  void f64(double& v) {
+    double x;
+    const uint64_t bits = get(8);
+    __builtin_memcpy(&x, &bits, 8);
+    if (!is_finite(x)) fail(DEM_ERR_CORRUPT);
+    set(v, x);
+  }
+  void real(R& v) { set(v, real_of(get(8))); }
+  void measure(R& v) { set(v, real_of(get(8))); }
+  void count(uint32_t& n, uint32_t max) {  // n is the caller's local
+    n = static_cast<uint32_t>(get(4));
+    if (n > max) fail(DEM_ERR_CAPACITY);
+  }
+  void contact(uint32_t& i, uint32_t& j, uint32_t n) {
+    const uint32_t a = static_cast<uint32_t>(get(4)), b = static_cast<uint32_t>(get(4));
+    if (!(a < b && b < n)) fail(DEM_ERR_CORRUPT);
+    if (any_contact && !(a > last_i || (a == last_i && b > last_j))) fail(DEM_ERR_CORRUPT);
+    any_contact = true;
+    last_i = a;
+    last_j = b;
+    set(i, a);
+    set(j, b);
+  }
+};
+
+uint64_t bytes_hash(const uint8_t* p, uint64_t n) {
+  Hash64 h;
+  uint64_t k = 0;
+  for (; k + 8 <= n; k += 8) h.word(get_le(p + k, 8));
+  if (k < n) h.word(get_le(p + k, static_cast<int>(n - k)) | (uint64_t{1} << 63));
+  return h.final();
+}
+
+}  // namespace
+
+template <class R>
+uint64_t state_hash(const World<R>& w) {
+  HashVisitor<R> v;
+  visit_state(const_cast<World<R>&>(w), v);  // a non-loading visitor only reads
+  return v.h.final();
+}
+
+template <class R>
+uint64_t snapshot_size(const World<R>& w) {
+  SizeVisitor<R> v;
+  visit_state(const_cast<World<R>&>(w), v);
+  return kHeader + v.bytes + kTrailer;
+}
+
+template <class R>
+void snapshot_write(const World<R>& w, uint8_t* out, uint64_t total) {
+  for (int k = 0; k < 8; ++k) out[k] = kMagic[k];
+  put_le(out + 8, kVersion, 4);
+  put_le(out + 12, static_cast<uint32_t>(w.number), 4);
+  put_le(out + 16, total - kHeader - kTrailer, 8);
+  WriteVisitor<R> v{out + kHeader};
+  visit_state(const_cast<World<R>&>(w), v);
+  put_le(out + total - kTrailer, bytes_hash(out, total - kTrailer), 8);
+}
+
+dem_status snapshot_header(const uint8_t* in, uint64_t len) {
+  if (len < kHeader + kTrailer) return DEM_ERR_CORRUPT;
+  for (int k = 0; k < 8; ++k)
+    if (in[k] != kMagic[k]) return DEM_ERR_CORRUPT;
+  if (get_le(in + 8, 4) != kVersion) return DEM_ERR_VERSION;
+  if (get_le(in + 12, 4) != DEM_NUMBER_DOUBLE) return DEM_ERR_VERSION;
+  if (get_le(in + 16, 8) != len - kHeader - kTrailer) return DEM_ERR_CORRUPT;  // truncated or padded
+  if (get_le(in + len - kTrailer, 8) != bytes_hash(in, len - kTrailer)) return DEM_ERR_CORRUPT;
+  return DEM_OK;
+}
+
+dem_status snapshot_params(const uint8_t* in, uint64_t len, dem_params* out) {
+  ReadVisitor<double> v{in + kHeader, in + len - kTrailer, true};
+  visit_params(*out, v);  // out is the caller's local
+  return v.status;
+}
+
+template <class R>
+dem_status snapshot_read(World<R>& w, const uint8_t* in, uint64_t len, bool store) {
+  ReadVisitor<R> v{in + kHeader, in + len - kTrailer, store};
+  visit_state(w, v);
+  if (v.status == DEM_OK && v.p != v.end) return DEM_ERR_CORRUPT;  // bytes left over
+  return v.status;
+}
+
+template uint64_t state_hash<double>(const World<double>&);
+template uint64_t snapshot_size<double>(const World<double>&);
+template void snapshot_write<double>(const World<double>&, uint8_t*, uint64_t);
+template dem_status snapshot_read<double>(World<double>&, const uint8_t*, uint64_t, bool);
+
+}  // namespace dem

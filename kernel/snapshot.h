@@ -1,0 +1,32 @@
+// snapshot.h - the state hash and snapshots (layout in snapshot.cpp; the state's
+// fields in state.h).
+#ifndef DEM_SNAPSHOT_H
+#define DEM_SNAPSHOT_H
+
+#include "world.h"
+
+namespace dem {
+
+template <class R>
+uint64_t state_hash(const World<R>& w);
+
+template <class R>
+uint64_t snapshot_size(const World<R>& w);
+
+// Write the snapshot into out (snapshot_size bytes).
+template <class R>
+void snapshot_write(const World<R>& w, uint8_t* out, uint64_t total);
+
+// Magic, version, number type, length and checksum of a snapshot of len bytes.
+dem_status snapshot_header(const uint8_t* in, uint64_t len);
+
+// The definition stored in a snapshot whose header checked out.
+dem_status snapshot_params(const uint8_t* in, uint64_t len, dem_params* out);
+
+// Read the state into w: with store == false only check it (w is not touched, read or
+// written, so it may be uninitialised memory); with store == true write it.
+template <class R>
+dem_status snapshot_read(World<R>& w, const uint8_t* in, uint64_t len, bool store);
+
+}  // namespace dem
+#endif

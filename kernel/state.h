@@ -1,0 +1,188 @@
+// state.h - the complete state of a world, enumerated field by field in one fixed
+// order. The state hash, the snapshot size, snapshot save and snapshot load all walk
+// this one list, so they cannot disagree about what the state is.
+//
+// In the state: the definition (dem_params), step, PRNG, walls, protocol and phase,
+// warnings, the ledger, every disc variable and constant, the wall-contact histories,
+// and every disc-disc contact with history (pairs touching at the last force pass, or
+// with a non-zero tangential force or dissipation), in (i, j) order.
+// Not in the state: the near-pair list beyond those contacts, the skin actually used,
+// displacements since the last rebuild, the cell grid (all caches: results never
+// depend on them), and the cursor epoch.
+// Per-contact dissipation counters are saved in snapshots but not hashed: a caller may
+// reset them (dem_reset_contact_dissipation) without changing the physics.
+#ifndef DEM_STATE_H
+#define DEM_STATE_H
+
+#include "world.h"
+
+namespace dem {
+
+// A visitor V provides:
+//   static constexpr bool kLoads;       // true: values flow from V (a snapshot reader)
+//   bool store() const;                 // true: write them into the world (a loader's
+//                                       // first pass only validates, writing nothing)
+//   void u64(uint64_t&), u32(uint32_t&), u8(uint8_t&), i32(int32_t&), f64(double&);
+//   void real(R&);                      // a number of the world's type
+//   void measure(R&);                   // a measurement counter (not hashed)
+//   void count(uint32_t& n, uint32_t max);  // loaders check n <= max
+//   void contact(uint32_t& i, uint32_t& j, uint32_t n);  // loaders check i < j < n, order
+//   bool ok() const;                    // false once the input was found invalid
+
+template <class E>
+inline int32_t enum_bits(const E& e) {
+  static_assert(sizeof(E) == sizeof(int32_t), "C enums are int-sized");
+  int32_t v;
+  __builtin_memcpy(&v, &e, sizeof v);
+  return v;
+}
+
+template <class V, class E>
+inline void visit_enum(V& v, E& e) {
+  int32_t x = V::kLoads ? 0 : enum_bits(e);
+  v.i32(x);
+  if (v.store()) __builtin_memcpy(&e, &x, sizeof x);
+}
+
+// An int32 field through a local (the world's field has another type).
+template <class V, class T>
+inline void visit_int(V& v, T& field) {
+  int32_t x = V::kLoads ? 0 : static_cast<int32_t>(field);
+  v.i32(x);
+  if (v.store()) field = static_cast<T>(x);
+}
+
+template <class V, class R>
+inline void visit_wall(V& v, Wall<R>& wl) {
+  v.real(wl.pos);
+  v.real(wl.ux);
+  v.real(wl.uy);
+  v.real(wl.target);
+  v.real(wl.fx);
+  v.real(wl.fy);
+  v.real(wl.moved);
+  v.u8(wl.has_target);
+  v.u8(wl.present);
+}
+
+// Whether near-pair slot k carries state (see the file comment).
+template <class R>
+inline bool pair_has_state(const World<R>& w, uint32_t k) {
+  return w.pair_flags[k] != 0 || !(w.pair_fs[w.cur][k] == R(0)) || !(w.pair_diss[w.cur][k] == R(0));
+}
+
+// The definition, first in the payload (a loader reads it alone to check it first).
+template <class V>
+void visit_params(dem_params& d, V& v) {
+  v.f64(d.dt);
+  v.f64(d.cn);
+  v.f64(d.cs);
+  v.f64(d.ck);
+  v.f64(d.cv);
+  v.f64(d.cv_rot);
+  visit_enum(v, d.integrator);
+  visit_enum(v, d.normal_law);
+  visit_enum(v, d.lever);
+  visit_int(v, d.periodic_x);
+  v.f64(d.box_left);
+  v.f64(d.box_right);
+  v.f64(d.box_bottom);
+  v.f64(d.box_top);
+  v.f64(d.skin);
+  v.f64(d.cell_size);
+  v.u64(d.seed);
+  visit_enum(v, d.number);
+}
+
+template <class R, class V>
+void visit_state(World<R>& w, V& v) {
+  visit_params(w.def, v);
+
+  uint32_t n = V::kLoads ? 0 : w.n;
+  v.count(n, kMaxDiscs);
+  v.u64(w.step);
+  for (int k = 0; k < 4; ++k) v.u64(w.rng.s[k]);
+  v.real(w.r_bound);
+  for (int k = 0; k < kWalls; ++k) visit_wall(v, w.walls[k]);
+
+  Protocol<R>& q = w.proto;
+  v.real(q.target_width);
+  v.real(q.target_height);
+  v.real(q.compact_speed);
+  v.real(q.rest_speed);
+  v.real(q.rest_max_time);
+  v.real(q.shear_speed);
+  visit_int(v, w.phase);
+  v.u64(w.phase_start);
+
+  v.u32(w.warnings);
+  v.u64(w.first_warning_step);
+  v.u64(w.warning_step[0]);
+  v.u64(w.warning_step[1]);
+  visit_enum(v, w.halted);
+  v.u32(w.n_contacts);
+  v.u32(w.n_wall_contacts);
+  v.u32(w.n_sliding);
+  v.u8(w.any_unforced);
+
+  Ledger<R>& L = w.ledger;
+  v.u8(L.started);
+  v.u64(L.start_step);
+  v.real(L.e_initial);
+  v.real(L.w_walls);
+  v.real(L.d_dd);
+  v.real(L.d_dw);
+  v.real(L.d_visc);
+  v.real(L.step_w_walls);
+  v.real(L.step_d_dd);
+  v.real(L.step_d_dw);
+  v.real(L.step_d_visc);
+
+  for (uint32_t i = 0; i < n && v.ok(); ++i) {
+    Body<R>& b = w.body[i];
+    v.real(b.x);
+    v.real(b.y);
+    v.real(b.vx);
+    v.real(b.vy);
+    v.real(b.w);
+    v.real(b.r);
+    v.real(w.acc[i].x);
+    v.real(w.acc[i].y);
+    v.real(w.acc[i].z);
+    v.real(w.theta[i]);
+    v.real(w.mass[i]);
+    v.real(w.inertia[i]);
+    v.real(w.inv_mass[i]);
+    v.real(w.inv_inertia[i]);
+    for (int k = 0; k < kWalls; ++k) v.real(w.wall_fs[i][k]);
+    for (int k = 0; k < kWalls; ++k) v.measure(w.wall_diss[i][k]);
+    v.u8(w.wall_mask[i]);
+    v.u8(w.unforced[i]);
+  }
+
+  // Contacts with history, in (i, j) order. A loader puts them in the current buffer
+  // as the whole list (np = m); the next step's rebuild carries their history over.
+  uint32_t m = 0;
+  if (!V::kLoads)
+    for (uint32_t k = 0; k < w.np; ++k) m += pair_has_state(w, k);
+  v.count(m, kMaxPairs);
+  const uint8_t buf = V::kLoads ? 0 : w.cur;  // a loader fills buffer 0
+  uint32_t q_out = 0;
+  for (uint32_t k = 0; (V::kLoads ? q_out < m : k < w.np) && v.ok(); ++k) {
+    const uint32_t slot = V::kLoads ? q_out : k;
+    if (!V::kLoads && !pair_has_state(w, slot)) continue;
+    PairIJ& pr = w.pairs[buf][slot];
+    v.contact(pr.i, pr.j, n);
+    v.real(w.pair_fs[buf][slot]);
+    v.measure(w.pair_diss[buf][slot]);
+    v.u8(w.pair_flags[slot]);
+    ++q_out;
+  }
+  if (v.store() && v.ok()) {
+    w.n = n;
+    w.np = m;
+  }
+}
+
+}  // namespace dem
+#endif
