@@ -209,7 +209,7 @@ template <class R>
 dem_status protocol_start(World<R>& w, const Protocol<R>& def) {
   const R half = Num<R>::from_double(0.5);
   Wall<R>* wl = w.walls;
-  R targets[kWalls];
+  R targets[kWalls] = {R(0), R(0), R(0), R(0)};  // left/right unused when periodic
   // Consolidation moves walls inward: a target larger than the box is refused.
   if (def.target_height > wl[DEM_WALL_TOP].pos - wl[DEM_WALL_BOTTOM].pos) return DEM_ERR_RANGE;
   if (w.p.periodic_x) {
