@@ -257,6 +257,7 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
   w.phase = DEM_PHASE_IDLE;
   w.phase_start = 0;
   w.np = 0;
+  w.n_near_wall = 0;
   w.cur = 0;
   w.list_valid = 0;
   w.skin_used = w.p.skin;

@@ -192,6 +192,23 @@ dem_status rebuild_pairs(World<R>& w) {
     }
   }
 
+  // Discs that may touch a wall before the next rebuild: a disc moves less than half the
+  // skin and a wall less than a quarter of it (world_step rebuilds otherwise), so a gap
+  // of at least 0.75 skin cannot close. Listed with a margin: gap < skin.
+  uint32_t nw = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    const Body<R>& b = w.body[i];
+    R gap = (w.walls[DEM_WALL_TOP].pos - b.y) - b.r;
+    gap = num_min(gap, (b.y - w.walls[DEM_WALL_BOTTOM].pos) - b.r);
+    if (!w.p.periodic_x) {
+      gap = num_min(gap, (b.x - w.walls[DEM_WALL_LEFT].pos) - b.r);
+      gap = num_min(gap, (w.walls[DEM_WALL_RIGHT].pos - b.x) - b.r);
+    }
+    if (!(gap >= skin)) w.near_wall[nw++] = i;  // NaN-safe: listed
+  }
+  w.n_near_wall = nw;
+  for (int k = 0; k < kWalls; ++k) w.wall_at_build[k] = w.walls[k].pos;
+
   // Success: swap the new list in and restart the displacement bookkeeping.
   w.cur = nb;
   w.np = count;

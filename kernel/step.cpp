@@ -224,11 +224,14 @@ inline void wall_contact(World<R>& w, uint32_t i, R h, uint8_t* mask, PassCounts
   wall.fy -= fy;
 }
 
+// Only the discs the last rebuild found near a wall (neighbor.cpp) are visited, in
+// increasing id: every other disc has no wall contact and no wall history.
 template <class R, bool kPeriodic, int kLaw, int kLever>
 void wall_pass(World<R>& w, PassCounts<R>* pc) {
   const R wl = w.walls[DEM_WALL_LEFT].pos, wr = w.walls[DEM_WALL_RIGHT].pos;
   const R wb = w.walls[DEM_WALL_BOTTOM].pos, wt = w.walls[DEM_WALL_TOP].pos;
-  for (uint32_t i = 0, n = w.n; i < n; ++i) {
+  for (uint32_t q = 0, nq = w.n_near_wall; q < nq; ++q) {
+    const uint32_t i = w.near_wall[q];
     const Body<R>& b = w.body[i];
     uint8_t mask = 0;
     if constexpr (!kPeriodic) {
@@ -383,10 +386,24 @@ void protocol_enter(World<R>& w, int phase) {
   }
 }
 
+// Whether a wall moved a quarter of the skin since the last rebuild (the near-wall list
+// assumes it did not).
+template <class R>
+bool walls_moved(const World<R>& w) {
+  const R lim = w.skin_used * Num<R>::from_double(0.25);
+  for (int k = 0; k < kWalls; ++k) {
+    const R d = w.walls[k].pos - w.wall_at_build[k];
+    // The coming move too: the test is made before it.
+    const R u = (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT) ? w.walls[k].ux : w.walls[k].uy;
+    if (!(Num<R>::abs(d) + Num<R>::abs(u * w.p.dt) < lim)) return true;
+  }
+  return false;
+}
+
 template <class R>
 dem_status world_step(World<R>& w) {
   if (w.halted != DEM_OK) return w.halted;
-  if (!w.list_valid || !(w.pred_disp2 < w.rebuild_limit2)) {
+  if (!w.list_valid || !(w.pred_disp2 < w.rebuild_limit2) || walls_moved(w)) {
     const dem_status s = rebuild_pairs(w);
     if (s != DEM_OK) return s;
     ++w.n_rebuilds;  // counted here: a reader's rebuild of a stale list is not a step's

@@ -108,6 +108,9 @@ struct World {
   R skin_used;                 // skin of the current list (>= p.skin)
   R rebuild_limit2;            // rebuild when predicted displacement^2 reaches this
   R pred_disp2;                // max over discs of |displacement after next move|^2
+  R wall_at_build[kWalls];     // wall positions at the last rebuild
+  uint32_t n_near_wall;        // discs that may touch a wall before the next rebuild:
+  uint32_t near_wall[kMaxDiscs];  // their ids, increasing
   uint64_t n_rebuilds;
 
   // Results of the last force pass.

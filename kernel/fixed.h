@@ -1,0 +1,418 @@
+// fixed.h - Q32.32 fixed-point number type for the kernel, and its Num<> traits.
+//
+// Fixed holds a value v as the int64 raw = v * 2^32: 31 integer bits, 32 fraction bits,
+// resolution 2^-32 (2.3e-10), range +-(2^31 - 2^-32) (+-2.1e9). docs/fixed_point.md has
+// the range analysis for the paper's numbers and for 1e5 discs.
+//
+// Arithmetic is integer-only (no floating point inside, not even in the conversions to
+// and from double, which work on the IEEE bit pattern), so a result depends on nothing
+// but the operands: not on the compiler, the optimisation level or the FP environment.
+//
+//   + - (and += -=)  exact, unless the result leaves the range
+//   * /              on the exact 128-bit intermediate, rounded once to nearest, ties to
+//                    even (like IEEE-754); both are odd functions: (-a) * b == -(a * b)
+//   sqrt             exactly rounded to nearest (a square root is never a tie)
+//   unary -, abs     exact for every finite value (the range is symmetric)
+//
+// Overflow policy: poison, a NaN of the integers. The raw value INT64_MIN is not a
+// number but the "poison" value. Every operation whose exact rounded result leaves the
+// range, or that divides by zero, or takes the square root of a negative, returns
+// poison; every operation with a poison operand returns poison; every comparison with
+// a poison operand is false (== included, != true), as for a double NaN; to_double
+// gives a quiet NaN. So an overflow anywhere is sticky in the value itself (no flag, no
+// global, no context: several worlds per process are independent), and reaches the
+// kernel's existing finiteness checks the way a double NaN would: finish_pass's
+// `p2 < huge` and `abs(w) < huge` fail and the step returns DEM_ERR_UNSTABLE.
+// Why not saturation: a saturated value is a legal number and loses its history, e.g.
+// a saturated force gives a = 2^31, a move (v + a dt) dt = 2.1e3 at dt = 1e-3 (21 at
+// dt = 1e-4), which passes a bound check; a saturated wall force turns the energy
+// ledger silently wrong. Poison cannot be mistaken for a number.
+//
+// Conversions are explicit and named; there is no implicit conversion from or to any
+// built-in type, and no constructor from int or double. The one literal form is R(0):
+// Fixed has an explicit constructor from a null pointer constant, so `Fixed(0)` (the
+// literal zero, as the kernel writes R(0) for every R) compiles and `Fixed(1)`,
+// `Fixed(n)`, `Fixed(0.5)` do not. Other constants come from exact integer ratios,
+// Num<Fixed>::from_ratio(1, 2) (exactly rounded, constexpr), or from_int(n). from_double
+// exists for user input at the API boundary: round to nearest (ties to even), poison
+// (or false from from_double_checked) outside the range or for NaN/infinity.
+//
+// FixedWide is the accumulator for cumulative sums (the energy ledger): Q95.32 in an
+// int128 stored as two 64-bit words (alignment 8, like the rest of the world). Adding a
+// Fixed to it is exact, so a cumulative sum is the exact sum of its increments; it
+// holds +-4e28. Num<Fixed>::Acc names it (Num<double>::Acc would be double).
+//
+// Freestanding: only <stdint.h> and the compiler's builtins. 128-bit division is never
+// used (it would call __divti3/__udivti3 in libgcc): the only divisions are 64-bit
+// hardware divisions inside udiv128_64, a two-digit long division (Hacker's Delight,
+// divlu). Implementation-defined behaviour relied on (GCC and clang both define it so,
+// and C++20 requires it): >> of a negative integer is arithmetic, and conversion of an
+// unsigned to a signed integer is modular.
+#ifndef DEM_FIXED_H
+#define DEM_FIXED_H
+
+#include <stdint.h>
+
+#include "num.h"
+
+namespace dem {
+
+namespace fixed_detail {
+
+__extension__ typedef __int128 i128;
+__extension__ typedef unsigned __int128 u128;
+
+struct Zero;  // never defined: only a null pointer constant converts to const Zero*
+
+constexpr int kFrac = 32;
+constexpr int64_t kPoison = INT64_MIN;
+constexpr int64_t kMaxRaw = INT64_MAX;  // the range is [-kMaxRaw, kMaxRaw]
+constexpr uint64_t kOne = uint64_t(1) << kFrac;
+
+constexpr int clz64(uint64_t x) { return __builtin_clzll(x); }  // x != 0
+
+// Bit length of m (0 for 0).
+constexpr int bitlen128(u128 m) {
+  const uint64_t hi = static_cast<uint64_t>(m >> 64), lo = static_cast<uint64_t>(m);
+  return hi ? 128 - clz64(hi) : lo ? 64 - clz64(lo) : 0;
+}
+
+// Quotient of the 128-bit number (u1, u0) by v, remainder in *rem. Requires u1 < v (so
+// the quotient fits in 64 bits; v != 0 follows). Long division in base 2^32 with 64-bit
+// hardware divisions (Hacker's Delight, 2nd ed., fig. 9-3, divlu): no libgcc call.
+constexpr uint64_t udiv128_64(uint64_t u1, uint64_t u0, uint64_t v, uint64_t* rem) {
+  const uint64_t b = uint64_t(1) << 32;
+  const int s = clz64(v);  // normalise: the divisor's top bit set
+  v <<= s;
+  const uint64_t vn1 = v >> 32, vn0 = v & 0xffffffffu;
+  const uint64_t un32 = s == 0 ? u1 : (u1 << s) | (u0 >> (64 - s));
+  const uint64_t un10 = u0 << s;
+  const uint64_t un1 = un10 >> 32, un0 = un10 & 0xffffffffu;
+  uint64_t q1 = un32 / vn1, rhat = un32 - q1 * vn1;
+  while (q1 >= b || q1 * vn0 > b * rhat + un1) {
+    --q1;
+    rhat += vn1;
+    if (rhat >= b) break;
+  }
+  const uint64_t un21 = un32 * b + un1 - q1 * v;  // modulo 2^64: the true value fits
+  uint64_t q0 = un21 / vn1;
+  rhat = un21 - q0 * vn1;
+  while (q0 >= b || q0 * vn0 > b * rhat + un0) {
+    --q0;
+    rhat += vn1;
+    if (rhat >= b) break;
+  }
+  *rem = (un21 * b + un0 - q0 * v) >> s;
+  return q1 * b + q0;
+}
+
+// floor(sqrt(x)), bit by bit.
+constexpr uint64_t isqrt64(uint64_t x) {
+  if (x == 0) return 0;
+  uint64_t r = 0;
+  uint64_t bit = uint64_t(1) << ((63 - clz64(x)) & ~1);
+  while (bit) {
+    const uint64_t t = r + bit;
+    if (x >= t) {
+      x -= t;
+      r = (r >> 1) + bit;
+    } else {
+      r >>= 1;
+    }
+    bit >>= 2;
+  }
+  return r;
+}
+
+// sqrt(n) rounded to nearest, n < 2^96. One 64-bit square root of the top 63-64 bits,
+// then one Newton step with a 128/64 division (error < 2^-16 for n < 2^96, see
+// docs/fixed_point.md), then an exact integer correction.
+constexpr uint64_t isqrt128_nearest(u128 n) {
+  uint64_t r = 0;
+  if ((n >> 64) == 0) {
+    r = isqrt64(static_cast<uint64_t>(n));
+  } else {
+    const int len = bitlen128(n);       // 65 .. 96
+    const int k = (len - 63) / 2;       // n >> 2k has 63 or 64 bits
+    const uint64_t a = isqrt64(static_cast<uint64_t>(n >> (2 * k))) << k;  // >= 2^(31+k)
+    uint64_t rem = 0;
+    const uint64_t q = udiv128_64(static_cast<uint64_t>(n >> 64), static_cast<uint64_t>(n), a, &rem);
+    r = (a + q) >> 1;  // >= floor(sqrt(n)) (AM-GM), and at most one above it
+    while (static_cast<u128>(r) * r > n) --r;
+    while (static_cast<u128>(r + 1) * (r + 1) <= n) ++r;
+  }
+  // r = floor(sqrt(n)); round up when n > (r + 1/2)^2 = r^2 + r + 1/4, i.e. n - r^2 > r.
+  if (n - static_cast<u128>(r) * r > r) ++r;
+  return r;
+}
+
+// round(a / b) to nearest, ties to even, for a = ua * 2^32 (as magnitudes), and the
+// sign; poison when the result leaves the range or b = 0.
+constexpr int64_t div_scaled(bool neg, uint64_t ua, uint64_t ub) {
+  if (ub == 0) return kPoison;
+  const uint64_t u1 = ua >> (64 - kFrac), u0 = ua << kFrac;
+  if (u1 >= ub) return kPoison;  // quotient >= 2^64
+  uint64_t rem = 0;
+  uint64_t q = udiv128_64(u1, u0, ub, &rem);
+  if (q > static_cast<uint64_t>(kMaxRaw)) return kPoison;
+  const uint64_t rest = ub - rem;  // 2 rem vs ub without overflow
+  if (rem > rest || (rem == rest && (q & 1u))) ++q;
+  if (q > static_cast<uint64_t>(kMaxRaw)) return kPoison;
+  return neg ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
+}
+
+constexpr uint64_t magnitude(int64_t v) { return v < 0 ? 0 - static_cast<uint64_t>(v) : static_cast<uint64_t>(v); }
+
+// The double nearest to (-1)^neg m 2^scale (ties to even), built from its bits. The
+// callers keep the result a normal number: m < 2^127 and scale = -32.
+constexpr double scaled_to_double(bool neg, u128 m, int scale) {
+  if (m == 0) return 0.0;
+  const int len = bitlen128(m);
+  uint64_t sig = 0;
+  int e = 0;  // value = sig 2^e, sig in [2^52, 2^53]
+  if (len <= 53) {
+    sig = static_cast<uint64_t>(m) << (53 - len);
+    e = scale - (53 - len);
+  } else {
+    const int sh = len - 53;
+    sig = static_cast<uint64_t>(m >> sh);
+    const u128 rem = m & ((static_cast<u128>(1) << sh) - 1), half = static_cast<u128>(1) << (sh - 1);
+    if (rem > half || (rem == half && (sig & 1u))) ++sig;
+    e = scale + sh;
+    if (sig >> 53) {  // rounded up to 2^53
+      sig >>= 1;
+      ++e;
+    }
+  }
+  const uint64_t biased = static_cast<uint64_t>(e + 52 + 1023);
+  const uint64_t bits = (neg ? uint64_t(1) << 63 : 0) | (biased << 52) | (sig & ((uint64_t(1) << 52) - 1));
+  return __builtin_bit_cast(double, bits);
+}
+
+constexpr double quiet_nan() { return __builtin_bit_cast(double, uint64_t(0x7ff8000000000000ull)); }
+
+}  // namespace fixed_detail
+
+class Fixed {
+ public:
+  Fixed() = default;  // trivial, like double: uninitialised
+  // R(0): the literal 0 is a null pointer constant; no other integer converts.
+  constexpr explicit Fixed(const fixed_detail::Zero*) : v_(0) {}
+
+  static constexpr Fixed from_raw(int64_t raw) {
+    Fixed f(nullptr);
+    f.v_ = raw;
+    return f;
+  }
+  constexpr int64_t raw() const { return v_; }
+  static constexpr Fixed poison() { return from_raw(fixed_detail::kPoison); }
+  static constexpr Fixed max() { return from_raw(fixed_detail::kMaxRaw); }  // 2^31 - 2^-32
+  static constexpr Fixed ulp() { return from_raw(1); }                       // 2^-32
+  constexpr bool is_poison() const { return v_ == fixed_detail::kPoison; }
+
+  // n, poison when |n| >= 2^31.
+  static constexpr Fixed from_int(int64_t n) {
+    return (n >= (int64_t(1) << 31) || n <= -(int64_t(1) << 31)) ? poison() : from_raw(n * int64_t(fixed_detail::kOne));
+  }
+  // num / den exactly rounded to nearest (ties to even); poison when den = 0 or out of
+  // range. The way to write the kernel's constants: from_ratio(1, 2), from_ratio(2, 5).
+  static constexpr Fixed from_ratio(int64_t num, int64_t den) {
+    return from_raw(fixed_detail::div_scaled((num < 0) != (den < 0), fixed_detail::magnitude(num), fixed_detail::magnitude(den)));
+  }
+  // Round to nearest (ties to even) from the exact value of the double. Returns false,
+  // and *out = poison, for NaN, infinities and |v| that rounds to 2^31 or beyond.
+  // Values below 2^-33 in magnitude round to 0 (that is not an error).
+  static constexpr bool from_double_checked(double v, Fixed* out) {
+    const uint64_t bits = __builtin_bit_cast(uint64_t, v);
+    const bool neg = (bits >> 63) != 0;
+    const int ex = static_cast<int>((bits >> 52) & 0x7ffu);
+    uint64_t m = bits & ((uint64_t(1) << 52) - 1);
+    *out = poison();
+    if (ex == 0x7ff) return false;  // NaN or infinity
+    int s = 0;                      // raw = m 2^s
+    if (ex == 0) {
+      s = -1074 + fixed_detail::kFrac;  // subnormal
+    } else {
+      m |= uint64_t(1) << 52;
+      s = ex - 1075 + fixed_detail::kFrac;
+    }
+    uint64_t q = 0;
+    if (m == 0) {
+      q = 0;
+    } else if (s >= 0) {
+      if (64 - fixed_detail::clz64(m) + s > 63) return false;  // >= 2^63 raw
+      q = m << s;
+    } else if (s <= -54) {
+      q = 0;  // m < 2^53: below half an ulp
+    } else {
+      const int sh = -s;
+      q = m >> sh;
+      const uint64_t rem = m & ((uint64_t(1) << sh) - 1), half = uint64_t(1) << (sh - 1);
+      if (rem > half || (rem == half && (q & 1u))) ++q;
+      if (q > static_cast<uint64_t>(fixed_detail::kMaxRaw)) return false;
+    }
+    *out = from_raw(neg ? -static_cast<int64_t>(q) : static_cast<int64_t>(q));
+    return true;
+  }
+  static constexpr Fixed from_double(double v) {
+    Fixed f(nullptr);
+    from_double_checked(v, &f);
+    return f;
+  }
+  // Nearest double (ties to even); exact when |raw| < 2^53. Poison gives a quiet NaN.
+  constexpr double to_double() const {
+    if (is_poison()) return fixed_detail::quiet_nan();
+    return fixed_detail::scaled_to_double(v_ < 0, fixed_detail::magnitude(v_), -fixed_detail::kFrac);
+  }
+  // Truncated toward zero, like static_cast<int64_t>(double); poison gives 0.
+  constexpr int64_t to_int() const {
+    if (is_poison()) return 0;
+    return v_ < 0 ? -(-v_ >> fixed_detail::kFrac) : v_ >> fixed_detail::kFrac;
+  }
+
+  // ---- arithmetic ------------------------------------------------------------------
+  friend constexpr Fixed operator+(Fixed a, Fixed b) {
+    const int64_t r = static_cast<int64_t>(static_cast<uint64_t>(a.v_) + static_cast<uint64_t>(b.v_));
+    const bool ovf = ((a.v_ ^ r) & (b.v_ ^ r)) < 0;
+    return (a.is_poison() || b.is_poison() || ovf) ? poison() : from_raw(r);  // r = INT64_MIN is poison too
+  }
+  friend constexpr Fixed operator-(Fixed a, Fixed b) {
+    const int64_t r = static_cast<int64_t>(static_cast<uint64_t>(a.v_) - static_cast<uint64_t>(b.v_));
+    const bool ovf = ((a.v_ ^ b.v_) & (a.v_ ^ r)) < 0;
+    return (a.is_poison() || b.is_poison() || ovf) ? poison() : from_raw(r);
+  }
+  friend constexpr Fixed operator-(Fixed a) { return a.is_poison() ? a : from_raw(-a.v_); }
+  friend constexpr Fixed operator*(Fixed a, Fixed b) {
+    using fixed_detail::i128;
+    if (a.is_poison() || b.is_poison()) return poison();
+    const i128 p = static_cast<i128>(a.v_) * b.v_;
+    i128 q = p >> fixed_detail::kFrac;  // floor
+    const uint64_t rem = static_cast<uint64_t>(p) & (fixed_detail::kOne - 1);
+    // + 1 when rem > 1/2, or rem = 1/2 and q odd (ties to even); valid for either sign.
+    q += static_cast<i128>((rem + (static_cast<uint64_t>(q) & 1u) + (fixed_detail::kOne / 2 - 1)) >> fixed_detail::kFrac);
+    if (q > fixed_detail::kMaxRaw || q < -fixed_detail::kMaxRaw) return poison();
+    return from_raw(static_cast<int64_t>(q));
+  }
+  friend constexpr Fixed operator/(Fixed a, Fixed b) {
+    if (a.is_poison() || b.is_poison()) return poison();
+    return from_raw(fixed_detail::div_scaled((a.v_ < 0) != (b.v_ < 0), fixed_detail::magnitude(a.v_), fixed_detail::magnitude(b.v_)));
+  }
+  constexpr Fixed& operator+=(Fixed b) { return *this = *this + b; }
+  constexpr Fixed& operator-=(Fixed b) { return *this = *this - b; }
+  constexpr Fixed& operator*=(Fixed b) { return *this = *this * b; }
+  constexpr Fixed& operator/=(Fixed b) { return *this = *this / b; }
+
+  // ---- comparisons: false whenever an operand is poison (NaN semantics) -------------
+  friend constexpr bool operator==(Fixed a, Fixed b) { return a.v_ == b.v_ && !a.is_poison(); }
+  friend constexpr bool operator!=(Fixed a, Fixed b) { return !(a == b); }
+  friend constexpr bool operator<(Fixed a, Fixed b) { return a.v_ < b.v_ && !a.is_poison(); }
+  friend constexpr bool operator>(Fixed a, Fixed b) { return b < a; }
+  friend constexpr bool operator<=(Fixed a, Fixed b) { return a.v_ <= b.v_ && !a.is_poison() && !b.is_poison(); }
+  friend constexpr bool operator>=(Fixed a, Fixed b) { return b <= a; }
+
+  static constexpr Fixed abs(Fixed a) { return a.v_ < 0 ? -a : a; }  // poison stays poison
+  // Exactly rounded square root; poison for negative arguments.
+  static constexpr Fixed sqrt(Fixed a) {
+    if (a.v_ < 0) return poison();  // poison is negative
+    const fixed_detail::u128 n = static_cast<fixed_detail::u128>(static_cast<uint64_t>(a.v_)) << fixed_detail::kFrac;
+    return from_raw(static_cast<int64_t>(fixed_detail::isqrt128_nearest(n)));
+  }
+
+ private:
+  int64_t v_;
+};
+
+// Wide accumulator: Q95.32, the raw value an int128 (two 64-bit words so the world
+// keeps alignment 8). Raw INT128_MIN is poison, with the same rules as Fixed.
+class FixedWide {
+ public:
+  FixedWide() = default;
+  constexpr explicit FixedWide(const fixed_detail::Zero*) : lo_(0), hi_(0) {}
+  // Exact (sign extension); poison stays poison.
+  constexpr explicit FixedWide(Fixed f) : lo_(0), hi_(0) {
+    *this = f.is_poison() ? poison() : from_raw(f.raw());
+  }
+
+  static constexpr FixedWide from_raw(fixed_detail::i128 raw) {
+    FixedWide w(nullptr);
+    w.lo_ = static_cast<uint64_t>(raw);
+    w.hi_ = static_cast<int64_t>(raw >> 64);
+    return w;
+  }
+  constexpr fixed_detail::i128 raw() const {
+    return static_cast<fixed_detail::i128>((static_cast<fixed_detail::u128>(static_cast<uint64_t>(hi_)) << 64) | lo_);
+  }
+  static constexpr FixedWide poison() { return from_raw(static_cast<fixed_detail::i128>(static_cast<fixed_detail::u128>(1) << 127)); }
+  constexpr bool is_poison() const { return hi_ == INT64_MIN && lo_ == 0; }
+
+  // The Fixed of the same value; poison when it does not fit.
+  constexpr Fixed to_fixed() const {
+    const fixed_detail::i128 r = raw();
+    return (is_poison() || r > fixed_detail::kMaxRaw || r < -fixed_detail::kMaxRaw) ? Fixed::poison()
+                                                                                    : Fixed::from_raw(static_cast<int64_t>(r));
+  }
+  constexpr double to_double() const {
+    if (is_poison()) return fixed_detail::quiet_nan();
+    const fixed_detail::i128 r = raw();
+    const fixed_detail::u128 m = r < 0 ? 0 - static_cast<fixed_detail::u128>(r) : static_cast<fixed_detail::u128>(r);
+    return fixed_detail::scaled_to_double(r < 0, m, -fixed_detail::kFrac);
+  }
+
+  friend constexpr FixedWide operator+(FixedWide a, FixedWide b) {
+    using fixed_detail::i128;
+    using fixed_detail::u128;
+    const i128 x = a.raw(), y = b.raw();
+    const i128 r = static_cast<i128>(static_cast<u128>(x) + static_cast<u128>(y));
+    const bool ovf = ((x ^ r) & (y ^ r)) < 0;
+    return (a.is_poison() || b.is_poison() || ovf) ? poison() : from_raw(r);
+  }
+  friend constexpr FixedWide operator-(FixedWide a) { return a.is_poison() ? a : from_raw(-a.raw()); }
+  friend constexpr FixedWide operator-(FixedWide a, FixedWide b) { return a + (-b); }
+  friend constexpr FixedWide operator+(FixedWide a, Fixed b) { return a + FixedWide(b); }
+  friend constexpr FixedWide operator+(Fixed a, FixedWide b) { return FixedWide(a) + b; }
+  friend constexpr FixedWide operator-(FixedWide a, Fixed b) { return a - FixedWide(b); }
+  constexpr FixedWide& operator+=(FixedWide b) { return *this = *this + b; }
+  constexpr FixedWide& operator+=(Fixed b) { return *this = *this + b; }
+  constexpr FixedWide& operator-=(FixedWide b) { return *this = *this - b; }
+  constexpr FixedWide& operator-=(Fixed b) { return *this = *this - b; }
+
+  friend constexpr bool operator==(FixedWide a, FixedWide b) { return a.raw() == b.raw() && !a.is_poison(); }
+  friend constexpr bool operator!=(FixedWide a, FixedWide b) { return !(a == b); }
+  friend constexpr bool operator<(FixedWide a, FixedWide b) { return a.raw() < b.raw() && !a.is_poison(); }
+  friend constexpr bool operator>(FixedWide a, FixedWide b) { return b < a; }
+  friend constexpr bool operator<=(FixedWide a, FixedWide b) { return a.raw() <= b.raw() && !a.is_poison() && !b.is_poison(); }
+  friend constexpr bool operator>=(FixedWide a, FixedWide b) { return b <= a; }
+
+ private:
+  uint64_t lo_;
+  int64_t hi_;
+};
+
+static_assert(sizeof(Fixed) == 8 && alignof(Fixed) == 8, "Fixed is one int64");
+static_assert(sizeof(FixedWide) == 16 && alignof(FixedWide) == 8, "FixedWide keeps the world's alignment 8");
+static_assert(__is_trivially_copyable(Fixed) && __is_trivially_copyable(FixedWide), "memcpy-able world");
+static_assert(__is_standard_layout(Fixed) && __is_standard_layout(FixedWide), "plain data");
+
+template <>
+struct Num<Fixed> {
+  using Acc = FixedWide;  // for cumulative sums (the ledger)
+  static constexpr Fixed sqrt(Fixed v) { return Fixed::sqrt(v); }
+  static constexpr Fixed abs(Fixed v) { return Fixed::abs(v); }
+  static constexpr Fixed from_double(double v) { return Fixed::from_double(v); }  // API input only
+  static constexpr double to_double(Fixed v) { return v.to_double(); }
+  static constexpr double to_double(FixedWide v) { return v.to_double(); }
+  static constexpr Fixed from_int(int64_t v) { return Fixed::from_int(v); }
+  static constexpr Fixed from_ratio(int64_t num, int64_t den) { return Fixed::from_ratio(num, den); }
+  static constexpr int64_t to_int(Fixed v) { return v.to_int(); }  // toward zero; poison -> 0
+  // Uniform in [0, 1) from 64 random bits: the top 32 bits, exactly (k 2^-32).
+  static constexpr Fixed unit(uint64_t bits) { return Fixed::from_raw(static_cast<int64_t>(bits >> 32)); }
+  // Bound on the state checks (p2, |omega|): 2^24 = 1.7e7, 128 times below the range end.
+  static constexpr Fixed huge() { return Fixed::from_int(int64_t(1) << 24); }
+};
+
+// Finite check (num.h has the double one): false only for poison.
+constexpr bool is_finite(Fixed v) { return !v.is_poison(); }
+constexpr bool is_finite(FixedWide v) { return !v.is_poison(); }
+
+}  // namespace dem
+#endif
