@@ -33,7 +33,7 @@ void disc_init(World<R>& w, uint32_t i, R x, R y, R r, R m, R inertia) {
   b.vy = R(0);
   b.w = R(0);
   b.r = r;
-  w.acc[i] = Vec3<R>{R(0), R(0), R(0)};
+  w.acc[i] = Vec3<R>{R(0), R(0), R(0), R(0)};
   w.theta[i] = R(0);
   w.mass[i] = m;
   w.inertia[i] = inertia;

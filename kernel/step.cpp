@@ -30,7 +30,7 @@ void integrate(World<R>& w) {
   for (uint32_t i = 0, n = w.n; i < n; ++i) {
     Body<R>& b = body[i];
     const Vec3<R> a = acc[i];
-    acc[i] = Vec3<R>{R(0), R(0), R(0)};  // becomes the force accumulator of step 2
+    acc[i] = Vec3<R>{R(0), R(0), R(0), R(0)};  // becomes the force accumulator of step 2
     const R vx0 = b.vx, vy0 = b.vy, w0 = b.w;
     R mx, my;
     if constexpr (kEuler) {  // eq (2) as printed: positions move with the old velocity

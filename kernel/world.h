@@ -33,11 +33,13 @@ struct Body {        // what the pair loop reads of a disc
   R x, y;            // centre
   R vx, vy, w;       // velocity (half step for central difference), angular velocity
   R r;               // radius
+  R unused[2];       // to 64 bytes: one cache line, and indexing by a shift
 };
 
 template <class R>
 struct Vec3 {        // (x, y, rotation): forces during the force pass, then accelerations
   R x, y, z;
+  R unused;          // to 32 bytes (indexing by a shift); never read
 };
 
 struct PairIJ {      // a near pair, i < j; the list is sorted by (i, j)
