@@ -522,7 +522,7 @@ dem_status dem_contact_next(const dem_world* h, dem_contact_cursor* cur, dem_con
       out->overlap = g.h;
       out->fn = g.fn;
       out->fs = g.fs;
-      out->sliding = (w->pair_flags[k] & kSliding) ? 1 : 0;
+      out->sliding = (w->pair_flags[w->cur][k] & kSliding) ? 1 : 0;
       out->dissipation = w->pair_diss[w->cur][k];
       return DEM_OK;
     }

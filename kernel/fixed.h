@@ -65,6 +65,10 @@ __extension__ typedef unsigned __int128 u128;
 struct Zero;  // never defined: only a null pointer constant converts to const Zero*
 
 constexpr int kFrac = 32;
+
+// The small operations are forced inline: GCC otherwise calls operator* out of line in
+// the pair loop (measured: 25% of a step's time in the calls).
+#define DEM_FIXED_INLINE __attribute__((always_inline)) inline
 constexpr int64_t kPoison = INT64_MIN;
 constexpr int64_t kMaxRaw = INT64_MAX;  // the range is [-kMaxRaw, kMaxRaw]
 constexpr uint64_t kOne = uint64_t(1) << kFrac;
@@ -124,23 +128,39 @@ constexpr uint64_t isqrt64(uint64_t x) {
   return r;
 }
 
-// sqrt(n) rounded to nearest, n < 2^96. One 64-bit square root of the top 63-64 bits,
-// then one Newton step with a 128/64 division (error < 2^-16 for n < 2^96, see
-// docs/fixed_point.md), then an exact integer correction.
+// 1/sqrt(X) 2^14 at the middle of each of the 192 intervals X in [k/256, (k+1)/256),
+// k = 64 .. 255 (X in [1/4, 1)): sqrt(2^37 / (2k + 1)). Computed at compile time.
+struct RsqrtTable {
+  uint16_t v[192];
+};
+constexpr RsqrtTable make_rsqrt_table() {
+  RsqrtTable t{};
+  for (uint64_t k = 64; k < 256; ++k) t.v[k - 64] = static_cast<uint16_t>(isqrt64((uint64_t(1) << 37) / (2 * k + 1)));
+  return t;
+}
+inline constexpr RsqrtTable kRsqrt = make_rsqrt_table();
+
+// sqrt(n) rounded to nearest, 0 < n < 2^96, multiplications only. Normalise m = n 4^t
+// into [2^126, 2^128); with X = (m >> 64) 2^-64 in [1/4, 1), three Newton steps
+// Y <- Y (3 - X Y^2) / 2 from the table (relative error 2^-8 -> 2^-15 -> 2^-29 -> ~2^-56)
+// give sqrt(m) ~ X Y 2^64 and r ~ sqrt(n) = sqrt(m) 2^-t within a few units (t >= 16);
+// then an exact integer correction makes r = floor(sqrt(n)) whatever the estimate was.
 constexpr uint64_t isqrt128_nearest(u128 n) {
-  uint64_t r = 0;
-  if ((n >> 64) == 0) {
-    r = isqrt64(static_cast<uint64_t>(n));
-  } else {
-    const int len = bitlen128(n);       // 65 .. 96
-    const int k = (len - 63) / 2;       // n >> 2k has 63 or 64 bits
-    const uint64_t a = isqrt64(static_cast<uint64_t>(n >> (2 * k))) << k;  // >= 2^(31+k)
-    uint64_t rem = 0;
-    const uint64_t q = udiv128_64(static_cast<uint64_t>(n >> 64), static_cast<uint64_t>(n), a, &rem);
-    r = (a + q) >> 1;  // >= floor(sqrt(n)) (AM-GM), and at most one above it
-    while (static_cast<u128>(r) * r > n) --r;
-    while (static_cast<u128>(r + 1) * (r + 1) <= n) ++r;
+  if (n == 0) return 0;
+  const int t = (127 - (bitlen128(n) - 1)) / 2;
+  const u128 m = n << (2 * t);
+  const uint64_t x = static_cast<uint64_t>(m >> 64);  // X 2^64, >= 2^62
+  uint64_t y = static_cast<uint64_t>(kRsqrt.v[(x >> 56) - 64]) << 47;  // Y 2^61, Y in (1, 2]
+  for (int k = 0; k < 3; ++k) {
+    const uint64_t y2 = static_cast<uint64_t>((static_cast<u128>(y) * y) >> 64);   // Y^2 2^58
+    const uint64_t xy2 = static_cast<uint64_t>((static_cast<u128>(x) * y2) >> 64); // X Y^2 2^58
+    const uint64_t d = (uint64_t(3) << 58) - xy2;                                   // (3 - X Y^2) 2^58
+    y = static_cast<uint64_t>((static_cast<u128>(y) * d) >> 59);                    // Y (3 - X Y^2) / 2
   }
+  const u128 s = (static_cast<u128>(x) * y) >> 61;  // sqrt(X) 2^64 ~ sqrt(m)
+  uint64_t r = static_cast<uint64_t>(s >> t);        // ~ sqrt(n) < 2^48
+  while (static_cast<u128>(r) * r > n) --r;
+  while (static_cast<u128>(r + 1) * (r + 1) <= n) ++r;
   // r = floor(sqrt(n)); round up when n > (r + 1/2)^2 = r^2 + r + 1/4, i.e. n - r^2 > r.
   if (n - static_cast<u128>(r) * r > r) ++r;
   return r;
@@ -271,18 +291,18 @@ class Fixed {
   }
 
   // ---- arithmetic ------------------------------------------------------------------
-  friend constexpr Fixed operator+(Fixed a, Fixed b) {
+  friend DEM_FIXED_INLINE constexpr Fixed operator+(Fixed a, Fixed b) {
     const int64_t r = static_cast<int64_t>(static_cast<uint64_t>(a.v_) + static_cast<uint64_t>(b.v_));
     const bool ovf = ((a.v_ ^ r) & (b.v_ ^ r)) < 0;
     return (a.is_poison() || b.is_poison() || ovf) ? poison() : from_raw(r);  // r = INT64_MIN is poison too
   }
-  friend constexpr Fixed operator-(Fixed a, Fixed b) {
+  friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a, Fixed b) {
     const int64_t r = static_cast<int64_t>(static_cast<uint64_t>(a.v_) - static_cast<uint64_t>(b.v_));
     const bool ovf = ((a.v_ ^ b.v_) & (a.v_ ^ r)) < 0;
     return (a.is_poison() || b.is_poison() || ovf) ? poison() : from_raw(r);
   }
-  friend constexpr Fixed operator-(Fixed a) { return a.is_poison() ? a : from_raw(-a.v_); }
-  friend constexpr Fixed operator*(Fixed a, Fixed b) {
+  friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a) { return a.is_poison() ? a : from_raw(-a.v_); }
+  friend DEM_FIXED_INLINE constexpr Fixed operator*(Fixed a, Fixed b) {
     using fixed_detail::i128;
     if (a.is_poison() || b.is_poison()) return poison();
     const i128 p = static_cast<i128>(a.v_) * b.v_;
@@ -297,20 +317,20 @@ class Fixed {
     if (a.is_poison() || b.is_poison()) return poison();
     return from_raw(fixed_detail::div_scaled((a.v_ < 0) != (b.v_ < 0), fixed_detail::magnitude(a.v_), fixed_detail::magnitude(b.v_)));
   }
-  constexpr Fixed& operator+=(Fixed b) { return *this = *this + b; }
-  constexpr Fixed& operator-=(Fixed b) { return *this = *this - b; }
-  constexpr Fixed& operator*=(Fixed b) { return *this = *this * b; }
+  DEM_FIXED_INLINE constexpr Fixed& operator+=(Fixed b) { return *this = *this + b; }
+  DEM_FIXED_INLINE constexpr Fixed& operator-=(Fixed b) { return *this = *this - b; }
+  DEM_FIXED_INLINE constexpr Fixed& operator*=(Fixed b) { return *this = *this * b; }
   constexpr Fixed& operator/=(Fixed b) { return *this = *this / b; }
 
   // ---- comparisons: false whenever an operand is poison (NaN semantics) -------------
-  friend constexpr bool operator==(Fixed a, Fixed b) { return a.v_ == b.v_ && !a.is_poison(); }
-  friend constexpr bool operator!=(Fixed a, Fixed b) { return !(a == b); }
-  friend constexpr bool operator<(Fixed a, Fixed b) { return a.v_ < b.v_ && !a.is_poison(); }
-  friend constexpr bool operator>(Fixed a, Fixed b) { return b < a; }
-  friend constexpr bool operator<=(Fixed a, Fixed b) { return a.v_ <= b.v_ && !a.is_poison() && !b.is_poison(); }
-  friend constexpr bool operator>=(Fixed a, Fixed b) { return b <= a; }
+  friend DEM_FIXED_INLINE constexpr bool operator==(Fixed a, Fixed b) { return a.v_ == b.v_ && !a.is_poison(); }
+  friend DEM_FIXED_INLINE constexpr bool operator!=(Fixed a, Fixed b) { return !(a == b); }
+  friend DEM_FIXED_INLINE constexpr bool operator<(Fixed a, Fixed b) { return a.v_ < b.v_ && !a.is_poison(); }
+  friend DEM_FIXED_INLINE constexpr bool operator>(Fixed a, Fixed b) { return b < a; }
+  friend DEM_FIXED_INLINE constexpr bool operator<=(Fixed a, Fixed b) { return a.v_ <= b.v_ && !a.is_poison() && !b.is_poison(); }
+  friend DEM_FIXED_INLINE constexpr bool operator>=(Fixed a, Fixed b) { return b <= a; }
 
-  static constexpr Fixed abs(Fixed a) { return a.v_ < 0 ? -a : a; }  // poison stays poison
+  DEM_FIXED_INLINE static constexpr Fixed abs(Fixed a) { return a.v_ < 0 ? -a : a; }  // poison stays poison
   // Exactly rounded square root; poison for negative arguments.
   static constexpr Fixed sqrt(Fixed a) {
     if (a.v_ < 0) return poison();  // poison is negative
@@ -413,6 +433,8 @@ struct Num<Fixed> {
 // Finite check (num.h has the double one): false only for poison.
 constexpr bool is_finite(Fixed v) { return !v.is_poison(); }
 constexpr bool is_finite(FixedWide v) { return !v.is_poison(); }
+
+#undef DEM_FIXED_INLINE
 
 }  // namespace dem
 #endif

@@ -97,6 +97,7 @@ dem_status rebuild_pairs(World<R>& w) {
   PairIJ* out = w.pairs[nb];
   R* out_fs = w.pair_fs[nb];
   R* out_diss = w.pair_diss[nb];
+  uint8_t* out_flags = w.pair_flags[nb];
   uint32_t count = 0;
 
   if (n > 0) {
@@ -134,6 +135,7 @@ dem_status rebuild_pairs(World<R>& w) {
     const PairIJ* old = w.pairs[w.cur];
     const R* old_fs = w.pair_fs[w.cur];
     const R* old_diss = w.pair_diss[w.cur];
+    const uint8_t* old_flags = w.pair_flags[w.cur];
     const uint32_t old_n = w.np;
     uint32_t oc = 0;
 
@@ -188,6 +190,7 @@ dem_status rebuild_pairs(World<R>& w) {
         const bool kept = oc < old_n && old[oc].i == i && old[oc].j == j;
         out_fs[a] = kept ? old_fs[oc] : R(0);
         out_diss[a] = kept ? old_diss[oc] : R(0);
+        out_flags[a] = kept ? old_flags[oc] : uint8_t(0);  // a reader's rebuild keeps them
       }
     }
   }
@@ -212,7 +215,6 @@ dem_status rebuild_pairs(World<R>& w) {
   // Success: swap the new list in and restart the displacement bookkeeping.
   w.cur = nb;
   w.np = count;
-  for (uint32_t k = 0; k < count; ++k) w.pair_flags[k] = 0;
   for (uint32_t i = 0; i < n; ++i) {
     w.disp_x[i] = R(0);
     w.disp_y[i] = R(0);

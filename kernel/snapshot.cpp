@@ -61,6 +61,7 @@ struct HashVisitor {
   void f64(double& v) { h.word(f64_bits(v)); }
   void real(R& v) { h.word(real_bits(v)); }
   void measure(R&) {}
+  void cache_param(double&) {}
   void count(uint32_t& n, uint32_t) { h.word(n); }
   void contact(uint32_t& i, uint32_t& j, uint32_t) {
     h.word(i);
@@ -81,6 +82,7 @@ struct SizeVisitor {
   void f64(double&) { bytes += 8; }
   void real(R&) { bytes += 8; }
   void measure(R&) { bytes += 8; }
+  void cache_param(double&) { bytes += 8; }
   void count(uint32_t&, uint32_t) { bytes += 4; }
   void contact(uint32_t&, uint32_t&, uint32_t) { bytes += 8; }
 };
@@ -111,6 +113,7 @@ struct WriteVisitor {
   void f64(double& v) { put(f64_bits(v), 8); }
   void real(R& v) { put(real_bits(v), 8); }
   void measure(R& v) { put(real_bits(v), 8); }
+  void cache_param(double& v) { put(f64_bits(v), 8); }
   void count(uint32_t& n, uint32_t) { put(n, 4); }
   void contact(uint32_t& i, uint32_t& j, uint32_t) {
     put(i, 4);
@@ -167,6 +170,7 @@ struct ReadVisitor {
   }
   void real(R& v) { set(v, real_of(get(8))); }
   void measure(R& v) { set(v, real_of(get(8))); }
+  void cache_param(double& v) { f64(v); }
   void count(uint32_t& n, uint32_t max) {  // n is the caller's local
     n = static_cast<uint32_t>(get(4));
     if (n > max) fail(DEM_ERR_CAPACITY);

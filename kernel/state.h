@@ -25,6 +25,7 @@ namespace dem {
 //   void u64(uint64_t&), u32(uint32_t&), u8(uint8_t&), i32(int32_t&), f64(double&);
 //   void real(R&);                      // a number of the world's type
 //   void measure(R&);                   // a measurement counter (not hashed)
+//   void cache_param(double&);          // a setting of the caches only (not hashed)
 //   void count(uint32_t& n, uint32_t max);  // loaders check n <= max
 //   void contact(uint32_t& i, uint32_t& j, uint32_t n);  // loaders check i < j < n, order
 //   bool ok() const;                    // false once the input was found invalid
@@ -68,7 +69,7 @@ inline void visit_wall(V& v, Wall<R>& wl) {
 // Whether near-pair slot k carries state (see the file comment).
 template <class R>
 inline bool pair_has_state(const World<R>& w, uint32_t k) {
-  return w.pair_flags[k] != 0 || !(w.pair_fs[w.cur][k] == R(0)) || !(w.pair_diss[w.cur][k] == R(0));
+  return w.pair_flags[w.cur][k] != 0 || !(w.pair_fs[w.cur][k] == R(0)) || !(w.pair_diss[w.cur][k] == R(0));
 }
 
 // The definition, first in the payload (a loader reads it alone to check it first).
@@ -88,8 +89,8 @@ void visit_params(dem_params& d, V& v) {
   v.f64(d.box_right);
   v.f64(d.box_bottom);
   v.f64(d.box_top);
-  v.f64(d.skin);
-  v.f64(d.cell_size);
+  v.cache_param(d.skin);       // saved, not hashed: results do not depend on them
+  v.cache_param(d.cell_size);
   v.u64(d.seed);
   visit_enum(v, d.number);
 }
@@ -175,7 +176,7 @@ void visit_state(World<R>& w, V& v) {
     v.contact(pr.i, pr.j, n);
     v.real(w.pair_fs[buf][slot]);
     v.measure(w.pair_diss[buf][slot]);
-    v.u8(w.pair_flags[slot]);
+    v.u8(w.pair_flags[buf][slot]);
     ++q_out;
   }
   if (v.store() && v.ok()) {

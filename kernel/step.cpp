@@ -111,7 +111,7 @@ void pair_pass(World<R>& w, PassCounts<R>* pc) {
   const PairIJ* pairs = w.pairs[w.cur];
   R* pfs = w.pair_fs[w.cur];
   R* pdiss = w.pair_diss[w.cur];
-  uint8_t* flags = w.pair_flags;
+  uint8_t* flags = w.pair_flags[w.cur];
   R plastic = R(0);
   const Body<R>* body = w.body;
   Vec3<R>* f = w.acc;

@@ -139,7 +139,7 @@ struct World {
   PairIJ pairs[2][kMaxPairs];
   R pair_fs[2][kMaxPairs];     // tangential force on i along t, with memory
   R pair_diss[2][kMaxPairs];   // plastic work of the contact (dem_contact.dissipation)
-  uint8_t pair_flags[kMaxPairs];
+  uint8_t pair_flags[2][kMaxPairs];  // kTouching | kSliding at the last force pass
 
   // Uniform grid scratch (rebuilt from positions; also used by dem_fill_rsa).
   uint32_t cell_start[kMaxCells + 1];
