@@ -13,14 +13,15 @@ failed=0
 ok()  { echo "ok   $1"; passed=$((passed + 1)); }
 bad() { echo "FAIL $1${2:+: $2}"; failed=$((failed + 1)); }
 
-HEADER='step,t,phase,n_discs,n_contacts,n_wall_contacts,n_sliding,kinetic_energy,max_speed,wall_left_x,wall_right_x,wall_bottom_y,wall_top_y,fx_left,fy_left,fx_right,fy_right,fx_bottom,fy_bottom,fx_top,fy_top,sxx_box,sxy_box,syx_box,syy_box,w_walls,e_kinetic,e_elastic,d_friction_dd,d_friction_dw,d_viscous,e_residual,friction_rate,e_initial'
-NCOLS=34
+HEADER='step,t,phase,n_discs,n_contacts,n_wall_contacts,n_sliding,kinetic_energy,max_speed,wall_left_x,wall_right_x,wall_bottom_y,wall_top_y,fx_left,fy_left,fx_right,fy_right,fx_bottom,fy_bottom,fx_top,fy_top,sxx_box,sxy_box,syx_box,syy_box,w_walls,e_kinetic,e_elastic,d_friction_dd,d_friction_dw,d_viscous,e_residual,friction_rate,e_initial,state_hash'
+NCOLS=35
 DISCS_HEADER='step,t,id,x,y,theta,vx,vy,omega,r'
 STRESS_HEADER='step,t,id,x,y,r,s11,s12,s21,s22,p1,p2,compression_angle'
 CONTACTS_HEADER='step,t,i,j,kind,cx,cy,nx,ny,overlap,fn,fs,sliding,dissipation'
 KEYS='seed U dt cn cs ck cv cv_rot box0 box1 radius mass inertia rsa_failures compact_speed
       rest_speed rest_max_time shear_time periodic_x output_every stress_every contacts_every
-      integrator normal_law lever skin cell_size init discs stress contacts max_steps'
+      integrator normal_law lever skin cell_size init discs stress contacts series checkpoint
+      checkpoint_every max_steps'
 SHORT='shear_time=0.05 output_every=50 rest_max_time=0.5 compact_speed=5'
 
 # csv_shape FILE NCOLS: every line has NCOLS comma-separated fields.
@@ -224,6 +225,10 @@ expect_usage "zero contacts_every" "contacts_every" contacts_every=0
 expect_usage "negative contacts_every" "contacts_every" contacts_every=-10
 expect_usage "non-numeric contacts_every" "contacts_every" contacts_every=ten
 expect_usage "huge stress_every" "stress_every" stress_every=1e10
+expect_usage "checkpoint_every without checkpoint=" "checkpoint_every" checkpoint_every=100
+expect_usage "negative checkpoint_every" "checkpoint_every" checkpoint=ck.bin checkpoint_every=-1
+expect_usage "series= over discs=" "same file" series=err_discs.csv
+expect_usage "unwritable checkpoint=" "checkpoint=" checkpoint=no_such_dir/ck
 # An output that cannot be opened: exit 2, and the outputs opened before it are removed.
 rm -f err_discs.csv err_stress.csv
 "$DEMSIM" run discs=err_discs.csv stress=err_stress.csv contacts=no_such_dir/c.csv >err.out 2>err.err; rc=$?
@@ -262,6 +267,161 @@ expect_init_error "unknown column" $'x,y,r,q\n1,1,1,0\n' "bad.csv:1"
 expect_init_error "NaN" $'x,y,r\n1,1,1\n3,1,1\n3,3,nan\n' "bad.csv:4"
 expect_init_error "field count" $'x,y,r\n1,1,1\n3,1\n' "bad.csv:3"
 expect_init_error "disc outside the box" $'x,y,r\n1,1,1\n30,1,1\n' "bad.csv:3"
+
+# ---- state_hash column ------------------------------------------------------------------------
+# run.csv is the short run above (stdout redirected to a file).
+msg=$(awk -F, 'NR == 1 { if ($NF != "state_hash") { print "last column " $NF; exit 1 }; next }
+               length($NF) != 16 || $NF !~ /^[0-9a-f]+$/ { print "line " NR ": " $NF; exit 1 }
+               $3 == "shear" { shear++; if (prev_shear && $NF == prev) { print "line " NR ": same hash as the row before"; exit 1 } }
+               { prev_shear = ($3 == "shear"); prev = $NF; seen[$NF]++ }
+               END { if (shear < 2) { print "only " shear + 0 " shear rows"; exit 1 }
+                     for (h in seen) if (seen[h] > 1) { print "hash " h " on " seen[h] " rows"; exit 1 } }' run.csv)
+if [ $? -eq 0 ]; then ok "state_hash: 16 lowercase hex digits on every row, changing from row to row in shear"; else bad "state_hash: 16 lowercase hex digits on every row, changing from row to row in shear" "$msg"; fi
+# The first 34 columns are those of the demsim before state_hash, byte for byte (cksum of
+# that demsim's stdout). A kernel change that alters the trajectory on purpose updates these.
+"$DEMSIM" run >plain.csv 2>/dev/null
+got_def=$(cut -d, -f1-34 plain.csv | cksum); got_short=$(cut -d, -f1-34 run2.csv | cksum)
+if [ "$got_def" = "831481935 343979" ] && [ "$got_short" = "3548532221 11940" ]; then
+  ok "default and short runs: columns 1-34 byte-identical to before state_hash"
+else bad "default and short runs: columns 1-34 byte-identical to before state_hash" "default: $got_def, short: $got_short"; fi
+
+# ---- replay sidecar and series= --------------------------------------------------------------
+# stdout redirected to a file: FILE.run next to it, a version comment first, then every
+# key but the unset file keys, defaults included.
+missing=""
+for k in $KEYS; do
+  case $k in init|discs|stress|contacts|series|checkpoint) continue ;; esac
+  grep -q "^$k=" run.csv.run 2>/dev/null || missing="$missing $k"
+done
+if [ -z "$missing" ] && head -n 1 run.csv.run | grep -q '^# demsim ' && grep -qx 'discs=discs.csv' run.csv.run &&
+   grep -qx 'shear_time=0.05' run.csv.run && grep -qx 'seed=1' run.csv.run; then
+  ok "sidecar of a redirected stdout: version comment, every effective key"; else bad "sidecar of a redirected stdout: version comment, every effective key" "missing:$missing"; fi
+"$DEMSIM" run $SHORT 2>/dev/null | cat >piped.csv
+if [ -s piped.csv ] && [ ! -e piped.csv.run ]; then ok "stdout to a pipe: no sidecar"; else bad "stdout to a pipe: no sidecar"; fi
+"$DEMSIM" run $SHORT series=ser.csv >ser.out 2>/dev/null; rc=$?
+if [ $rc -eq 0 ] && [ ! -s ser.out ] && cmp -s ser.csv run2.csv && grep -qx 'series=ser.csv' ser.csv.run &&
+   [ "$(grep -v '^series=' ser.csv.run)" = "$(cat run2.csv.run)" ]; then
+  ok "series=FILE: the series there (not on stdout), sidecar FILE.run"; else bad "series=FILE: the series there (not on stdout), sidecar FILE.run" "rc=$rc"; fi
+
+# ---- demsim verify ------------------------------------------------------------------------------
+"$DEMSIM" verify run2.csv >v.out 2>v.err; rc=$?
+want="identical ($(($(wc -l <run2.csv) - 1)) rows, last step $(tail -n 1 run2.csv | cut -d, -f1), hash $(tail -n 1 run2.csv | cut -d, -f35))"
+if [ $rc -eq 0 ] && [ "$(cat v.out)" = "$want" ]; then ok "verify an unmodified run: identical, exit 0"; else bad "verify an unmodified run: identical, exit 0" "rc=$rc $(cat v.out) $(head -c 200 v.err) (wanted: $want)"; fi
+# One hash edited (the 6th row): that step is reported, with both hashes.
+cp run2.csv.run ed.csv.run
+sed '7s/,[0-9a-f]\{16\}$/,0123456789abcdef/' run2.csv >ed.csv
+step6=$(sed -n 7p run2.csv | cut -d, -f1); hash6=$(sed -n 7p run2.csv | cut -d, -f35)
+"$DEMSIM" verify ed.csv >v.out 2>v.err; rc=$?
+if [ $rc -eq 1 ] && ! cmp -s ed.csv run2.csv && [ "$(cat v.out)" = "differs at step $step6: expected 0123456789abcdef, got $hash6" ]; then
+  ok "verify after editing one hash: that step, exit 1"; else bad "verify after editing one hash: that step, exit 1" "rc=$rc $(cat v.out) $(head -c 200 v.err)"; fi
+# A parameter changed in the sidecar: a difference.
+cp run2.csv par.csv; sed 's/^U=5$/U=4/' run2.csv.run >par.csv.run
+"$DEMSIM" verify par.csv >v.out 2>v.err; rc=$?
+if [ $rc -eq 1 ] && grep -qx 'U=4' par.csv.run && grep -q '^differs at step ' v.out; then ok "verify after U=5 -> U=4 in the sidecar: differs, exit 1"; else bad "verify after U=5 -> U=4 in the sidecar: differs, exit 1" "rc=$rc $(cat v.out) $(head -c 200 v.err)"; fi
+# A row fewer (the last one): a difference at that step.
+sed '$d' run2.csv >short.csv; cp run2.csv.run short.csv.run
+"$DEMSIM" verify short.csv >v.out 2>v.err; rc=$?
+if [ $rc -eq 1 ] && grep -q "^differs at step $(tail -n 1 run2.csv | cut -d, -f1): " v.out; then ok "verify with the last row missing: differs, exit 1"; else bad "verify with the last row missing: differs, exit 1" "rc=$rc $(cat v.out)"; fi
+expect_verify_error() {  # name csv-file word
+  "$DEMSIM" verify "$2" >v.out 2>v.err; local rc=$?
+  if [ $rc -eq 2 ] && [ ! -s v.out ] && grep -qF -- "$3" v.err; then ok "verify $1: exit 2, names $3"; else bad "verify $1: exit 2, names $3" "rc=$rc $(cat v.out) $(head -c 200 v.err)"; fi
+}
+cp run2.csv nosc.csv
+expect_verify_error "without a sidecar" nosc.csv "nosc.csv.run"
+sed '5s/,[^,]*$//' run2.csv >mal.csv; cp run2.csv.run mal.csv.run
+expect_verify_error "of a row with a field missing" mal.csv "mal.csv:5"
+sed '5s/,[0-9a-f]\{16\}$/,xyz/' run2.csv >mal2.csv; cp run2.csv.run mal2.csv.run
+expect_verify_error "of a bad hash" mal2.csv "mal2.csv:5"
+cut -d, -f1-34 run2.csv >old.csv; cp run2.csv.run old.csv.run
+expect_verify_error "of a series without state_hash" old.csv "state_hash"
+expect_verify_error "of a missing file" no_such.csv "no_such.csv"
+
+# ---- checkpoint= and demsim resume ---------------------------------------------------------------
+OUTS="discs=d.csv stress=s.csv contacts=c.csv"
+mkdir -p full && (cd full && "$DEMSIM" run $SHORT series=ts.csv $OUTS >/dev/null 2>&1)
+# verify replays with every output off: it writes none of the run's files.
+mkdir -p vk && (cd vk && "$DEMSIM" run $SHORT series=ts.csv $OUTS checkpoint=ck checkpoint_every=200 >/dev/null 2>&1 &&
+                cp -p ts.csv d.csv s.csv c.csv ck ../ && "$DEMSIM" verify ts.csv >v.out 2>&1); rc=$?
+same=1; for f in ts.csv d.csv s.csv c.csv ck; do cmp -s "vk/$f" "$f" && [ ! "vk/$f" -nt "$f" ] || same=0; done
+if [ $rc -eq 0 ] && [ $same -eq 1 ] && grep -q '^identical' vk/v.out && cmp -s vk/ts.csv full/ts.csv; then
+  ok "verify of a run with every output: identical, the run's files untouched"; else bad "verify of a run with every output: identical, the run's files untouched" "rc=$rc same=$same $(cat vk/v.out)"; fi
+# Stopped by max_steps at 777 (the final checkpoint; 777 is no row step, so the stopped run
+# wrote an extra last row), a torn line and more bytes than the rest of the run appended;
+# resume with the cap raised: every file byte-identical to the uninterrupted run's, and
+# verify says identical.
+mkdir -p cap && (cd cap && "$DEMSIM" run $SHORT series=ts.csv $OUTS checkpoint=ck checkpoint_every=300 max_steps=777 >/dev/null 2>err1
+                 echo $? >rc1; grep -a -m1 '^step ' ck >ckstep; printf '1234,0.5,she' >>ts.csv; head -c 300000 /dev/zero | tr '\0' 9 >>d.csv
+                 "$DEMSIM" resume ck max_steps=10000000 >out2 2>err2; echo $? >rc2
+                 "$DEMSIM" verify ts.csv >v.out 2>&1)
+same=1; for f in ts.csv d.csv s.csv c.csv; do cmp -s "cap/$f" "full/$f" || same=0; done
+if [ "$(cat cap/rc1)" = 1 ] && grep -q max_steps cap/err1 && [ "$(cat cap/ckstep)" = "step 777" ] && [ "$(cat cap/rc2)" = 0 ] && [ ! -s cap/out2 ] &&
+   [ $same -eq 1 ] && grep -q '^identical' cap/v.out; then
+  ok "checkpoint at 777 (max_steps), resume max_steps=...: all four files byte-identical, verify identical"
+else bad "checkpoint at 777 (max_steps), resume max_steps=...: all four files byte-identical, verify identical" "rc=$(cat cap/rc1),$(cat cap/rc2) same=$same $(head -c 200 cap/err2)"; fi
+# Killed mid-run (SIGXFSZ: ulimit -f stops it when a file reaches 800 KB, part of a line out):
+# the last checkpoint_every checkpoint survives; resume continues every file.
+mkdir -p kill && (cd kill && (ulimit -f 800; exec "$DEMSIM" run $SHORT series=ts.csv $OUTS checkpoint=ck checkpoint_every=100) >/dev/null 2>&1
+                  echo $? >rc1; grep -a -m1 '^step ' ck >ckstep; "$DEMSIM" resume ck >out2 2>err2; echo $? >rc2) 2>/dev/null
+ckstep=$(cut -d' ' -f2 kill/ckstep)
+same=1; for f in ts.csv d.csv s.csv c.csv; do cmp -s "kill/$f" "full/$f" || same=0; done
+if [ "$(cat kill/rc1)" -gt 128 ] && [ -n "$ckstep" ] && [ "$ckstep" -lt "$LAST" ] && [ $((ckstep % 100)) -eq 0 ] &&
+   [ "$(cat kill/rc2)" = 0 ] && [ $same -eq 1 ]; then
+  ok "killed mid-run, checkpoint at step $ckstep: resume makes all four files byte-identical"
+else bad "killed mid-run: resume makes all four files byte-identical" "rc=$(cat kill/rc1),$(cat kill/rc2) step=$ckstep same=$same $(head -c 200 kill/err2)"; fi
+# Series on stdout, stopped at 600 (a row step): resume writes a CSV of its own on stdout,
+# the header, then the rows from step 600 on, byte-identical to the uninterrupted run's.
+mkdir -p so && (cd so && "$DEMSIM" run $SHORT checkpoint=ck max_steps=600 >head.csv 2>/dev/null
+                "$DEMSIM" resume ck max_steps=10000000 >tail.csv 2>err2; echo $? >rc2)
+first=$(sed -n 2p so/tail.csv | cut -d, -f1)
+if [ "$(cat so/rc2)" = 0 ] && [ "$(head -n 1 so/tail.csv)" = "$HEADER" ] && [ "$first" = 600 ] &&
+   awk -F, 'NR > 1 && $1 >= 600' run2.csv | cmp -s - <(tail -n +2 so/tail.csv) &&
+   [ "$(awk -F, 'NR > 1 && $1 >= 600' run2.csv | wc -l)" -gt 3 ]; then
+  ok "checkpoint at 600, resume to stdout: header, then rows from 600 on byte-identical"
+else bad "checkpoint at 600, resume to stdout: header, then rows from 600 on byte-identical" "rc=$(cat so/rc2) first=$first $(head -c 200 so/err2)"; fi
+# The final checkpoint of a finished run: nothing to continue, nothing written.
+(cd full && "$DEMSIM" run $SHORT series=ts2.csv checkpoint=ck >/dev/null 2>&1 && cp ts2.csv ts2.bak &&
+            "$DEMSIM" resume ck >out3 2>err3; echo $? >rc3)
+if [ "$(cat full/rc3)" = 0 ] && [ ! -s full/out3 ] && cmp -s full/ts2.csv full/ts2.bak && grep -q 'nothing to continue' full/err3; then
+  ok "resume at the end of a finished run: nothing to continue, exit 0"; else bad "resume at the end of a finished run: nothing to continue, exit 0" "rc=$(cat full/rc3) $(head -c 200 full/err3)"; fi
+# Bad checkpoints: exit 2, the reason (the kernel's for the snapshot), nothing written.
+KMSG='the snapshot is truncated, padded or fails its checksum'
+mkdir -p bad && (cd bad && "$DEMSIM" run $SHORT series=ts.csv discs=d.csv checkpoint=ck max_steps=500 >/dev/null 2>&1; cp ts.csv ts.bak; cp d.csv d.bak)
+size=$(wc -c <bad/ck)
+head -c $((size / 2)) bad/ck >bad/trunc
+cp bad/ck bad/flip; printf '\377' | dd of=bad/flip bs=1 seek=$((size - 100)) conv=notrunc 2>/dev/null
+cp bad/ck bad/hflip; printf 'X' | dd of=bad/hflip bs=1 seek=40 conv=notrunc 2>/dev/null
+sed '1s/^demsim-checkpoint 1$/demsim-checkpoint 9/' bad/ck >bad/v9
+printf 'demsim-checkpoint 1\nstep 5\n' >bad/tiny
+expect_resume_error() {  # name word args...
+  local name=$1 word=$2; shift 2
+  (cd bad && "$DEMSIM" resume "$@" >r.out 2>r.err); local rc=$?
+  if [ $rc -eq 2 ] && [ ! -s bad/r.out ] && cmp -s bad/ts.csv bad/ts.bak && cmp -s bad/d.csv bad/d.bak && grep -qF -- "$word" bad/r.err; then
+    ok "resume $name: exit 2, $word, nothing written"
+  else bad "resume $name: exit 2, $word, nothing written" "rc=$rc $(head -c 200 bad/r.err)"; fi
+}
+R=max_steps=10000000
+expect_resume_error "of a truncated checkpoint" "$KMSG" trunc $R
+expect_resume_error "of a checkpoint with a flipped byte" "$KMSG" flip $R
+expect_resume_error "of a flipped byte in the header" "checksum" hflip $R
+expect_resume_error "of another format version" "format version 9" v9 $R
+expect_resume_error "of a truncated header" "truncated" tiny $R
+expect_resume_error "of a missing checkpoint" "no_such" no_such $R
+expect_resume_error "with a key other than max_steps" "max_steps" ck U=3
+cp bad/d.csv bad/d.keep; printf 'X' | dd of=bad/d.csv bs=1 seek=100 conv=notrunc 2>/dev/null; cp bad/d.csv bad/d.bak
+expect_resume_error "after its discs= file was changed" "discs=d.csv" ck $R
+cp bad/d.keep bad/d.csv; cp bad/d.keep bad/d.bak
+
+# ---- floating-point environment ------------------------------------------------------------------
+# FTZ/DAZ set before main (LD_PRELOAD): a warning on stderr at the start.
+if [ "$(uname -m)" = x86_64 ] && printf '#include <xmmintrin.h>\n__attribute__((constructor)) static void f(void) { _mm_setcsr(_mm_getcsr() | 0x8040); }\n' >ftz.c &&
+   ${CC:-cc} -shared -fPIC -o ftz.so ftz.c 2>/dev/null; then
+  LD_PRELOAD=$PWD/ftz.so "$DEMSIM" run $SHORT >ftz.csv 2>ftz.err; rc=$?
+  "$DEMSIM" run $SHORT >noftz.csv 2>noftz.err
+  if [ $rc -eq 0 ] && grep -q '^demsim: warning: .*FTZ/DAZ.*not be bit-reproducible' ftz.err && ! grep -q FTZ noftz.err; then
+    ok "FTZ/DAZ on: warning that results will not be bit-reproducible"; else bad "FTZ/DAZ on: warning that results will not be bit-reproducible" "rc=$rc $(head -c 200 ftz.err)"; fi
+else
+  echo "skip FTZ/DAZ warning (needs x86_64 and a C compiler)"
+fi
 
 echo "cli: $passed passed, $failed failed"
 [ $failed -eq 0 ]

@@ -4,6 +4,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <vector>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "errors.h"
 #include "kernel_check.h"
@@ -17,7 +21,7 @@ const char* const kSeriesHeader =
     "fx_left,fy_left,fx_right,fy_right,fx_bottom,fy_bottom,fx_top,fy_top,"
     "sxx_box,sxy_box,syx_box,syy_box,"
     "w_walls,e_kinetic,e_elastic,d_friction_dd,d_friction_dw,d_viscous,e_residual,"
-    "friction_rate,e_initial";
+    "friction_rate,e_initial,state_hash";
 
 const char* const kDiscsHeader = "step,t,id,x,y,theta,vx,vy,omega,r";
 
@@ -56,7 +60,18 @@ double compression_angle(const dem_stress& s) {
   return a + 0.0;                            // no -0
 }
 
-void append_series_row(std::string& out, const dem_world* w, SeriesMemory& mem) {
+uint64_t fnv1a(uint64_t h, const void* data, size_t n) {
+  const unsigned char* p = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+  return h;
+}
+
+void append_hex16(std::string& out, uint64_t v) {
+  static const char digits[] = "0123456789abcdef";
+  for (int k = 15; k >= 0; --k) out += digits[(v >> (4 * k)) & 15u];
+}
+
+uint64_t append_series_row(std::string& out, const dem_world* w, SeriesMemory& mem) {
   dem_stats s;
   check(dem_get_stats(w, &s), "dem_get_stats", 0);
   double box[4];
@@ -94,10 +109,15 @@ void append_series_row(std::string& out, const dem_world* w, SeriesMemory& mem) 
   const double rate = mem.have_prev ? (friction - mem.friction) / (s.time - mem.t) : 0.0;
   field(out, rate);
   field(out, L.e_initial);
+  uint64_t hash = 0;
+  check(dem_state_hash(w, &hash), "dem_state_hash", s.step);
+  out += ',';
+  append_hex16(out, hash);
   out += '\n';
   mem.have_prev = true;
   mem.t = s.time;
   mem.friction = friction;
+  return hash;
 }
 
 void append_disc_rows(std::string& out, const dem_world* w) {
@@ -198,12 +218,68 @@ void CsvSink::open(const std::string& path, const char* key) {
   f_ = f;
   own_ = true;
   name_ = path;
+  bytes_ = 0;
+  fnv_ = kFnvInit;
+  std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
+}
+
+void check_continuable(const std::string& path, const char* key, uint64_t length, uint64_t fnv) {
+  const std::string what = std::string(key) + "=" + path + ": ";
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw UsageError(what + "cannot open: " + std::strerror(errno));
+  std::vector<char> buf(1 << 16);
+  uint64_t h = kFnvInit, left = length;
+  while (left > 0) {
+    const size_t want = left < buf.size() ? static_cast<size_t>(left) : buf.size();
+    const size_t got = std::fread(buf.data(), 1, want, f);
+    h = fnv1a(h, buf.data(), got);
+    left -= got;
+    if (got < want) break;
+  }
+  const bool read_error = std::ferror(f) != 0;
+  std::fclose(f);
+  if (read_error) throw UsageError(what + "read error");
+  if (left > 0) {
+    throw UsageError(what + "shorter (" + std::to_string(length - left) +
+                     " bytes) than at the checkpoint (" + std::to_string(length) + " bytes)");
+  }
+  if (h != fnv) {
+    throw UsageError(what + "its first " + std::to_string(length) +
+                     " bytes differ from those at the checkpoint");
+  }
+}
+
+void CsvSink::open_at(const std::string& path, const char* key, uint64_t length, uint64_t fnv) {
+  std::FILE* f = std::fopen(path.c_str(), "r+b");
+  if (!f || ftruncate(fileno(f), static_cast<off_t>(length)) != 0 ||
+      std::fseek(f, static_cast<long>(length), SEEK_SET) != 0) {
+    const int e = errno;
+    if (f) std::fclose(f);
+    throw RunError(std::string(key) + "=" + path + ": cannot continue the file: " +
+                   std::strerror(e));
+  }
+  f_ = f;
+  own_ = true;
+  name_ = path;
+  bytes_ = length;
+  fnv_ = fnv;
   std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
 }
 
 void CsvSink::write(const std::string& text) {
   if (!f_) return;
   if (std::fwrite(text.data(), 1, text.size(), f_) != text.size()) {
+    throw RunError("error writing " + name_ + ": " + std::strerror(errno));
+  }
+  bytes_ += text.size();
+  if (own_ && track_) fnv_ = fnv1a(fnv_, text.data(), text.size());
+}
+
+void CsvSink::sync() {
+  if (!f_) return;
+  if (std::fflush(f_) != 0 || std::ferror(f_)) throw RunError("error writing " + name_);
+  // A file's bytes up to a checkpoint must survive a crash after it; stdout may be a pipe.
+  if (own_ && fsync(fileno(f_)) != 0) {
     throw RunError("error writing " + name_ + ": " + std::strerror(errno));
   }
 }

@@ -1,16 +1,23 @@
 // experiment.cpp - `demsim run`: build the world, run consolidation, rest and shear.
 #include "experiment.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <functional>
 #include <new>
 #include <vector>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "csv_out.h"
 #include "errors.h"
 #include "kernel_check.h"
 #include "numfmt.h"
 #include "progress.h"
+#include "replay.h"
 
 namespace demsim {
 namespace {
@@ -78,9 +85,262 @@ dem_world* build_world(const RunPlan& plan, WorldMemory& mem) {
   return w;
 }
 
+
+// DEM_WARN_FP_ENV: said once, at the start, on stderr.
+void warn_fp_env(const dem_world* w) {
+  dem_stats s;
+  const bool raised = dem_get_stats(w, &s) == DEM_OK && (s.warnings & DEM_WARN_FP_ENV) != 0;
+  if (!dem_fp_env_ok()) {
+    std::fputs("demsim: warning: the floating-point unit flushes subnormals to zero (FTZ/DAZ): "
+               "results will not be bit-reproducible\n", stderr);
+  } else if (raised) {
+    std::fputs("demsim: warning: the checkpointed run started with a floating-point unit that "
+               "flushed subnormals to zero (FTZ/DAZ): results will not be bit-reproducible\n",
+               stderr);
+  }
+}
+
+double shear_elapsed_of(const dem_world* w, uint64_t step, double dt) {
+  return static_cast<double>(step - dem_phase_start_step(w)) * dt;
+}
+
+std::string capped_message(const RunPlan& plan, const dem_world* w) {
+  return "max_steps=" + std::to_string(plan.max_steps) +
+         " reached before the end of the shear phase (phase " + dem_phase_str(dem_world_phase(w)) + ")";
+}
+
+// The outputs of a run; verify has none of them active.
+struct Sinks {
+  CsvSink series, discs, stress, contacts;
+  void track_fnv() {
+    series.track_fnv();
+    discs.track_fnv();
+    stress.track_fnv();
+    contacts.track_fnv();
+  }
+  void discard() {
+    series.discard();
+    discs.discard();
+    stress.discard();
+    contacts.discard();
+  }
+};
+
+// The CLI's own state at a checkpoint (with the world's): the point "every output of
+// step S written, step S+1 not taken".
+struct LoopPoint {
+  SeriesMemory memory;        // the previous series row (friction_rate)
+  uint64_t last_row = 0;      // step of the last series row written
+  std::string last_row_text;  // that row, without its '\n'
+};
+
+// Why a run ends after the world's current step: its state decides (phase, step), so a
+// resumed run ends where the uninterrupted one did. Stopped means "go on".
+enum class LoopEnd { Done, Capped, Stopped };
+
+LoopEnd end_now(const RunPlan& plan, const dem_world* w) {
+  dem_stats s;
+  check(dem_get_stats(w, &s), "dem_get_stats", 0);
+  const double shear_elapsed = static_cast<double>(s.step - dem_phase_start_step(w)) * plan.params.dt;
+  if (dem_world_phase(w) == DEM_PHASE_SHEAR && shear_elapsed >= plan.shear_time) return LoopEnd::Done;
+  if (s.step >= plan.max_steps) return LoopEnd::Capped;
+  return LoopEnd::Stopped;
+}
+
+// Called with each series row's step and state_hash; returning false stops the run.
+using RowObserver = std::function<bool(uint64_t step, uint64_t hash)>;
+
+// Fails (UsageError) unless path.tmp can be created; removes it again.
+void probe_checkpoint(const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) {
+    throw UsageError("checkpoint=" + path + ": cannot write " + tmp + ": " + std::strerror(errno));
+  }
+  std::fclose(f);
+  std::remove(tmp.c_str());
+}
+
+// Every output file's length and FNV-1a now (stdout is not recorded).
+std::vector<CheckpointOutput> output_marks(const Sinks& out) {
+  std::vector<CheckpointOutput> marks;
+  const std::pair<const char*, const CsvSink*> files[] = {
+      {"series", &out.series}, {"discs", &out.discs}, {"stress", &out.stress}, {"contacts", &out.contacts}};
+  for (const auto& f : files) {
+    if (f.second->is_file()) marks.push_back({f.first, f.second->bytes(), f.second->fnv()});
+  }
+  return marks;
+}
+
+// Writes the checkpoint of the world now with the CLI's point `at` and output marks.
+void save_checkpoint(const RunPlan& plan, const dem_world* w, Sinks& out, const LoopPoint& at,
+                     const std::vector<CheckpointOutput>& marks) {
+  // The outputs' bytes up to the marks are on disk before the checkpoint names them.
+  out.series.sync();
+  out.discs.sync();
+  out.stress.sync();
+  out.contacts.sync();
+  Checkpoint c;
+  dem_stats stats;
+  check(dem_get_stats(w, &stats), "dem_get_stats", 0);
+  c.step = stats.step;
+  check(dem_state_hash(w, &c.state_hash), "dem_state_hash", c.step);
+  c.last_row = at.last_row;
+  c.last_row_text = at.last_row_text;
+  c.memory = at.memory;
+  c.outputs = marks;
+  c.settings = plan.assignments;
+  size_t size = 0;
+  check(dem_snapshot_size(w, &size), "dem_snapshot_size", c.step);
+  c.snapshot.assign(size, '\0');
+  size_t written = 0;
+  check(dem_snapshot_save(w, &c.snapshot[0], size, &written), "dem_snapshot_save", c.step);
+  c.snapshot.resize(written);
+  const std::string why = write_file_atomic(plan.checkpoint_path, encode_checkpoint(c));
+  if (!why.empty()) throw RunError("checkpoint at step " + std::to_string(c.step) + ": " + why);
+}
+
+// The run from `at`: in a new run (resumed false) the outputs of step 0 first; then
+// steps to the end of the shear phase (or max_steps), each followed by its outputs and,
+// every checkpoint_every steps, a checkpoint; then the last series row and the final
+// checkpoint. A resumed run starts with a step: a world fresh from a snapshot is never
+// read before it is stepped. Throws RunError on a kernel failure.
+LoopEnd run_loop(const RunPlan& plan, dem_world* w, Sinks& out, LoopPoint& at, Progress& progress,
+                 const RowObserver& observe, bool resumed) {
+  // Stress rows need one dem_stress per disc; the run never adds discs.
+  std::vector<dem_stress> stress_buf(out.stress.active() ? dem_disc_count(w) : 0);
+  std::string buf;
+  bool stop = false;
+  auto write_rows = [&](uint64_t s) {
+    buf.clear();
+    const uint64_t hash = append_series_row(buf, w, at.memory);
+    out.series.write(buf);
+    at.last_row = s;
+    at.last_row_text.assign(buf, 0, buf.size() - 1);
+    if (out.discs.active()) {
+      buf.clear();
+      append_disc_rows(buf, w);
+      out.discs.write(buf);
+    }
+    if (observe && !observe(s, hash)) stop = true;
+  };
+  // A series row every output_every steps; stress= and contacts= blocks at multiples of
+  // their intervals (step 0 included).
+  auto outputs = [&](uint64_t s) {
+    if (s % plan.output_every == 0) write_rows(s);
+    if (out.stress.active() && s % plan.stress_every == 0) {
+      buf.clear();
+      append_stress_rows(buf, w, stress_buf);
+      out.stress.write(buf);
+    }
+    if (plan.reset_dissipation && s % plan.contacts_every == 0) {
+      if (out.contacts.active()) {
+        buf.clear();
+        append_contact_rows(buf, w);
+        out.contacts.write(buf);
+      }
+      // The next block's dissipation covers the time since this one.
+      check(dem_reset_contact_dissipation(w), "dem_reset_contact_dissipation", s);
+    }
+  };
+
+  dem_stats stats;
+  check(dem_get_stats(w, &stats), "dem_get_stats", 0);
+  uint64_t step = stats.step;
+  const double dt = plan.params.dt;
+  const bool checkpoints = !plan.checkpoint_path.empty();
+
+  if (!resumed) {
+    outputs(step);
+    if (stop) return LoopEnd::Stopped;
+  }
+  LoopEnd end;
+  while ((end = end_now(plan, w)) == LoopEnd::Stopped) {
+    const dem_phase phase = dem_world_phase(w);
+    uint32_t done = 0;
+    dem_status s = dem_step(w, 1, &done);
+    step += done;
+    check(s, "dem_step", step + 1);
+    outputs(step);
+    if (stop) return LoopEnd::Stopped;
+    if (checkpoints && plan.checkpoint_every && step % plan.checkpoint_every == 0 &&
+        end_now(plan, w) == LoopEnd::Stopped) {
+      save_checkpoint(plan, w, out, at, output_marks(out));
+    }
+    progress.tick(step, static_cast<double>(step) * dt, phase,
+                  phase == DEM_PHASE_SHEAR ? shear_elapsed_of(w, step, dt) : 0.0, plan.shear_time);
+  }
+  // The final checkpoint holds the point before the last row: a resume that raises
+  // max_steps goes on from there as if the run had never stopped.
+  const LoopPoint before_last = at;
+  const std::vector<CheckpointOutput> marks = checkpoints ? output_marks(out) : std::vector<CheckpointOutput>();
+  if (at.last_row != step) write_rows(step);
+  if (checkpoints) save_checkpoint(plan, w, out, before_last, marks);
+  return stop ? LoopEnd::Stopped : end;
+}
+
+// run and resume: the loop, then closing the outputs; a failure after output started
+// is reported here (exit 1).
+int finish_run(const RunPlan& plan, dem_world* w, Sinks& out, LoopPoint& at, bool resumed) {
+  Progress progress;
+  try {
+    const LoopEnd end = run_loop(plan, w, out, at, progress, RowObserver(), resumed);
+    out.series.finish();
+    out.discs.finish();
+    out.stress.finish();
+    out.contacts.finish();
+    progress.clear();
+    if (end == LoopEnd::Capped) throw RunError(capped_message(plan, w));
+  } catch (const RunError& e) {
+    progress.clear();
+    std::fflush(stdout);
+    std::fprintf(stderr, "demsim: %s\n", e.what());
+    print_warnings(w);
+    return kExitRunError;
+  }
+  print_warnings(w);
+  return 0;
+}
+
+// The path of stdout when it is an empty regular file (a fresh `> FILE`), else "".
+std::string stdout_file_path() {
+  struct stat st;
+  if (fstat(1, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size != 0) return "";
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/fd/1", buf, sizeof buf - 1);
+  if (n <= 0) return "";
+  const std::string path(buf, static_cast<size_t>(n));
+  struct stat named;  // the name still leads to that file (not deleted or replaced)
+  if (stat(path.c_str(), &named) != 0 || named.st_dev != st.st_dev || named.st_ino != st.st_ino) {
+    return "";
+  }
+  return path;
+}
+
+// Rebuilds Settings from key=value lines (a sidecar's or a checkpoint's), each with the
+// place it came from for errors, then applies overrides (key=value) in place of the
+// lines of the same keys.
+Settings settings_from(const std::vector<std::pair<std::string, std::string>>& lines,
+                       const std::vector<std::string>& overrides) {
+  Settings st;
+  for (const auto& l : lines) {
+    const std::string key = l.first.substr(0, l.first.find('='));
+    bool overridden = false;
+    for (const std::string& o : overrides) overridden = overridden || o.substr(0, o.find('=')) == key;
+    if (overridden) continue;
+    try {
+      st.apply(l.first);
+    } catch (const UsageError& e) {
+      throw UsageError(l.second + ": " + e.what());
+    }
+  }
+  st.apply_all(overrides);
+  return st;
+}
+
 }  // namespace
 
-RunPlan plan_run(const Settings& k) {
+RunPlan plan_run(const Settings& k, bool read_init) {
   RunPlan p;
   const double box0 = k.real("box0"), box1 = k.real("box1");
   if (box1 > box0) {
@@ -137,10 +397,19 @@ RunPlan plan_run(const Settings& k) {
   p.stress_path = k.path("stress");
   p.contacts_path = k.path("contacts");
   p.init_path = k.path("init");
+  p.series_path = k.path("series");
+  p.checkpoint_path = k.path("checkpoint");
+  p.checkpoint_every = k.whole("checkpoint_every");
+  p.reset_dissipation = !p.contacts_path.empty();
+  p.assignments = k.assignments();
+  if (p.checkpoint_every != 0 && p.checkpoint_path.empty()) {
+    throw UsageError("key 'checkpoint_every' needs checkpoint=FILE");
+  }
   // Two outputs in one file would interleave; an output over init would destroy it.
-  const char* files[] = {"init", "discs", "stress", "contacts"};
-  for (size_t a = 0; a < 4; ++a) {
-    for (size_t b = a + 1; b < 4; ++b) {
+  const char* files[] = {"init", "discs", "stress", "contacts", "series", "checkpoint"};
+  const size_t n_files = sizeof files / sizeof files[0];
+  for (size_t a = 0; a < n_files; ++a) {
+    for (size_t b = a + 1; b < n_files; ++b) {
       const std::string& pa = k.path(files[a]);
       if (!pa.empty() && pa == k.path(files[b])) {
         throw UsageError(std::string("keys '") + files[a] + "' and '" + files[b] +
@@ -148,7 +417,10 @@ RunPlan plan_run(const Settings& k) {
       }
     }
   }
-  if (!p.init_path.empty()) {
+  if (!p.series_path.empty() && p.checkpoint_path == p.series_path + ".run") {
+    throw UsageError("key 'checkpoint' names the sidecar of series= ('" + p.checkpoint_path + "')");
+  }
+  if (read_init && !p.init_path.empty()) {
     p.init = read_init_csv(p.init_path, k.real("mass"), k.real("inertia"));
   }
   return p;
@@ -157,107 +429,217 @@ RunPlan plan_run(const Settings& k) {
 int execute_run(const RunPlan& plan) {
   WorldMemory mem;
   dem_world* w = build_world(plan, mem);
+  warn_fp_env(w);
 
-  CsvSink series, discs, stress, contacts;
+  Sinks out;
   try {
-    if (!plan.discs_path.empty()) discs.open(plan.discs_path, "discs");
-    if (!plan.stress_path.empty()) stress.open(plan.stress_path, "stress");
-    if (!plan.contacts_path.empty()) contacts.open(plan.contacts_path, "contacts");
+    if (!plan.discs_path.empty()) out.discs.open(plan.discs_path, "discs");
+    if (!plan.stress_path.empty()) out.stress.open(plan.stress_path, "stress");
+    if (!plan.contacts_path.empty()) out.contacts.open(plan.contacts_path, "contacts");
+    if (!plan.series_path.empty()) out.series.open(plan.series_path, "series");
+    if (!plan.checkpoint_path.empty()) {
+      probe_checkpoint(plan.checkpoint_path);
+      out.track_fnv();
+    }
+    // The replay sidecar, next to the time series when it has a name.
+    const std::string named = plan.series_path.empty() ? stdout_file_path() : plan.series_path;
+    if (!named.empty()) {
+      const std::string why = write_file_atomic(named + ".run", sidecar_text(plan.assignments));
+      if (!why.empty() && !plan.series_path.empty()) {
+        throw UsageError("series=" + plan.series_path + ": cannot write its sidecar: " + why);
+      }
+      if (!why.empty()) {
+        std::fprintf(stderr, "demsim: warning: no replay sidecar for stdout: %s\n", why.c_str());
+      }
+    }
   } catch (const UsageError&) {  // nothing written: leave no half set of files behind
-    discs.discard();
-    stress.discard();
-    contacts.discard();
+    out.discard();
     throw;
   }
-  series.use_stdout();
-  // Stress rows need one dem_stress per disc; the run never adds discs.
-  std::vector<dem_stress> stress_buf(stress.active() ? dem_disc_count(w) : 0);
+  if (plan.series_path.empty()) out.series.use_stdout();
   // From here on, output has started: errors are RunErrors.
-
-  Progress progress;
   try {
-    std::string buf;
-    SeriesMemory memory;
-    auto write_rows = [&] {
-      buf.clear();
-      append_series_row(buf, w, memory);
-      series.write(buf);
-      if (discs.active()) {
-        buf.clear();
-        append_disc_rows(buf, w);
-        discs.write(buf);
-      }
-    };
-    // stress= and contacts= blocks at step 0 and at multiples of their intervals.
-    auto write_blocks = [&](uint64_t at) {
-      if (stress.active() && at % plan.stress_every == 0) {
-        buf.clear();
-        append_stress_rows(buf, w, stress_buf);
-        stress.write(buf);
-      }
-      if (contacts.active() && at % plan.contacts_every == 0) {
-        buf.clear();
-        append_contact_rows(buf, w);
-        contacts.write(buf);
-        // The next block's dissipation covers the time since this one.
-        check(dem_reset_contact_dissipation(w), "dem_reset_contact_dissipation", at);
-      }
-    };
-    series.write(std::string(kSeriesHeader) + "\n");
-    if (discs.active()) discs.write(std::string(kDiscsHeader) + "\n");
-    if (stress.active()) stress.write(std::string(kStressHeader) + "\n");
-    if (contacts.active()) contacts.write(std::string(kContactsHeader) + "\n");
-
-    dem_stats stats;
-    check(dem_get_stats(w, &stats), "dem_get_stats", 0);
-    uint64_t step = stats.step;
-    const double dt = plan.params.dt;
-    auto shear_elapsed = [&] {
-      return static_cast<double>(step - dem_phase_start_step(w)) * dt;
-    };
-    write_rows();
-    write_blocks(step);
-    uint64_t last_row = step;
-    bool capped = false;
-    for (;;) {
-      const dem_phase phase = dem_world_phase(w);
-      if (phase == DEM_PHASE_SHEAR && shear_elapsed() >= plan.shear_time) break;
-      if (step >= plan.max_steps) {
-        capped = true;
-        break;
-      }
-      uint32_t done = 0;
-      dem_status s = dem_step(w, 1, &done);
-      step += done;
-      check(s, "dem_step", step + 1);
-      if (step % plan.output_every == 0) {
-        write_rows();
-        last_row = step;
-      }
-      write_blocks(step);
-      progress.tick(step, static_cast<double>(step) * dt, phase,
-                    phase == DEM_PHASE_SHEAR ? shear_elapsed() : 0.0, plan.shear_time);
-    }
-    if (last_row != step) write_rows();
-    series.finish();
-    discs.finish();
-    stress.finish();
-    contacts.finish();
-    progress.clear();
-    if (capped) {
-      throw RunError("max_steps=" + std::to_string(plan.max_steps) +
-                     " reached before the end of the shear phase (phase " +
-                     dem_phase_str(dem_world_phase(w)) + ")");
-    }
+    out.series.write(std::string(kSeriesHeader) + "\n");
+    if (out.discs.active()) out.discs.write(std::string(kDiscsHeader) + "\n");
+    if (out.stress.active()) out.stress.write(std::string(kStressHeader) + "\n");
+    if (out.contacts.active()) out.contacts.write(std::string(kContactsHeader) + "\n");
   } catch (const RunError& e) {
-    progress.clear();
-    std::fflush(stdout);
     std::fprintf(stderr, "demsim: %s\n", e.what());
-    print_warnings(w);
     return kExitRunError;
   }
-  print_warnings(w);
+  LoopPoint at;
+  return finish_run(plan, w, out, at, /*resumed=*/false);
+}
+
+int execute_verify(const std::string& csv_path) {
+  const std::vector<SeriesHash> rows = read_series_hashes(csv_path);
+  const std::string sidecar = csv_path + ".run";
+  std::vector<std::pair<std::string, std::string>> lines;
+  for (const SidecarLine& l : read_sidecar(sidecar)) {
+    lines.emplace_back(l.text, sidecar + ":" + std::to_string(l.line));
+  }
+  RunPlan plan = plan_run(settings_from(lines, {}));
+  // Every output off (the user's files stay as they are); the contacts' dissipation
+  // counters are still reset where the run reset them, so the calls are the run's.
+  plan.discs_path.clear();
+  plan.stress_path.clear();
+  plan.contacts_path.clear();
+  plan.series_path.clear();
+  plan.checkpoint_path.clear();
+
+  WorldMemory mem;
+  dem_world* w = nullptr;
+  try {
+    w = build_world(plan, mem);
+  } catch (const RunError& e) {
+    throw UsageError(std::string("cannot replay: ") + e.what());
+  }
+  warn_fp_env(w);
+
+  size_t k = 0;
+  std::string diff;
+  auto hex = [](uint64_t v) {
+    std::string s;
+    append_hex16(s, v);
+    return s;
+  };
+  const RowObserver observe = [&](uint64_t step, uint64_t hash) {
+    if (k >= rows.size()) {
+      diff = "differs at step " + std::to_string(step) + ": expected no row (" + csv_path +
+             " ends at step " + (rows.empty() ? std::string("-") : std::to_string(rows.back().step)) +
+             "), got " + hex(hash);
+    } else if (rows[k].step > step) {
+      diff = "differs at step " + std::to_string(step) + ": expected no row (" + csv_path + ":" +
+             std::to_string(rows[k].line) + " is step " + std::to_string(rows[k].step) + "), got " +
+             hex(hash);
+    } else if (rows[k].step < step) {
+      diff = "differs at step " + std::to_string(rows[k].step) + ": expected " + hex(rows[k].hash) +
+             ", got no row (the replay's next row is step " + std::to_string(step) + ")";
+    } else if (rows[k].hash != hash) {
+      diff = "differs at step " + std::to_string(step) + ": expected " + hex(rows[k].hash) +
+             ", got " + hex(hash);
+    }
+    ++k;
+    return diff.empty();
+  };
+  Sinks out;  // none active
+  LoopPoint at;
+  Progress progress;
+  std::string replay_error;
+  uint64_t replay_last = 0;
+  try {
+    run_loop(plan, w, out, at, progress, observe, /*resumed=*/false);
+  } catch (const RunError& e) {
+    replay_error = e.what();
+  }
+  progress.clear();
+  replay_last = at.last_row;
+  if (diff.empty() && k < rows.size()) {
+    diff = "differs at step " + std::to_string(rows[k].step) + ": expected " + hex(rows[k].hash) +
+           ", got no row (the replay ended at step " + std::to_string(replay_last) + ")";
+  }
+  if (!replay_error.empty()) {
+    std::fprintf(stderr, "demsim: warning: the replay ended on an error: %s\n", replay_error.c_str());
+  }
+  if (!diff.empty()) {
+    std::printf("%s\n", diff.c_str());
+    return kExitRunError;
+  }
+  std::printf("identical (%zu rows, last step %llu, hash %s)\n", rows.size(),
+              static_cast<unsigned long long>(rows.empty() ? 0 : rows.back().step),
+              rows.empty() ? "-" : hex(rows.back().hash).c_str());
   return 0;
+}
+
+int execute_resume(const std::string& checkpoint_path, const std::vector<std::string>& overrides) {
+  for (const std::string& o : overrides) {
+    if (o.compare(0, 10, "max_steps=") != 0) {
+      throw UsageError("resume accepts only max_steps=N after the checkpoint, not '" + o + "'");
+    }
+  }
+  std::string bytes;
+  const std::string why = read_whole_file(checkpoint_path, bytes);
+  if (!why.empty()) throw UsageError("checkpoint " + checkpoint_path + ": cannot read: " + why);
+  const Checkpoint c = decode_checkpoint(bytes, checkpoint_path);
+  std::vector<std::pair<std::string, std::string>> lines;
+  for (const std::string& s : c.settings) lines.emplace_back(s, "checkpoint " + checkpoint_path);
+  const RunPlan plan = plan_run(settings_from(lines, overrides), /*read_init=*/false);
+
+  WorldMemory mem;
+  dem_world* w = nullptr;
+  const dem_status s = dem_snapshot_load(mem.data(), mem.bytes(), c.snapshot.data(), c.snapshot.size(), &w);
+  if (s != DEM_OK) throw UsageError("checkpoint " + checkpoint_path + ": " + dem_status_str(s));
+  dem_stats stats;
+  uint64_t hash = 0;
+  if (dem_get_stats(w, &stats) != DEM_OK || dem_state_hash(w, &hash) != DEM_OK ||
+      stats.step != c.step || hash != c.state_hash) {
+    throw UsageError("checkpoint " + checkpoint_path +
+                     ": the snapshot is not the state its header names (step, state_hash)");
+  }
+  // The final checkpoint of a finished run: nothing to continue unless max_steps was raised.
+  const LoopEnd ended = end_now(plan, w);
+  if (ended == LoopEnd::Done) {
+    std::fprintf(stderr, "demsim: checkpoint %s is at the end of the run (step %llu): nothing to continue\n",
+                 checkpoint_path.c_str(), static_cast<unsigned long long>(c.step));
+    return 0;
+  }
+  if (ended == LoopEnd::Capped) {
+    std::fprintf(stderr, "demsim: %s (resume with a larger max_steps=N to go on)\n",
+                 capped_message(plan, w).c_str());
+    return kExitRunError;
+  }
+
+  // The file outputs continue where the checkpoint left them: check them all first.
+  struct Continued {
+    const char* key;
+    const std::string* path;
+    CsvSink* sink;
+    const CheckpointOutput* rec;
+  };
+  Sinks out;
+  std::vector<Continued> files;
+  const std::pair<const char*, const std::string*> wanted[] = {{"series", &plan.series_path},
+                                                               {"discs", &plan.discs_path},
+                                                               {"stress", &plan.stress_path},
+                                                               {"contacts", &plan.contacts_path}};
+  CsvSink* sinks[] = {&out.series, &out.discs, &out.stress, &out.contacts};
+  for (size_t i = 0; i < 4; ++i) {
+    const CheckpointOutput* rec = nullptr;
+    for (const CheckpointOutput& o : c.outputs) {
+      if (o.key == wanted[i].first) rec = &o;
+    }
+    if (wanted[i].second->empty() != (rec == nullptr)) {
+      throw UsageError("checkpoint " + checkpoint_path + ": output '" + wanted[i].first +
+                       "' does not match its settings (corrupt header)");
+    }
+    if (rec) files.push_back({wanted[i].first, wanted[i].second, sinks[i], rec});
+  }
+  for (const Continued& f : files) check_continuable(*f.path, f.key, f.rec->length, f.rec->fnv);
+  if (!plan.checkpoint_path.empty()) probe_checkpoint(plan.checkpoint_path);
+  warn_fp_env(w);
+
+  // Output starts: each file cut to its length at the checkpoint and continued; a time
+  // series on stdout starts afresh: its header, then the last row before the checkpoint.
+  try {
+    for (const Continued& f : files) f.sink->open_at(*f.path, f.key, f.rec->length, f.rec->fnv);
+    if (!plan.checkpoint_path.empty()) out.track_fnv();
+    if (plan.series_path.empty()) {
+      out.series.use_stdout();
+      out.series.write(std::string(kSeriesHeader) + "\n");
+      if (!c.last_row_text.empty()) out.series.write(c.last_row_text + "\n");
+    } else {  // the same settings (max_steps perhaps raised): verify replays them
+      const std::string err = write_file_atomic(plan.series_path + ".run", sidecar_text(plan.assignments));
+      if (!err.empty()) std::fprintf(stderr, "demsim: warning: sidecar not rewritten: %s\n", err.c_str());
+    }
+  } catch (const RunError& e) {
+    std::fprintf(stderr, "demsim: %s\n", e.what());
+    return kExitRunError;
+  }
+  LoopPoint at;
+  at.memory = c.memory;
+  at.last_row = c.last_row;
+  at.last_row_text = c.last_row_text;
+  return finish_run(plan, w, out, at, /*resumed=*/true);
 }
 
 }  // namespace demsim

@@ -25,19 +25,39 @@ struct RunPlan {
   std::string discs_path;       // "" : no per-disc output
   std::string stress_path;      // "" : no stress output
   std::string contacts_path;    // "" : no contacts output
+  std::string series_path;      // "" : the time series on stdout
+  std::string checkpoint_path;  // "" : no checkpoints
+  uint64_t checkpoint_every = 0;  // 0: a checkpoint only at the end
   uint32_t stress_every = 10;
   uint32_t contacts_every = 10;
+  // dem_reset_contact_dissipation after each contacts block: set when contacts= is
+  // given, and kept by verify (which writes no contacts) so it makes the same calls.
+  bool reset_dissipation = false;
+  std::vector<std::string> assignments;  // every effective key=value (sidecar, checkpoint)
 };
 
-// Checks cross-key constraints and reads init=FILE. Throws UsageError.
-RunPlan plan_run(const Settings& settings);
+// Checks cross-key constraints and reads init=FILE (unless read_init is false: resume
+// takes the discs from the checkpoint). Throws UsageError.
+RunPlan plan_run(const Settings& settings, bool read_init = true);
 
-// Runs the plan: CSV on stdout (and discs=, stress=, contacts=FILE), then the kernel's warnings on
-// stderr. Throws UsageError for a problem found before any output (an unwritable
-// output file, an init disc the kernel refuses) and RunError when building the world
-// fails. Once output has started, a failure is reported on stderr (message, then
-// warnings) and the result is kExitRunError; success returns 0.
+// demsim run. Time series on stdout or series=FILE (with its sidecar FILE.run; for
+// stdout, when it is a regular file), discs=, stress=, contacts=FILE, checkpoints, then
+// the kernel's warnings on stderr. Throws UsageError for a problem found before any
+// output (an unwritable output file, an init disc the kernel refuses) and RunError when
+// building the world fails. Once output has started, a failure is reported on stderr
+// (message, then warnings) and the result is kExitRunError; success returns 0.
 int execute_run(const RunPlan& plan);
+
+// demsim verify CSV: re-runs the settings of CSV.run with every output off and compares
+// step and state_hash row by row. Prints "identical (...)" and returns 0, or prints
+// "differs at step S: ..." and returns 1. Throws UsageError when CSV or its sidecar is
+// missing or malformed, or the replay cannot start.
+int execute_verify(const std::string& csv_path);
+
+// demsim resume CHECKPOINT [max_steps=N]: continues the run of a checkpoint. Throws
+// UsageError (nothing written) for a corrupt, truncated or wrong-version checkpoint or
+// output files that are not those the checkpoint recorded; then as execute_run.
+int execute_resume(const std::string& checkpoint_path, const std::vector<std::string>& overrides);
 
 }  // namespace demsim
 

@@ -88,6 +88,12 @@ std::vector<KeySpec> make_table() {
       path_key("discs", "write the discs' state to this CSV at every output row (columns below)"),
       path_key("stress", "write every disc's stress to this CSV every stress_every steps"),
       path_key("contacts", "write every contact to this CSV every contacts_every steps"),
+      path_key("series",
+               "write the time series to this CSV instead of stdout (replay sidecar: FILE.run)"),
+      path_key("checkpoint",
+               "write a checkpoint here every checkpoint_every steps and at the end (demsim resume)"),
+      whole_key("checkpoint_every", "0", 0, kU64 >> 1,
+                "steps between checkpoints, 0 = only at the end (needs checkpoint=FILE)"),
       whole_key("max_steps", "10000000", 1, kU64 >> 1,
                 "safety cap on the steps of a run; reaching it is an error"),
   };
@@ -144,6 +150,8 @@ std::string parse_value(const KeySpec& k, std::string_view text, KeyValue& v) {
     }
     case KeyKind::Path:
       if (text.empty()) return "empty file name";
+      // Sidecars and checkpoints hold one key=value per line.
+      if (text.find_first_of("\n\r") != std::string_view::npos) return "a line break in a file name";
       v.path = std::string(text);
       v.text = v.path;
       return "";

@@ -1,7 +1,10 @@
 // main.cpp - demsim: subcommands and exit codes.
-//   demsim run [key=value ...]   the experiment; time-series CSV on stdout
+//   demsim run [key=value ...]   the experiment; time-series CSV on stdout or series=FILE
+//   demsim verify FILE.csv       re-run the settings of FILE.csv.run, compare state_hash
+//   demsim resume FILE [max_steps=N]  continue the run of a checkpoint
 //   demsim help | --help | -h    usage and every key with its default
-// Exit codes: 0 ok, 1 kernel or run error, 2 bad command line or input file.
+// Exit codes: 0 ok, 1 kernel or run error (verify: a difference), 2 bad command line
+// or input file (verify: no sidecar, malformed CSV; resume: a bad checkpoint).
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -17,7 +20,10 @@ namespace {
 
 void print_usage(std::FILE* out) {
   std::fputs(
-      "usage: demsim run [key=value ...]   run the experiment (CSV on stdout)\n"
+      "usage: demsim run [key=value ...]   run the experiment (CSV on stdout or series=FILE)\n"
+      "       demsim verify FILE.csv       re-run the run of FILE.csv (its sidecar FILE.csv.run)\n"
+      "                                    and compare state_hash row by row\n"
+      "       demsim resume FILE [max_steps=N]  continue the run of checkpoint FILE\n"
       "       demsim help                  list every key with its default\n",
       out);
 }
@@ -50,6 +56,14 @@ void print_help(std::FILE* out) {
       "+U, top wall -U) for shear_time. With no keys it runs the paper's case (seed 1,\n"
       "U 5, box 20 -> 14, constants (15), 3 s of shear).\n"
       "\n"
+      "Every time-series row carries state_hash, the kernel's 64-bit hash of the complete\n"
+      "state. A time series in a file (series=FILE, or stdout redirected to a file) gets a\n"
+      "sidecar FILE.run with every setting; demsim verify FILE re-runs it and reports\n"
+      "'identical' (exit 0) or the first step whose hash differs (exit 1). checkpoint=FILE\n"
+      "saves the run every checkpoint_every steps and at the end; demsim resume FILE\n"
+      "continues it, the files named by keys from where the checkpoint left them\n"
+      "(README.md, \"Replay and checkpoints\").\n"
+      "\n"
       "keys (key=default  meaning):\n",
       out);
   demsim::print_key_help(out);
@@ -58,7 +72,8 @@ void print_help(std::FILE* out) {
       "columns (README.md explains each one, its units and signs; wall forces are those\n"
       "the discs exert on the walls; stresses are tension positive):\n",
       out);
-  print_columns(out, "stdout, every output_every steps and the last step", demsim::kSeriesHeader);
+  print_columns(out, "stdout or series=FILE, every output_every steps and the last step",
+                demsim::kSeriesHeader);
   print_columns(out, "discs=FILE, with each stdout row", demsim::kDiscsHeader);
   print_columns(out, "stress=FILE, at step 0 and multiples of stress_every", demsim::kStressHeader);
   print_columns(out, "contacts=FILE, at step 0 and multiples of contacts_every",
@@ -73,6 +88,17 @@ int run_command(int argc, char** argv) {
   return demsim::execute_run(plan);
 }
 
+int verify_command(int argc, char** argv) {
+  if (argc != 3) throw demsim::UsageError("usage: demsim verify FILE.csv");
+  return demsim::execute_verify(argv[2]);
+}
+
+int resume_command(int argc, char** argv) {
+  if (argc < 3) throw demsim::UsageError("usage: demsim resume FILE [max_steps=N]");
+  std::vector<std::string> overrides(argv + 3, argv + argc);
+  return demsim::execute_resume(argv[2], overrides);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -85,13 +111,17 @@ int main(int argc, char** argv) {
     print_help(stdout);
     return 0;
   }
-  if (std::strcmp(cmd, "run") != 0) {
+  int (*command)(int, char**) = nullptr;
+  if (!std::strcmp(cmd, "run")) command = run_command;
+  if (!std::strcmp(cmd, "verify")) command = verify_command;
+  if (!std::strcmp(cmd, "resume")) command = resume_command;
+  if (!command) {
     std::fprintf(stderr, "demsim: unknown subcommand '%s'\n", cmd);
     print_usage(stderr);
     return demsim::kExitUsage;
   }
   try {
-    return run_command(argc, argv);
+    return command(argc, argv);
   } catch (const demsim::UsageError& e) {
     std::fprintf(stderr, "demsim: %s\n", e.what());
     return demsim::kExitUsage;
