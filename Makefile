@@ -8,7 +8,11 @@ EXTRA ?=
 
 # Flags that are part of the product (not overridable): no FMA contraction, no
 # fast-math, IEEE sqrt inline (no errno, so no libm call), freestanding kernel.
-FP_FLAGS     := -ffp-contract=off -fno-math-errno
+# -fno-tree-slp-vectorize: GCC 12's SLP vectorizer fuses a multiply and an add/sub
+# pair into vfmsubadd (an FMA) even under -ffp-contract=off whenever the target has
+# FMA (-march=native): results then differ. Without it they are bit-identical, and the
+# baseline build is no slower (measured: 0.6% fewer instructions).
+FP_FLAGS     := -ffp-contract=off -fno-math-errno -fno-tree-slp-vectorize
 WARN         := -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion
 KERNEL_FLAGS := -std=c++17 -ffreestanding -fno-exceptions -fno-rtti -fno-asynchronous-unwind-tables \
                 -fno-threadsafe-statics -nostdinc++ $(FP_FLAGS) $(WARN) $(OPT) $(EXTRA) -Ikernel -Ikernel/include
