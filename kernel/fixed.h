@@ -22,7 +22,9 @@
 // gives a quiet NaN. So an overflow anywhere is sticky in the value itself (no flag, no
 // global, no context: several worlds per process are independent), and reaches the
 // kernel's existing finiteness checks the way a double NaN would: finish_pass's
-// `p2 < huge` and `abs(w) < huge` fail and the step returns DEM_ERR_UNSTABLE.
+// `p2 < huge` and `abs(w) < huge` fail and the step returns DEM_ERR_UNSTABLE. (A sum
+// that never reaches p2 or w, a wall's force sum, shows up as NaN in the ledger and
+// the readers instead; docs/fixed_point.md, change 10, makes it halt too.)
 // Why not saturation: a saturated value is a legal number and loses its history, e.g.
 // a saturated force gives a = 2^31, a move (v + a dt) dt = 2.1e3 at dt = 1e-3 (21 at
 // dt = 1e-4), which passes a bound check; a saturated wall force turns the energy
@@ -55,6 +57,10 @@
 
 #include "num.h"
 
+// The small operations are forced inline: GCC otherwise calls operator* out of line in
+// the pair loop (measured: 25% of a step's time in the calls).
+#define DEM_FIXED_INLINE __attribute__((always_inline)) inline
+
 namespace dem {
 
 namespace fixed_detail {
@@ -66,9 +72,6 @@ struct Zero;  // never defined: only a null pointer constant converts to const Z
 
 constexpr int kFrac = 32;
 
-// The small operations are forced inline: GCC otherwise calls operator* out of line in
-// the pair loop (measured: 25% of a step's time in the calls).
-#define DEM_FIXED_INLINE __attribute__((always_inline)) inline
 constexpr int64_t kPoison = INT64_MIN;
 constexpr int64_t kMaxRaw = INT64_MAX;  // the range is [-kMaxRaw, kMaxRaw]
 constexpr uint64_t kOne = uint64_t(1) << kFrac;
