@@ -30,7 +30,7 @@ inline R normal_force(R cn, R h) {
 template <class R, int kLever>
 inline R lever_arm(R r, R h) {
   if constexpr (kLever == DEM_LEVER_CONTACT) {
-    return r - h * Num<R>::from_double(0.5);
+    return r - h * Num<R>::from_ratio(1, 2);
   } else {
     (void)h;
     return r;
@@ -60,8 +60,8 @@ inline R tangential_force(R fs_old, R vt, R dt, R cs, R inv_cs, R cap, bool* sli
 // Elastic energy of a contact: normal cn h^2/2 (Hertz: 2 cn h^2.5/5) + Fs^2/(2 cs).
 template <class R>
 inline R contact_energy(int law, R cn, R cs, R h, R fs) {
-  const R half = Num<R>::from_double(0.5);
-  R e = law == DEM_NORMAL_HERTZ ? Num<R>::from_double(0.4) * cn * h * h * Num<R>::sqrt(h) : half * cn * h * h;
+  const R half = Num<R>::from_ratio(1, 2);
+  R e = law == DEM_NORMAL_HERTZ ? Num<R>::from_ratio(2, 5) * cn * h * h * Num<R>::sqrt(h) : half * cn * h * h;
   if (cs > R(0)) e = e + half * fs * fs / cs;
   return e;
 }

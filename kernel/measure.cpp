@@ -39,7 +39,7 @@ bool pair_contact(const World<R>& w, uint32_t k, ContactGeom<R>* g, R* aj) {
   const Body<R>& a = w.body[pr.i];
   const Body<R>& b = w.body[pr.j];
   R dx = b.x - a.x;
-  if (w.p.periodic_x) dx = wrap_dx(dx, w.p.period, w.p.period * Num<R>::from_double(0.5));
+  if (w.p.periodic_x) dx = wrap_dx(dx, w.p.period, w.p.period * Num<R>::from_ratio(1, 2));
   const R dy = b.y - a.y;
   const R d2 = dx * dx + dy * dy, rs = a.r + b.r;
   if (!(d2 < rs * rs)) return false;
@@ -83,7 +83,7 @@ bool wall_contact_geom(const World<R>& w, uint32_t i, int k, ContactGeom<R>* g) 
 
 template <class R>
 R kinetic_energy(const World<R>& w) {
-  const R half = Num<R>::from_double(0.5);
+  const R half = Num<R>::from_ratio(1, 2);
   R ke = R(0);
   for (uint32_t i = 0; i < w.n; ++i) {
     const Body<R>& b = w.body[i];

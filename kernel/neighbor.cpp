@@ -19,7 +19,7 @@ inline int32_t cell_index(R v, R origin, R inv, int32_t n) {
   // Written so that NaN lands in cell 0 instead of being converted (undefined).
   if (!(t >= R(0))) return 0;
   if (!(t < Num<R>::from_int(n))) return n - 1;
-  return static_cast<int32_t>(t);
+  return static_cast<int32_t>(Num<R>::to_int(t));
 }
 
 // Cell size from the cut-off, the caller's preference and the cell capacity.
@@ -27,7 +27,7 @@ template <class R>
 bool make_grid(const World<R>& w, R cutoff, Grid<R>* g) {
   // 2^-20 relative margin: a disc misplaced by rounding at a cell border is still
   // within one cell of every disc closer than the cut-off.
-  R c = num_max(cutoff, w.p.cell_size) * Num<R>::from_double(1.0 + 1.0 / 1048576.0);
+  R c = num_max(cutoff, w.p.cell_size) * Num<R>::from_ratio(1048577, 1048576);
   const Body<R>* b = w.body;
   R xmin = b[0].x, xmax = b[0].x, ymin = b[0].y, ymax = b[0].y;
   for (uint32_t i = 1; i < w.n; ++i) {
@@ -42,18 +42,18 @@ bool make_grid(const World<R>& w, R cutoff, Grid<R>* g) {
     int64_t ncx, ncy;
     if (w.p.periodic_x) {
       const R q = lx / c;  // cells of width >= c that tile the period
-      ncx = q < Num<R>::from_int(1) ? 1 : static_cast<int64_t>(q);
+      ncx = q < Num<R>::from_int(1) ? 1 : Num<R>::to_int(q);
     } else {
       const R q = lx / c;
-      ncx = static_cast<int64_t>(q) + 1;
+      ncx = Num<R>::to_int(q) + 1;
     }
-    ncy = static_cast<int64_t>(ly / c) + 1;
+    ncy = Num<R>::to_int(ly / c) + 1;
     if (ncx * ncy <= static_cast<int64_t>(kMaxCells) && ncx < 0x40000000 && ncy < 0x40000000) {
       g->ncx = static_cast<int32_t>(ncx);
       g->ncy = static_cast<int32_t>(ncy);
       break;
     }
-    c = c * Num<R>::from_double(1.5);
+    c = c * Num<R>::from_ratio(3, 2);
   }
   g->y0 = ymin;
   g->inv_cy = Num<R>::from_int(1) / c;
@@ -90,7 +90,7 @@ dem_status rebuild_pairs(World<R>& w) {
   const R rmax = max_radius(w);
   const R cutoff = rmax + rmax + skin;
   const R period = w.p.period;
-  const R half = period * Num<R>::from_double(0.5);
+  const R half = period * Num<R>::from_ratio(1, 2);
   if (w.p.periodic_x && !(cutoff + cutoff < period)) return DEM_ERR_GEOMETRY;
 
   const uint8_t nb = static_cast<uint8_t>(1 - w.cur);
@@ -220,7 +220,7 @@ dem_status rebuild_pairs(World<R>& w) {
     w.disp_y[i] = R(0);
   }
   w.skin_used = skin;
-  const R lim = skin * Num<R>::from_double(0.4995);
+  const R lim = skin * Num<R>::from_ratio(999, 2000);
   w.rebuild_limit2 = lim * lim;
   w.pred_disp2 = max_step2;
   w.list_valid = 1;

@@ -22,6 +22,13 @@ struct Num<double> {
   static inline double from_double(double v) { return v; }
   static inline double to_double(double v) { return v; }
   static inline double from_int(int64_t v) { return static_cast<double>(v); }
+  // Constants are exact ratios of integers (so a fixed-point type rounds them exactly).
+  static constexpr double from_ratio(int64_t n, int64_t d) {
+    return static_cast<double>(n) / static_cast<double>(d);
+  }
+  // Truncation toward zero, for cell indices and counts (finite, in range).
+  static inline int64_t to_int(double v) { return static_cast<int64_t>(v); }
+  using Acc = double;  // accumulator of cumulative sums (the ledger)
   // A uniform number in [0, 1) from 64 random bits: the top 53 bits, exactly.
   static inline double unit(uint64_t bits) {
     return static_cast<double>(bits >> 11) * (1.0 / 9007199254740992.0);

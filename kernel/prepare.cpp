@@ -19,7 +19,7 @@ inline int32_t rsa_cell(R v, R origin, R inv, int32_t n) {
   const R t = (v - origin) * inv;
   if (!(t >= R(0))) return 0;
   if (!(t < Num<R>::from_int(n))) return n - 1;
-  return static_cast<int32_t>(t);
+  return static_cast<int32_t>(Num<R>::to_int(t));
 }
 
 }  // namespace
@@ -57,22 +57,22 @@ dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uin
   const R x0 = w.walls[DEM_WALL_LEFT].pos, x1 = w.walls[DEM_WALL_RIGHT].pos;
   const R y0 = w.walls[DEM_WALL_BOTTOM].pos, y1 = w.walls[DEM_WALL_TOP].pos;
   const R lx = x1 - x0, ly = y1 - y0;
-  const R period = w.p.period, half = period * Num<R>::from_double(0.5);
+  const R period = w.p.period, half = period * Num<R>::from_ratio(1, 2);
   const uint32_t n0 = w.n;
 
   // Grid: any disc that can overlap a new one is in a neighbouring cell.
   const R rmax = num_max(w.r_bound, r);
-  R c = (r + rmax) * Num<R>::from_double(1.0 + 1.0 / 1048576.0);
+  R c = (r + rmax) * Num<R>::from_ratio(1048577, 1048576);
   int32_t ncx, ncy;
   for (;;) {
-    const int64_t gx = per ? num_max<int64_t>(1, static_cast<int64_t>(lx / c)) : static_cast<int64_t>(lx / c) + 1;
-    const int64_t gy = static_cast<int64_t>(ly / c) + 1;
+    const int64_t gx = per ? num_max<int64_t>(1, Num<R>::to_int(lx / c)) : Num<R>::to_int(lx / c) + 1;
+    const int64_t gy = Num<R>::to_int(ly / c) + 1;
     if (gx * gy <= static_cast<int64_t>(kMaxCells)) {
       ncx = static_cast<int32_t>(gx);
       ncy = static_cast<int32_t>(gy);
       break;
     }
-    c = c * Num<R>::from_double(1.5);
+    c = c * Num<R>::from_ratio(3, 2);
   }
   if (per && !(Num<R>::from_int(2) * (r + rmax) < period)) return DEM_ERR_GEOMETRY;
   const R inv_cx = per ? Num<R>::from_int(ncx) / lx : Num<R>::from_int(1) / c;
@@ -156,7 +156,7 @@ dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uin
   // right within a band (a counting sort on the band, then insertion sort on x).
   // This keeps neighbours close in memory; RSA acceptance order has no meaning.
   const R inv_band = Num<R>::from_int(1) / (r + r);
-  int64_t nbands64 = static_cast<int64_t>(ly * inv_band) + 1;
+  int64_t nbands64 = Num<R>::to_int(ly * inv_band) + 1;
   if (nbands64 > static_cast<int64_t>(kMaxCells)) nbands64 = kMaxCells;
   const int32_t nbands = static_cast<int32_t>(nbands64);
   uint32_t* count = w.cell_start;  // nbands + 1 entries
@@ -207,7 +207,7 @@ dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uin
 
 template <class R>
 dem_status protocol_start(World<R>& w, const Protocol<R>& def) {
-  const R half = Num<R>::from_double(0.5);
+  const R half = Num<R>::from_ratio(1, 2);
   Wall<R>* wl = w.walls;
   R targets[kWalls] = {R(0), R(0), R(0), R(0)};  // left/right unused when periodic
   // Consolidation moves walls inward: a target larger than the box is refused.

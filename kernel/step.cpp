@@ -66,7 +66,7 @@ void integrate(World<R>& w) {
       }
     }
   }
-  const R half_dt = dt * Num<R>::from_double(0.5);
+  const R half_dt = dt * Num<R>::from_ratio(1, 2);
   w.ledger.step_d_visc = (w.p.cv * lin + w.p.cv_rot * rot) * half_dt;
   w.ledger.d_visc = w.ledger.d_visc + w.ledger.step_d_visc;
 }
@@ -107,7 +107,7 @@ struct PassCounts {
 template <class R, bool kPeriodic, int kLaw, int kLever>
 void pair_pass(World<R>& w, PassCounts<R>* pc) {
   const R dt = w.p.dt, cn = w.p.cn, cs = w.p.cs, ck = w.p.ck, inv_cs = w.p.inv_cs;
-  const R period = w.p.period, half = period * Num<R>::from_double(0.5);
+  const R period = w.p.period, half = period * Num<R>::from_ratio(1, 2);
   const PairIJ* pairs = w.pairs[w.cur];
   R* pfs = w.pair_fs[w.cur];
   R* pdiss = w.pair_diss[w.cur];
@@ -390,7 +390,7 @@ void protocol_enter(World<R>& w, int phase) {
 // assumes it did not).
 template <class R>
 bool walls_moved(const World<R>& w) {
-  const R lim = w.skin_used * Num<R>::from_double(0.25);
+  const R lim = w.skin_used * Num<R>::from_ratio(1, 4);
   for (int k = 0; k < kWalls; ++k) {
     const R d = w.walls[k].pos - w.wall_at_build[k];
     // The coming move too: the test is made before it.

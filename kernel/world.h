@@ -76,9 +76,11 @@ struct Protocol {
 
 template <class R>
 struct Ledger {      // energy bookkeeping (dem_ledger); cumulative since start_step
+  using Acc = typename Num<R>::Acc;  // cumulative sums outgrow R's range in long runs
   uint8_t started;   // 0: starts (e_initial measured) at the next step
   uint64_t start_step;
-  R e_initial, w_walls, d_dd, d_dw, d_visc;
+  R e_initial;
+  Acc w_walls, d_dd, d_dw, d_visc;
   R step_w_walls, step_d_dd, step_d_dw, step_d_visc;
 };
 
