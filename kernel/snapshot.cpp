@@ -8,6 +8,12 @@
 //   24  payload               L bytes: the fields of visit_state in order; reals as
 //                             their 64-bit patterns, u8/u32/i32/u64 at their widths
 //   24+L checksum             u64: state_hash64 of bytes [0, 24+L)
+// GCC 12 at -O3 with an AVX-512 target (-march=znver3/native) spends over 30 minutes
+// and 5 GB vectorizing this file's byte loops; serialisation gains nothing from it.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-tree-loop-vectorize")
+#endif
+
 #include "snapshot.h"
 
 #include "state.h"
