@@ -96,7 +96,7 @@ c-example: $(CEXAMPLE)
 
 test: $(LIB) $(TESTS) $(CEXAMPLE) $(DEMSIM)
 	$(MAKE) --no-print-directory check-freestanding
-	./$(CEXAMPLE)
+	./$(CEXAMPLE) host_tests/golden/paper_u5.txt 5
 	./$(TESTS) --gtest_brief=1
 	bash host_tests/cli_test.sh ./$(DEMSIM)
 
@@ -109,6 +109,13 @@ deps:
 
 compare-lammps: $(DEMSIM)
 	bash tools/lammps_compare/run.sh
+
+# The determinism matrix (README "Determinism"): g++ and clang++ at several -O levels and
+# a build with other capacities, each in build-det/<config>/, must reproduce the golden
+# hashes of host_tests/golden/. About 4 minutes on 2 cores (JOBS=2, the default).
+.PHONY: determinism
+determinism:
+	bash tools/determinism.sh
 
 clean:
 	rm -rf $(BUILD)

@@ -154,13 +154,14 @@ void reset_caches(WorldD& w) {
   for (uint32_t i = 0; i < w.n; ++i) w.disp_x[i] = w.disp_y[i] = 0.0;
 }
 
-// MXCSR's flush-to-zero (bit 15) and denormals-are-zero (bit 6): either makes results
-// differ from a standard IEEE machine. (Other targets: no known flag to read.)
+// MXCSR's flush-to-zero (bit 15), denormals-are-zero (bit 6) and rounding control
+// (bits 13-14, 0 = to nearest): any of them makes results differ from a standard IEEE
+// machine. (Other targets: no known flag to read.)
 bool fp_env_standard() {
 #if defined(__x86_64__) || (defined(__i386__) && defined(__SSE2__))
   uint32_t csr = 0;
   __asm__ volatile("stmxcsr %0" : "=m"(csr));
-  return (csr & ((1u << 15) | (1u << 6))) == 0;
+  return (csr & ((1u << 15) | (1u << 6) | (3u << 13))) == 0;
 #else
   return true;
 #endif

@@ -232,7 +232,8 @@ enum {
   DEM_WARN_DEEP_OVERLAP = 1u, /* an overlap exceeded a disc radius: the run is unstable */
   DEM_WARN_REST_TIMEOUT = 2u, /* the rest phase ended on rest_max_time, not at rest */
   DEM_WARN_FP_ENV = 4u        /* at init, the floating-point unit flushed subnormals
-                                 (FTZ/DAZ): results will not match other machines */
+                                 (FTZ/DAZ) or did not round to nearest: results will not
+                                 match other machines */
 };
 
 typedef struct dem_stats {
@@ -357,7 +358,8 @@ dem_status dem_snapshot_save(const dem_world* w, void* buf, size_t cap, size_t* 
 dem_status dem_snapshot_load(void* mem, size_t bytes, const void* snap, size_t len, dem_world** out);
 
 /* DEM_WARN_FP_ENV's test, for the caller: 1 when the floating-point environment is the
- * one the determinism contract needs (no flush-to-zero, no denormals-are-zero). */
+ * one the determinism contract needs (no flush-to-zero, no denormals-are-zero,
+ * round to nearest). */
 int dem_fp_env_ok(void);
 
 #ifdef __cplusplus

@@ -6,10 +6,20 @@
  * hundred steps of shear at U = 5. Prints a summary; exits non-zero if any call fails
  * or the numbers make no sense.
  *
+ * With arguments, it then reproduces golden state hashes from C (README, "Determinism"):
+ *   c_example GOLDEN_FILE U
+ * runs the paper's case with shear speed U (dem_default_params, seed 1; the default RSA;
+ * dem_default_protocol_def with shear_speed U) and compares dem_state_hash with every
+ * "step hash" line of GOLDEN_FILE (host_tests/golden/paper_u5.txt with U = 5: make test
+ * does this). DEM_GOLDEN_CELL_SIZE and DEM_GOLDEN_SKIN set the cell size and the skin,
+ * which must not change the hashes. Exits 1 on the first differing hash.
+ *
  * Build and run: make c-example
  */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "dem.h"
 
@@ -32,7 +42,114 @@ static int fail(const char* why) {
   return 1;
 }
 
-int main(void) {
+/* A double from the environment (0 and fallback when unset); -1 when malformed. */
+static int env_double(const char* name, double fallback, double* out) {
+  const char* v = getenv(name);
+  char* end = NULL;
+  *out = fallback;
+  if (!v || !*v) return 0;
+  *out = strtod(v, &end);
+  if (end == v || *end != '\0') {
+    fprintf(stderr, "c_example: %s=%s is not a number\n", name, v);
+    return -1;
+  }
+  return 0;
+}
+
+#define MAX_GOLDEN 1000
+
+/* The golden file's "step hash" lines ('#' lines are comments). Returns the count, or
+ * -1 after printing why. */
+static int read_golden(const char* path, unsigned long long* steps, unsigned long long* hashes) {
+  char line[512];
+  int n = 0, lineno = 0;
+  FILE* f = fopen(path, "r");
+  if (!f) {
+    fprintf(stderr, "c_example: cannot open %s\n", path);
+    return -1;
+  }
+  while (fgets(line, sizeof line, f)) {
+    char *p = line, *end = NULL;
+    ++lineno;
+    if (line[0] == '#' || line[0] == '\n' || line[0] == '\0') continue;
+    if (n == MAX_GOLDEN) {
+      fprintf(stderr, "c_example: %s: more than %d hashes\n", path, MAX_GOLDEN);
+      n = -1;
+      break;
+    }
+    steps[n] = strtoull(p, &end, 10);
+    if (end == p || *end != ' ' || strspn(end + 1, "0123456789abcdef") != 16 ||
+        (end[17] != '\n' && end[17] != '\0') || (n > 0 && steps[n] <= steps[n - 1])) {
+      fprintf(stderr, "c_example: %s:%d: not \"step hash\" (increasing steps, 16 hex digits)\n", path, lineno);
+      n = -1;
+      break;
+    }
+    hashes[n] = strtoull(end + 1, NULL, 16);
+    ++n;
+  }
+  fclose(f);
+  if (n == 0) fprintf(stderr, "c_example: %s: no \"step hash\" lines\n", path);
+  return n > 0 ? n : -1;
+}
+
+/* The paper's case with shear speed U, hashed at the golden file's steps. */
+static int golden_check(const char* path, const char* speed) {
+  static unsigned long long steps[MAX_GOLDEN], hashes[MAX_GOLDEN];
+  dem_params params = dem_default_params();
+  dem_rsa_def rsa = dem_default_rsa_def();
+  dem_protocol_def proto = dem_default_protocol_def();
+  dem_world* w = NULL;
+  unsigned long long at = 0;
+  uint64_t h = 0;
+  uint32_t done = 0;
+  char* end = NULL;
+  int n, k;
+
+  proto.shear_speed = strtod(speed, &end);
+  if (end == speed || *end != '\0') return fail("the shear speed U is not a number");
+  if (env_double("DEM_GOLDEN_CELL_SIZE", 0.0, &params.cell_size) != 0) return 1;
+  if (env_double("DEM_GOLDEN_SKIN", params.skin, &params.skin) != 0) return 1;
+  n = read_golden(path, steps, hashes);
+  if (n < 0) return 1;
+  if (!dem_fp_env_ok()) fprintf(stderr, "c_example: FTZ/DAZ set: the golden hashes cannot match\n");
+
+  if (!check(dem_world_init(&mem, sizeof mem, &params, &w), "dem_world_init")) return 1;
+  if (!check(dem_fill_rsa(w, &rsa, NULL), "dem_fill_rsa")) return 1;
+  if (!check(dem_protocol_start(w, &proto), "dem_protocol_start")) return 1;
+  for (k = 0; k < n; ++k) {
+    while (at < steps[k]) {
+      const unsigned long long left = steps[k] - at;
+      const uint32_t chunk = left > 100000u ? 100000u : (uint32_t)left;
+      if (!check(dem_step(w, chunk, &done), "dem_step")) return 1;
+      at += done;
+    }
+    if (!check(dem_state_hash(w, &h), "dem_state_hash")) return 1;
+    if ((unsigned long long)h != hashes[k]) {
+      fprintf(stderr,
+              "c_example: %s: the state hash differs first at step %llu: expected %016llx, actual %016llx\n",
+              path, steps[k], hashes[k], (unsigned long long)h);
+      return 1;
+    }
+  }
+  printf("golden           %d state hashes of %s reproduced (U = %s, steps %llu .. %llu)\n", n, path, speed,
+         steps[0], steps[n - 1]);
+  return 0;
+}
+
+static int experiment(void);
+
+int main(int argc, char** argv) {
+  int rc;
+  if (argc != 1 && argc != 3) {
+    fprintf(stderr, "usage: c_example [GOLDEN_FILE U]\n");
+    return 2;
+  }
+  rc = experiment();
+  if (rc == 0 && argc == 3) rc = golden_check(argv[1], argv[2]);
+  return rc;
+}
+
+static int experiment(void) {
   dem_params params = dem_default_params();
   dem_rsa_def rsa = dem_default_rsa_def();
   dem_protocol_def proto = dem_default_protocol_def();
