@@ -239,7 +239,6 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
   WorldD& w = *static_cast<WorldD*>(mem);
   w.magic = 0;  // not a world until fully written
   w.number = enum_int(params->number);
-  w.epoch = 1;
   params_from_def(w, *params);
   w.n = 0;
   w.any_unforced = 0;
@@ -260,13 +259,8 @@ dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem
   w.np = 0;
   w.n_near_wall = 0;
   w.cur = 0;
-  w.list_valid = 0;
-  w.skin_used = w.p.skin;
-  w.rebuild_limit2 = 0.0;
-  w.pred_disp2 = 0.0;
-  w.n_rebuilds = 0;
+  reset_caches(w);
   w.n_contacts = w.n_wall_contacts = w.n_sliding = 0;
-  w.max_speed2 = 0.0;
   w.warnings = 0;
   w.first_warning_step = 0;
   w.warning_step[0] = w.warning_step[1] = 0;
