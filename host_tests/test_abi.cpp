@@ -315,48 +315,9 @@ TEST(Abi, InitRefusesBadParamsAndLeavesALiveWorldAlone) {
   }
 }
 
-TEST(Abi, NotAWorld) {
-  TestWorld& tw = shared_world(1);
-  for (unsigned char fill : {0x00, 0xA5}) {
-    SCOPED_TRACE("fill " + std::to_string(int(fill)));
-    std::memset(tw.raw(), fill, tw.capacity());
-    dem_world* w = static_cast<dem_world*>(tw.raw());
-    dem_params p;
-    dem_disc_def d = disc_def(5, 5);
-    dem_disc_state ds;
-    dem_wall_state ws;
-    dem_rsa_def r = dem_default_rsa_def();
-    dem_protocol_def q = dem_default_protocol_def();
-    dem_stats st;
-    dem_contact_cursor cur;
-    std::memset(&cur, 0, sizeof cur);
-    dem_contact c;
-    uint32_t u = 0;
-    EXPECT_EQ(dem_world_get_params(w, &p), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_add_disc(w, &d, &u), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_set_disc(w, 0, &d), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_disc_count(w), 0u);
-    EXPECT_EQ(dem_get_disc(w, 0, &ds), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_get_wall(w, DEM_WALL_LEFT, &ws), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_set_wall_velocity(w, DEM_WALL_LEFT, 0, 0), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_fill_rsa(w, &r, &u), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_protocol_start(w, &q), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_step(w, 1, &u), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_get_stats(w, &st), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_contact_next(w, &cur, &c), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_protocol_stop(w), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_reset_contact_dissipation(w), DEM_ERR_NOT_WORLD);
-    dem_stress sig[4];
-    double box[4];
-    dem_ledger led;
-    EXPECT_EQ(dem_get_stresses(w, sig, 4), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_get_box_stress(w, box), DEM_ERR_NOT_WORLD);
-    EXPECT_EQ(dem_get_ledger(w, &led), DEM_ERR_NOT_WORLD);
-    EXPECT_TRUE(all_bytes(tw.raw(), tw.capacity(), fill)) << "a call wrote into a non-world";
-  }
-}
-
-TEST(Abi, NullWorldAndNullOutputs) {
+// Every call that takes a world, with valid other arguments, must return `want` for
+// this handle. One list, so a call added to the ABI is added here once.
+void expect_every_call_refuses(dem_world* w, dem_status want) {
   dem_params p;
   dem_disc_def d = disc_def(5, 5);
   dem_disc_state ds;
@@ -368,26 +329,46 @@ TEST(Abi, NullWorldAndNullOutputs) {
   std::memset(&cur, 0, sizeof cur);
   dem_contact c;
   uint32_t u = 0;
-  EXPECT_EQ(dem_world_get_params(nullptr, &p), DEM_ERR_NULL);
-  EXPECT_EQ(dem_add_disc(nullptr, &d, &u), DEM_ERR_NULL);
-  EXPECT_EQ(dem_set_disc(nullptr, 0, &d), DEM_ERR_NULL);
-  EXPECT_EQ(dem_disc_count(nullptr), 0u);
-  EXPECT_EQ(dem_get_disc(nullptr, 0, &ds), DEM_ERR_NULL);
-  EXPECT_EQ(dem_get_wall(nullptr, DEM_WALL_LEFT, &ws), DEM_ERR_NULL);
-  EXPECT_EQ(dem_set_wall_velocity(nullptr, DEM_WALL_LEFT, 0, 0), DEM_ERR_NULL);
-  EXPECT_EQ(dem_fill_rsa(nullptr, &r, &u), DEM_ERR_NULL);
-  EXPECT_EQ(dem_protocol_start(nullptr, &q), DEM_ERR_NULL);
-  EXPECT_EQ(dem_step(nullptr, 1, &u), DEM_ERR_NULL);
-  EXPECT_EQ(dem_get_stats(nullptr, &st), DEM_ERR_NULL);
-  EXPECT_EQ(dem_contact_next(nullptr, &cur, &c), DEM_ERR_NULL);
-  EXPECT_EQ(dem_protocol_stop(nullptr), DEM_ERR_NULL);
-  EXPECT_EQ(dem_reset_contact_dissipation(nullptr), DEM_ERR_NULL);
+  EXPECT_EQ(dem_world_get_params(w, &p), want);
+  EXPECT_EQ(dem_add_disc(w, &d, &u), want);
+  EXPECT_EQ(dem_set_disc(w, 0, &d), want);
+  EXPECT_EQ(dem_disc_count(w), 0u);
+  EXPECT_EQ(dem_get_disc(w, 0, &ds), want);
+  EXPECT_EQ(dem_get_wall(w, DEM_WALL_LEFT, &ws), want);
+  EXPECT_EQ(dem_set_wall_velocity(w, DEM_WALL_LEFT, 0, 0), want);
+  EXPECT_EQ(dem_fill_rsa(w, &r, &u), want);
+  EXPECT_EQ(dem_protocol_start(w, &q), want);
+  EXPECT_EQ(dem_step(w, 1, &u), want);
+  EXPECT_EQ(dem_get_stats(w, &st), want);
+  EXPECT_EQ(dem_contact_next(w, &cur, &c), want);
+  EXPECT_EQ(dem_protocol_stop(w), want);
+  EXPECT_EQ(dem_reset_contact_dissipation(w), want);
   dem_stress sig[4];
   double box[4];
   dem_ledger led;
-  EXPECT_EQ(dem_get_stresses(nullptr, sig, 4), DEM_ERR_NULL);
-  EXPECT_EQ(dem_get_box_stress(nullptr, box), DEM_ERR_NULL);
-  EXPECT_EQ(dem_get_ledger(nullptr, &led), DEM_ERR_NULL);
+  EXPECT_EQ(dem_get_stresses(w, sig, 4), want);
+  EXPECT_EQ(dem_get_box_stress(w, box), want);
+  EXPECT_EQ(dem_get_ledger(w, &led), want);
+  uint64_t hash = 0;
+  size_t bytes = 0;
+  unsigned char buf[64];
+  EXPECT_EQ(dem_state_hash(w, &hash), want);
+  EXPECT_EQ(dem_snapshot_size(w, &bytes), want);
+  EXPECT_EQ(dem_snapshot_save(w, buf, sizeof buf, &bytes), want);
+}
+
+TEST(Abi, NotAWorld) {
+  TestWorld& tw = shared_world(1);
+  for (unsigned char fill : {0x00, 0xA5}) {
+    SCOPED_TRACE("fill " + std::to_string(int(fill)));
+    std::memset(tw.raw(), fill, tw.capacity());
+    expect_every_call_refuses(static_cast<dem_world*>(tw.raw()), DEM_ERR_NOT_WORLD);
+    EXPECT_TRUE(all_bytes(tw.raw(), tw.capacity(), fill)) << "a call wrote into a non-world";
+  }
+}
+
+TEST(Abi, NullWorldAndNullOutputs) {
+  expect_every_call_refuses(nullptr, DEM_ERR_NULL);
 }
 
 // Every refused call on a busy world: the right status, and the whole observable state
