@@ -544,6 +544,7 @@ void refusals_into(TestWorld& target, const std::vector<unsigned char>& snap, co
 
   // One flipped byte: header, payload (strided), checksum. The format version (bytes
   // 8-11) and number type (12-15) are checked before the checksum: DEM_ERR_VERSION;
+  // (but for a flip that names the other known number type);
   // every other byte: DEM_ERR_CORRUPT (magic, length, or checksum).
   // (Each refusal compares the whole target, ~50 MB: the payload is sampled.)
   std::vector<size_t> positions;
@@ -555,7 +556,10 @@ void refusals_into(TestWorld& target, const std::vector<unsigned char>& snap, co
       if (mask == 0x80 && pos >= 40 && pos < len - 16) continue;
       std::vector<unsigned char> bad = snap;
       bad[pos] ^= mask;
-      const dem_status want = (pos >= 8 && pos < 16) ? DEM_ERR_VERSION : DEM_ERR_CORRUPT;
+      // Byte 12 ^ 1 names the other number type (fixed): a known one, so the checksum
+      // (which covers the header) is what refuses it.
+      const bool other_known_type = pos == 12 && mask == 0x01;
+      const dem_status want = (pos >= 8 && pos < 16 && !other_known_type) ? DEM_ERR_VERSION : DEM_ERR_CORRUPT;
       expect_refused(target, before, bad.data(), bad.size(), want,
                      "byte " + std::to_string(pos) + " ^ " + std::to_string(mask) + " of " + std::to_string(len));
     }
@@ -567,8 +571,8 @@ void refusals_into(TestWorld& target, const std::vector<unsigned char>& snap, co
   }
   {
     std::vector<unsigned char> bad = snap;
-    bad[12] = 1;  // a number type this build does not have
-    expect_refused(target, before, bad.data(), bad.size(), DEM_ERR_VERSION, "number type 1");
+    bad[12] = 2;  // a number type this build does not have
+    expect_refused(target, before, bad.data(), bad.size(), DEM_ERR_VERSION, "number type 2");
   }
   // Truncated (the length field no longer matches; very short: no header).
   for (size_t n : {size_t(0), size_t(1), size_t(8), size_t(23), size_t(24), size_t(31), size_t(32), len / 2, len - 9,

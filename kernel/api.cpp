@@ -16,8 +16,78 @@ using namespace dem;
 namespace {
 
 using WorldD = World<double>;
+using WorldF = World<Fixed>;
+
+// ---- Dispatch on the number type ------------------------------------------------------
+// Every World<R> starts with magic and number at the same offsets (static_asserts in
+// world.h), so a handle is told apart before its type is known. Each C function is one
+// generic lambda run on the world as its own type: one body for every number type.
+
+// The number type behind a handle: DEM_NUMBER_* or -1 when the memory holds no world.
+inline int world_number(const dem_world* h) {
+  uint64_t magic;
+  int32_t number;
+  __builtin_memcpy(&magic, h, sizeof magic);
+  __builtin_memcpy(&number, reinterpret_cast<const unsigned char*>(h) + offsetof(WorldD, number), sizeof number);
+  if (magic != kWorldMagic) return -1;
+  return (number == DEM_NUMBER_DOUBLE || number == DEM_NUMBER_FIXED) ? number : -1;
+}
+
+template <class F>
+inline dem_status with_world(dem_world* h, F&& f) {
+  if (!h) return DEM_ERR_NULL;
+  switch (world_number(h)) {
+    case DEM_NUMBER_DOUBLE: return f(*reinterpret_cast<WorldD*>(h));
+    case DEM_NUMBER_FIXED: return f(*reinterpret_cast<WorldF*>(h));
+    default: return DEM_ERR_NOT_WORLD;
+  }
+}
+template <class F>
+inline dem_status with_world(const dem_world* h, F&& f) {
+  if (!h) return DEM_ERR_NULL;
+  switch (world_number(h)) {
+    case DEM_NUMBER_DOUBLE: return f(*reinterpret_cast<const WorldD*>(h));
+    case DEM_NUMBER_FIXED: return f(*reinterpret_cast<const WorldF*>(h));
+    default: return DEM_ERR_NOT_WORLD;
+  }
+}
+// For the calls that return a value instead of a status: `none` for a non-world.
+template <class T, class F>
+inline T with_world_or(const dem_world* h, T none, F&& f) {
+  if (!h) return none;
+  switch (world_number(h)) {
+    case DEM_NUMBER_DOUBLE: return f(*reinterpret_cast<const WorldD*>(h));
+    case DEM_NUMBER_FIXED: return f(*reinterpret_cast<const WorldF*>(h));
+    default: return none;
+  }
+}
+
+// ---- Conversions at the boundary -------------------------------------------------------
+// Inputs: false when the double does not fit R (fixed point: |v| rounds to 2^31 or more).
+inline bool to_r(double v, double* out) {
+  *out = v;
+  return true;
+}
+inline bool to_r(double v, Fixed* out) { return Fixed::from_double_checked(v, out); }
+template <class R>
+inline double to_d(R v) {
+  return Num<R>::to_double(v);
+}
+inline double to_d(FixedWide v) { return v.to_double(); }  // a fixed-point ledger sum
 
 inline bool fin(double v) { return is_finite(v); }
+
+// A checked input in R: DEM_OK, or DEM_ERR_RANGE when it does not fit, or when it had to
+// be > 0 (positive) and rounded to 0. The first error wins.
+template <class R>
+struct Inputs {
+  dem_status status = DEM_OK;
+  R get(double v, bool positive = false) {
+    R r = R(0);
+    if (!to_r(v, &r) || (positive && !(r > R(0)))) status = status == DEM_OK ? DEM_ERR_RANGE : status;
+    return r;
+  }
+};
 
 // The integer in an enum field written by a C caller: reading it as the C++ enum type
 // would be undefined for values outside the enumerators, so copy its bytes.
@@ -29,16 +99,7 @@ inline int enum_int(const E& e) {
   return v;
 }
 
-// The world behind a handle, or null when the memory does not hold one.
-inline WorldD* as_world(dem_world* w) {
-  if (!w) return nullptr;
-  WorldD* x = reinterpret_cast<WorldD*>(w);
-  return (x->magic == kWorldMagic && x->number == DEM_NUMBER_DOUBLE) ? x : nullptr;
-}
-inline const WorldD* as_world(const dem_world* w) { return as_world(const_cast<dem_world*>(w)); }
-
-inline dem_status world_error(const dem_world* w) { return w ? DEM_ERR_NOT_WORLD : DEM_ERR_NULL; }
-
+// Checks that do not depend on the number type.
 dem_status check_params(const dem_params* p) {
   if (!p) return DEM_ERR_NULL;
   const double v[] = {p->dt, p->cn, p->cs, p->ck, p->cv, p->cv_rot, p->box_left, p->box_right,
@@ -54,104 +115,162 @@ dem_status check_params(const dem_params* p) {
   if (law != DEM_NORMAL_LINEAR && law != DEM_NORMAL_HERTZ) return DEM_ERR_RANGE;
   if (lever != DEM_LEVER_RADIUS && lever != DEM_LEVER_CONTACT) return DEM_ERR_RANGE;
   if (p->periodic_x != 0 && p->periodic_x != 1) return DEM_ERR_RANGE;
-  if (enum_int(p->number) != DEM_NUMBER_DOUBLE) return DEM_ERR_RANGE;
+  const int number = enum_int(p->number);
+  if (number != DEM_NUMBER_DOUBLE && number != DEM_NUMBER_FIXED) return DEM_ERR_RANGE;
   return DEM_OK;
 }
 
-// Constants of a disc definition; writes the resolved inertia.
-dem_status check_disc_constants(double r, double m, double inertia, double* out_inertia) {
-  if (!fin(r) || !fin(m) || !fin(inertia)) return DEM_ERR_NOT_FINITE;
-  if (!(r > 0.0) || !(m > 0.0) || inertia < 0.0) return DEM_ERR_RANGE;
-  const double I = inertia == 0.0 ? 0.5 * m * r * r : inertia;
-  if (!(I > 0.0) || !fin(I)) return DEM_ERR_RANGE;  // underflow/overflow of m r^2 / 2
-  *out_inertia = I;
-  return DEM_OK;
-}
-
-// A disc definition against world w.
-dem_status check_disc_def(const WorldD& w, const dem_disc_def* d, double* out_inertia) {
-  const double v[] = {d->x, d->y, d->theta, d->vx, d->vy, d->omega};
-  for (double x : v)
-    if (!fin(x)) return DEM_ERR_NOT_FINITE;
-  const dem_status s = check_disc_constants(d->r, d->m, d->inertia, out_inertia);
-  if (s != DEM_OK) return s;
-  const double huge = Num<double>::huge();
-  for (double x : v)
-    if (!(x < huge && x > -huge)) return DEM_ERR_RANGE;
-  const Wall<double>* wl = w.walls;
-  if (w.p.periodic_x) {
-    if (!(d->x >= wl[DEM_WALL_LEFT].pos && d->x < wl[DEM_WALL_RIGHT].pos)) return DEM_ERR_GEOMETRY;
-    // Minimum image must be unique for the largest pair cut-off (r_bound bounds the
-    // other radii in O(1); it may exceed them after a disc shrank, which only errs on
-    // the side of refusing).
-    const double rmax = num_max(d->r, w.r_bound);
-    if (!(2.0 * (2.0 * rmax + w.p.skin) < w.p.period)) return DEM_ERR_GEOMETRY;
-  } else if (!(d->x >= wl[DEM_WALL_LEFT].pos && d->x <= wl[DEM_WALL_RIGHT].pos)) {
-    return DEM_ERR_GEOMETRY;
-  }
-  if (!(d->y >= wl[DEM_WALL_BOTTOM].pos && d->y <= wl[DEM_WALL_TOP].pos)) return DEM_ERR_GEOMETRY;
-  return DEM_OK;
-}
-
-// The near-pair list is a cache of the positions, not state: a reader rebuilds it when a
-// change (or the absence of any step yet) left it stale, so it sees every contact.
-// Results never depend on when the list was built.
-dem_status ensure_list(const WorldD* w) {
-  if (w->list_valid) return DEM_OK;
-  return rebuild_pairs(*const_cast<WorldD*>(w));
-}
-
-void write_disc(WorldD& w, uint32_t id, const dem_disc_def* d, double inertia) {
-  const uint8_t keep_mask = w.wall_mask[id];
-  const double keep_fs[kWalls] = {w.wall_fs[id][0], w.wall_fs[id][1], w.wall_fs[id][2], w.wall_fs[id][3]};
-  const bool existing = id < w.n;
-  disc_init(w, id, d->x, d->y, d->r, d->m, inertia);
-  if (existing) {  // dem_set_disc keeps the wall histories (see dem.h)
-    for (int k = 0; k < kWalls; ++k) w.wall_fs[id][k] = keep_fs[k];
-    w.wall_mask[id] = keep_mask;
-  }
-  w.r_bound = num_max(w.r_bound, d->r);
-  w.theta[id] = d->theta;
-  w.body[id].vx = d->vx;
-  w.body[id].vy = d->vy;
-  w.body[id].w = d->omega;
-  w.list_valid = 0;
-  w.ledger.started = 0;
-  ++w.epoch;
-}
-
-// The world's computing parameters from its definition (init and snapshot load).
-void params_from_def(WorldD& w, const dem_params& d) {
-  w.def = d;
-  Params<double>& p = w.p;
-  p.dt = d.dt;
-  p.cn = d.cn;
-  p.cs = d.cs;
-  p.ck = d.ck;
-  p.cv = d.cv;
-  p.cv_rot = d.cv_rot;
-  p.inv_cs = d.cs > 0.0 ? 1.0 / d.cs : 0.0;
-  p.skin = d.skin;
-  p.cell_size = d.cell_size;
-  p.period = d.box_right - d.box_left;
+// The computing parameters in R from a checked definition (init and snapshot load);
+// DEM_ERR_RANGE when a value does not fit R (nothing written then).
+template <class R>
+dem_status params_in(const dem_params& d, Params<R>* out) {
+  Inputs<R> in;
+  Params<R> p;
+  p.dt = in.get(d.dt, true);
+  p.cn = in.get(d.cn, true);
+  p.cs = in.get(d.cs, d.cs > 0.0);  // a positive constant must not round to 0
+  p.ck = in.get(d.ck, d.ck > 0.0);
+  p.cv = in.get(d.cv, d.cv > 0.0);
+  p.cv_rot = in.get(d.cv_rot, d.cv_rot > 0.0);
+  p.skin = in.get(d.skin, d.skin > 0.0);
+  p.cell_size = in.get(d.cell_size, d.cell_size > 0.0);
+  const R left = in.get(d.box_left), right = in.get(d.box_right);
+  in.get(d.box_bottom);
+  in.get(d.box_top);
+  if (in.status != DEM_OK) return in.status;
+  p.period = right - left;
+  p.inv_cs = p.cs > R(0) ? Num<R>::from_int(1) / p.cs : R(0);
+  if (!is_finite(p.period) || !is_finite(p.inv_cs)) return DEM_ERR_RANGE;
   p.integrator = enum_int(d.integrator);
   p.normal_law = enum_int(d.normal_law);
   p.lever = enum_int(d.lever);
   p.periodic_x = d.periodic_x;
   p.number = enum_int(d.number);
   p.seed = d.seed;
+  *out = p;
+  return DEM_OK;
+}
+
+// The minimum image is unique for pairs of discs up to radius rmax.
+template <class R>
+inline bool period_fits(const World<R>& w, R rmax) {
+  const R two = Num<R>::from_int(2);
+  return two * (two * rmax + w.p.skin) < w.p.period;
+}
+
+// Disc constants in R, with the resolved inertia (0: uniform disc, m r^2 / 2).
+template <class R>
+struct DiscConstants {
+  R r, m, inertia;
+};
+template <class R>
+dem_status disc_constants_in(double r, double m, double inertia, DiscConstants<R>* out) {
+  if (!fin(r) || !fin(m) || !fin(inertia)) return DEM_ERR_NOT_FINITE;
+  if (!(r > 0.0) || !(m > 0.0) || inertia < 0.0) return DEM_ERR_RANGE;
+  Inputs<R> in;
+  DiscConstants<R> c;
+  c.r = in.get(r, true);
+  c.m = in.get(m, true);
+  c.inertia = inertia == 0.0 ? R(0) : in.get(inertia, true);
+  if (in.status != DEM_OK) return in.status;
+  if (inertia == 0.0) c.inertia = Num<R>::from_ratio(1, 2) * c.m * c.r * c.r;
+  const R one = Num<R>::from_int(1);
+  // Underflow/overflow of m r^2 / 2, and reciprocals that do not fit R.
+  if (!(c.inertia > R(0)) || !is_finite(c.inertia) || !is_finite(one / c.m) || !is_finite(one / c.inertia))
+    return DEM_ERR_RANGE;
+  *out = c;
+  return DEM_OK;
+}
+
+template <class R>
+struct DiscIn {
+  DiscConstants<R> c;
+  R x, y, theta, vx, vy, omega;
+};
+
+// A disc definition against world w, converted to R.
+template <class R>
+dem_status disc_in(const World<R>& w, const dem_disc_def* d, DiscIn<R>* out) {
+  const double v[] = {d->x, d->y, d->theta, d->vx, d->vy, d->omega};
+  for (double x : v)
+    if (!fin(x)) return DEM_ERR_NOT_FINITE;
+  DiscIn<R> q;
+  dem_status s = disc_constants_in(d->r, d->m, d->inertia, &q.c);
+  if (s != DEM_OK) return s;
+  Inputs<R> in;
+  q.x = in.get(d->x);
+  q.y = in.get(d->y);
+  q.theta = in.get(d->theta);
+  q.vx = in.get(d->vx);
+  q.vy = in.get(d->vy);
+  q.omega = in.get(d->omega);
+  if (in.status != DEM_OK) return in.status;
+  const R huge = Num<R>::huge();
+  const R vals[] = {q.x, q.y, q.theta, q.vx, q.vy, q.omega};
+  for (R x : vals)
+    if (!(x < huge && x > -huge)) return DEM_ERR_RANGE;
+  const Wall<R>* wl = w.walls;
+  if (w.p.periodic_x) {
+    if (!(q.x >= wl[DEM_WALL_LEFT].pos && q.x < wl[DEM_WALL_RIGHT].pos)) return DEM_ERR_GEOMETRY;
+    // Minimum image must be unique for the largest pair cut-off (r_bound bounds the
+    // other radii in O(1); it may exceed them after a disc shrank, which only errs on
+    // the side of refusing).
+    if (!period_fits(w, num_max(q.c.r, w.r_bound))) return DEM_ERR_GEOMETRY;
+  } else if (!(q.x >= wl[DEM_WALL_LEFT].pos && q.x <= wl[DEM_WALL_RIGHT].pos)) {
+    return DEM_ERR_GEOMETRY;
+  }
+  if (!(q.y >= wl[DEM_WALL_BOTTOM].pos && q.y <= wl[DEM_WALL_TOP].pos)) return DEM_ERR_GEOMETRY;
+  *out = q;
+  return DEM_OK;
+}
+
+// The near-pair list is a cache of the positions, not state: a reader rebuilds it when a
+// change (or the absence of any step yet) left it stale, so it sees every contact.
+// Results never depend on when the list was built.
+template <class R>
+dem_status ensure_list(const World<R>& w) {
+  if (w.list_valid) return DEM_OK;
+  return rebuild_pairs(const_cast<World<R>&>(w));
+}
+
+template <class R>
+void write_disc(World<R>& w, uint32_t id, const DiscIn<R>& d) {
+  const uint8_t keep_mask = w.wall_mask[id];
+  const R keep_fs[kWalls] = {w.wall_fs[id][0], w.wall_fs[id][1], w.wall_fs[id][2], w.wall_fs[id][3]};
+  const bool existing = id < w.n;
+  disc_init(w, id, d.x, d.y, d.c.r, d.c.m, d.c.inertia);
+  if (existing) {  // dem_set_disc keeps the wall histories (see dem.h)
+    for (int k = 0; k < kWalls; ++k) w.wall_fs[id][k] = keep_fs[k];
+    w.wall_mask[id] = keep_mask;
+  }
+  w.r_bound = num_max(w.r_bound, d.c.r);
+  w.theta[id] = d.theta;
+  w.body[id].vx = d.vx;
+  w.body[id].vy = d.vy;
+  w.body[id].w = d.omega;
+  w.list_valid = 0;
+  w.ledger.started = 0;
+  ++w.epoch;
 }
 
 // Caches and bookkeeping that are not state, as after init (list rebuilt next step).
-void reset_caches(WorldD& w) {
+template <class R>
+void reset_caches(World<R>& w) {
   w.epoch = 1;
   w.list_valid = 0;
   w.skin_used = w.p.skin;
-  w.rebuild_limit2 = 0.0;
-  w.pred_disp2 = 0.0;
+  w.rebuild_limit2 = R(0);
+  w.pred_disp2 = R(0);
   w.n_rebuilds = 0;
-  w.max_speed2 = 0.0;
-  for (uint32_t i = 0; i < w.n; ++i) w.disp_x[i] = w.disp_y[i] = 0.0;
+  w.max_speed2 = R(0);
+  for (uint32_t i = 0; i < w.n; ++i) w.disp_x[i] = w.disp_y[i] = R(0);
+}
+
+// One size for every number type (dem_world_size), so a caller need not know the
+// type to provide the memory.
+constexpr size_t kWorldBytes = sizeof(WorldD) > sizeof(WorldF) ? sizeof(WorldD) : sizeof(WorldF);
+inline bool memory_fits(const void* mem, size_t bytes) {
+  return bytes >= kWorldBytes && reinterpret_cast<uintptr_t>(mem) % alignof(WorldD) == 0;
 }
 
 // MXCSR's flush-to-zero (bit 15), denormals-are-zero (bit 6) and rounding control
@@ -165,6 +284,76 @@ bool fp_env_standard() {
 #else
   return true;
 #endif
+}
+
+template <class R>
+void world_init(World<R>& w, const dem_params& def, const Params<R>& p) {
+  w.magic = 0;  // not a world until fully written
+  w.number = enum_int(def.number);
+  w.def = def;
+  w.p = p;
+  w.n = 0;
+  w.any_unforced = 0;
+  w.r_bound = R(0);
+  w.step = 0;
+  rng_seed(&w.rng, def.seed);
+  Inputs<R> in;  // the positions were checked by params_in
+  const R pos[kWalls] = {in.get(def.box_left), in.get(def.box_right), in.get(def.box_bottom), in.get(def.box_top)};
+  for (int k = 0; k < kWalls; ++k) {
+    Wall<R>& wall = w.walls[k];
+    wall.pos = pos[k];
+    wall.ux = wall.uy = wall.target = wall.fx = wall.fy = wall.moved = R(0);
+    wall.has_target = 0;
+    wall.present = !(def.periodic_x && (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT));
+  }
+  w.proto = Protocol<R>{R(0), R(0), R(0), R(0), R(0), R(0)};
+  w.phase = DEM_PHASE_IDLE;
+  w.phase_start = 0;
+  w.np = 0;
+  w.n_near_wall = 0;
+  w.cur = 0;
+  reset_caches(w);
+  w.n_contacts = w.n_wall_contacts = w.n_sliding = 0;
+  w.warnings = 0;
+  w.first_warning_step = 0;
+  w.warning_step[0] = w.warning_step[1] = 0;
+  w.halted = DEM_OK;
+  using Acc = typename Num<R>::Acc;
+  w.ledger = Ledger<R>{0, 0, R(0), Acc(0), Acc(0), Acc(0), Acc(0), R(0), R(0), R(0), R(0)};
+  if (!fp_env_standard()) w.warnings = DEM_WARN_FP_ENV;  // raised at step 0
+  w.magic = kWorldMagic;
+}
+
+template <class R>
+dem_status init_as(void* mem, size_t bytes, const dem_params& def, dem_world** out) {
+  if (!memory_fits(mem, bytes)) return DEM_ERR_BUFFER;
+  Params<R> p;
+  const dem_status s = params_in(def, &p);
+  if (s != DEM_OK) return s;
+  if (def.periodic_x && !(Num<R>::from_int(2) * p.skin < p.period)) return DEM_ERR_GEOMETRY;
+  World<R>& w = *static_cast<World<R>*>(mem);
+  world_init(w, def, p);
+  *out = reinterpret_cast<dem_world*>(&w);
+  return DEM_OK;
+}
+
+template <class R>
+dem_status load_as(void* mem, const uint8_t* in, size_t len, const dem_params& def, dem_world** out) {
+  Params<R> p;
+  if (params_in(def, &p) != DEM_OK) return DEM_ERR_CORRUPT;  // checksummed, but not a definition of R
+  World<R>& w = *static_cast<World<R>*>(mem);
+  dem_status s = snapshot_read(w, in, len, false);  // checks everything, writes nothing
+  if (s != DEM_OK) return s;
+  w.magic = 0;
+  w.number = enum_int(def.number);
+  s = snapshot_read(w, in, len, true);
+  if (s != DEM_OK) return s;  // cannot happen after the same pass succeeded
+  w.p = p;
+  w.cur = 0;
+  reset_caches(w);
+  w.magic = kWorldMagic;
+  *out = reinterpret_cast<dem_world*>(&w);
+  return DEM_OK;
 }
 
 }  // namespace
@@ -225,59 +414,23 @@ dem_params dem_default_params(void) {
   return p;
 }
 
-size_t dem_world_size(void) { return sizeof(WorldD); }
-size_t dem_world_align(void) { return alignof(WorldD); }
+size_t dem_world_size(void) { return kWorldBytes; }
+size_t dem_world_align(void) { return alignof(WorldD); }  // the same for every type (world.h)
 
 dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem_world** out) {
   if (!mem || !out) return DEM_ERR_NULL;
   const dem_status s = check_params(params);
   if (s != DEM_OK) return s;
-  if (bytes < sizeof(WorldD) || reinterpret_cast<uintptr_t>(mem) % alignof(WorldD) != 0) return DEM_ERR_BUFFER;
-  if (params->periodic_x && !(2.0 * (2.0 * 0.0 + params->skin) < params->box_right - params->box_left))
-    return DEM_ERR_GEOMETRY;
-
-  WorldD& w = *static_cast<WorldD*>(mem);
-  w.magic = 0;  // not a world until fully written
-  w.number = enum_int(params->number);
-  params_from_def(w, *params);
-  w.n = 0;
-  w.any_unforced = 0;
-  w.r_bound = 0.0;
-  w.step = 0;
-  rng_seed(&w.rng, params->seed);
-  const double pos[kWalls] = {params->box_left, params->box_right, params->box_bottom, params->box_top};
-  for (int k = 0; k < kWalls; ++k) {
-    Wall<double>& wall = w.walls[k];
-    wall.pos = pos[k];
-    wall.ux = wall.uy = wall.target = wall.fx = wall.fy = wall.moved = 0.0;
-    wall.has_target = 0;
-    wall.present = !(params->periodic_x && (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT));
-  }
-  w.proto = Protocol<double>{0, 0, 0, 0, 0, 0};
-  w.phase = DEM_PHASE_IDLE;
-  w.phase_start = 0;
-  w.np = 0;
-  w.n_near_wall = 0;
-  w.cur = 0;
-  reset_caches(w);
-  w.n_contacts = w.n_wall_contacts = w.n_sliding = 0;
-  w.warnings = 0;
-  w.first_warning_step = 0;
-  w.warning_step[0] = w.warning_step[1] = 0;
-  w.halted = DEM_OK;
-  w.ledger = Ledger<double>{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  if (!fp_env_standard()) w.warnings = DEM_WARN_FP_ENV;  // raised at step 0
-  w.magic = kWorldMagic;
-  *out = reinterpret_cast<dem_world*>(&w);
-  return DEM_OK;
+  if (enum_int(params->number) == DEM_NUMBER_FIXED) return init_as<Fixed>(mem, bytes, *params, out);
+  return init_as<double>(mem, bytes, *params, out);
 }
 
 dem_status dem_world_get_params(const dem_world* h, dem_params* out) {
-  const WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!out) return DEM_ERR_NULL;
-  *out = w->def;
-  return DEM_OK;
+  return with_world(h, [&](const auto& w) {
+    if (!out) return DEM_ERR_NULL;
+    *out = w.def;
+    return DEM_OK;
+  });
 }
 
 dem_disc_def dem_default_disc_def(void) {
@@ -291,85 +444,90 @@ dem_disc_def dem_default_disc_def(void) {
 }
 
 dem_status dem_add_disc(dem_world* h, const dem_disc_def* def, uint32_t* out_id) {
-  WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!def) return DEM_ERR_NULL;
-  if (w->halted != DEM_OK) return DEM_ERR_STATE;
-  double inertia;
-  const dem_status s = check_disc_def(*w, def, &inertia);
-  if (s != DEM_OK) return s;
-  if (w->n >= kMaxDiscs) return DEM_ERR_CAPACITY;
-  const uint32_t id = w->n;
-  write_disc(*w, id, def, inertia);
-  w->n = id + 1;
-  if (out_id) *out_id = id;
-  return DEM_OK;
+  return with_world(h, [&](auto& w) {
+    using R = decltype(w.r_bound);
+    if (!def) return DEM_ERR_NULL;
+    if (w.halted != DEM_OK) return DEM_ERR_STATE;
+    DiscIn<R> d;
+    const dem_status s = disc_in(w, def, &d);
+    if (s != DEM_OK) return s;
+    if (w.n >= kMaxDiscs) return DEM_ERR_CAPACITY;
+    const uint32_t id = w.n;
+    write_disc(w, id, d);
+    w.n = id + 1;
+    if (out_id) *out_id = id;
+    return DEM_OK;
+  });
 }
 
 dem_status dem_set_disc(dem_world* h, uint32_t id, const dem_disc_def* def) {
-  WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!def) return DEM_ERR_NULL;
-  if (id >= w->n) return DEM_ERR_INDEX;
-  if (w->halted != DEM_OK) return DEM_ERR_STATE;
-  double inertia;
-  const dem_status s = check_disc_def(*w, def, &inertia);
-  if (s != DEM_OK) return s;
-  write_disc(*w, id, def, inertia);
-  return DEM_OK;
+  return with_world(h, [&](auto& w) {
+    using R = decltype(w.r_bound);
+    if (!def) return DEM_ERR_NULL;
+    if (id >= w.n) return DEM_ERR_INDEX;
+    if (w.halted != DEM_OK) return DEM_ERR_STATE;
+    DiscIn<R> d;
+    const dem_status s = disc_in(w, def, &d);
+    if (s != DEM_OK) return s;
+    write_disc(w, id, d);
+    return DEM_OK;
+  });
 }
 
 uint32_t dem_disc_count(const dem_world* h) {
-  const WorldD* w = as_world(h);
-  return w ? w->n : 0;
+  return with_world_or(h, uint32_t(0), [](const auto& w) { return w.n; });
 }
 
 dem_status dem_get_disc(const dem_world* h, uint32_t id, dem_disc_state* out) {
-  const WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!out) return DEM_ERR_NULL;
-  if (id >= w->n) return DEM_ERR_INDEX;
-  const Body<double>& b = w->body[id];
-  out->x = b.x;
-  out->y = b.y;
-  out->theta = w->theta[id];
-  out->vx = b.vx;
-  out->vy = b.vy;
-  out->omega = b.w;
-  out->ax = w->acc[id].x;
-  out->ay = w->acc[id].y;
-  out->alpha = w->acc[id].z;
-  out->r = b.r;
-  out->m = w->mass[id];
-  out->inertia = w->inertia[id];
-  return DEM_OK;
+  return with_world(h, [&](const auto& w) {
+    if (!out) return DEM_ERR_NULL;
+    if (id >= w.n) return DEM_ERR_INDEX;
+    const auto& b = w.body[id];
+    out->x = to_d(b.x);
+    out->y = to_d(b.y);
+    out->theta = to_d(w.theta[id]);
+    out->vx = to_d(b.vx);
+    out->vy = to_d(b.vy);
+    out->omega = to_d(b.w);
+    out->ax = to_d(w.acc[id].x);
+    out->ay = to_d(w.acc[id].y);
+    out->alpha = to_d(w.acc[id].z);
+    out->r = to_d(b.r);
+    out->m = to_d(w.mass[id]);
+    out->inertia = to_d(w.inertia[id]);
+    return DEM_OK;
+  });
 }
 
 dem_status dem_get_wall(const dem_world* h, dem_wall wall, dem_wall_state* out) {
-  const WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!out) return DEM_ERR_NULL;
-  if (static_cast<unsigned>(wall) >= static_cast<unsigned>(kWalls)) return DEM_ERR_INDEX;
-  const Wall<double>& x = w->walls[wall];
-  out->position = x.pos;
-  out->ux = x.ux;
-  out->uy = x.uy;
-  out->fx = x.fx;
-  out->fy = x.fy;
-  out->present = x.present;
-  return DEM_OK;
+  return with_world(h, [&](const auto& w) {
+    if (!out) return DEM_ERR_NULL;
+    if (static_cast<unsigned>(wall) >= static_cast<unsigned>(kWalls)) return DEM_ERR_INDEX;
+    const auto& x = w.walls[wall];
+    out->position = to_d(x.pos);
+    out->ux = to_d(x.ux);
+    out->uy = to_d(x.uy);
+    out->fx = to_d(x.fx);
+    out->fy = to_d(x.fy);
+    out->present = x.present;
+    return DEM_OK;
+  });
 }
 
 dem_status dem_set_wall_velocity(dem_world* h, dem_wall wall, double ux, double uy) {
-  WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (static_cast<unsigned>(wall) >= static_cast<unsigned>(kWalls)) return DEM_ERR_INDEX;
-  if (!fin(ux) || !fin(uy)) return DEM_ERR_NOT_FINITE;
-  if (!w->walls[wall].present || w->phase != DEM_PHASE_IDLE) return DEM_ERR_STATE;
-  w->walls[wall].ux = ux;
-  w->walls[wall].uy = uy;
-  ++w->epoch;
-  return DEM_OK;
+  return with_world(h, [&](auto& w) {
+    using R = decltype(w.r_bound);
+    if (static_cast<unsigned>(wall) >= static_cast<unsigned>(kWalls)) return DEM_ERR_INDEX;
+    if (!fin(ux) || !fin(uy)) return DEM_ERR_NOT_FINITE;
+    Inputs<R> in;
+    const R u = in.get(ux), v = in.get(uy);
+    if (in.status != DEM_OK) return in.status;
+    if (!w.walls[wall].present || w.phase != DEM_PHASE_IDLE) return DEM_ERR_STATE;
+    w.walls[wall].ux = u;
+    w.walls[wall].uy = v;
+    ++w.epoch;
+    return DEM_OK;
+  });
 }
 
 dem_rsa_def dem_default_rsa_def(void) {
@@ -383,17 +541,17 @@ dem_rsa_def dem_default_rsa_def(void) {
 }
 
 dem_status dem_fill_rsa(dem_world* h, const dem_rsa_def* def, uint32_t* out_added) {
-  WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!def) return DEM_ERR_NULL;
-  if (w->halted != DEM_OK) return DEM_ERR_STATE;
-  double inertia;
-  const dem_status s = check_disc_constants(def->r, def->m, def->inertia, &inertia);
-  if (s != DEM_OK) return s;
-  if (def->max_failures == 0) return DEM_ERR_RANGE;
-  if (w->p.periodic_x && !(2.0 * (2.0 * num_max(def->r, w->r_bound) + w->p.skin) < w->p.period))
-    return DEM_ERR_GEOMETRY;
-  return fill_rsa(*w, def->r, def->m, inertia, def->max_failures, def->max_discs, out_added);
+  return with_world(h, [&](auto& w) {
+    using R = decltype(w.r_bound);
+    if (!def) return DEM_ERR_NULL;
+    if (w.halted != DEM_OK) return DEM_ERR_STATE;
+    DiscConstants<R> c;
+    const dem_status s = disc_constants_in(def->r, def->m, def->inertia, &c);
+    if (s != DEM_OK) return s;
+    if (def->max_failures == 0) return DEM_ERR_RANGE;
+    if (w.p.periodic_x && !period_fits(w, num_max(c.r, w.r_bound))) return DEM_ERR_GEOMETRY;
+    return fill_rsa(w, c.r, c.m, c.inertia, def->max_failures, def->max_discs, out_added);
+  });
 }
 
 dem_protocol_def dem_default_protocol_def(void) {
@@ -408,232 +566,236 @@ dem_protocol_def dem_default_protocol_def(void) {
 }
 
 dem_status dem_protocol_start(dem_world* h, const dem_protocol_def* def) {
-  WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!def) return DEM_ERR_NULL;
-  if (w->halted != DEM_OK) return DEM_ERR_STATE;
-  const double v[] = {def->target_width, def->target_height, def->compact_speed, def->rest_speed,
-                      def->rest_max_time, def->shear_speed};
-  for (double x : v)
-    if (!fin(x)) return DEM_ERR_NOT_FINITE;
-  if (!(def->target_width > 0.0) || !(def->target_height > 0.0) || !(def->compact_speed > 0.0) ||
-      def->rest_speed < 0.0 || def->rest_max_time < 0.0)
-    return DEM_ERR_RANGE;
-  const Protocol<double> q{def->target_width, def->target_height, def->compact_speed,
-                           def->rest_speed,   def->rest_max_time,  def->shear_speed};
-  return protocol_start(*w, q);
+  return with_world(h, [&](auto& w) {
+    using R = decltype(w.r_bound);
+    if (!def) return DEM_ERR_NULL;
+    if (w.halted != DEM_OK) return DEM_ERR_STATE;
+    const double v[] = {def->target_width, def->target_height, def->compact_speed, def->rest_speed,
+                        def->rest_max_time, def->shear_speed};
+    for (double x : v)
+      if (!fin(x)) return DEM_ERR_NOT_FINITE;
+    if (!(def->target_width > 0.0) || !(def->target_height > 0.0) || !(def->compact_speed > 0.0) ||
+        def->rest_speed < 0.0 || def->rest_max_time < 0.0)
+      return DEM_ERR_RANGE;
+    Inputs<R> in;
+    const Protocol<R> q{in.get(def->target_width, true), in.get(def->target_height, true),
+                        in.get(def->compact_speed, true), in.get(def->rest_speed),
+                        in.get(def->rest_max_time),       in.get(def->shear_speed)};
+    if (in.status != DEM_OK) return in.status;
+    return protocol_start(w, q);
+  });
 }
 
 dem_status dem_protocol_stop(dem_world* h) {
-  WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  w->phase = DEM_PHASE_IDLE;
-  w->phase_start = w->step;
-  for (int k = 0; k < kWalls; ++k) w->walls[k].has_target = 0;
-  ++w->epoch;
-  return DEM_OK;
+  return with_world(h, [&](auto& w) {
+    w.phase = DEM_PHASE_IDLE;
+    w.phase_start = w.step;
+    for (int k = 0; k < kWalls; ++k) w.walls[k].has_target = 0;
+    ++w.epoch;
+    return DEM_OK;
+  });
 }
 
 dem_phase dem_world_phase(const dem_world* h) {
-  const WorldD* w = as_world(h);
-  return w ? static_cast<dem_phase>(w->phase) : DEM_PHASE_IDLE;
+  return with_world_or(h, DEM_PHASE_IDLE, [](const auto& w) { return static_cast<dem_phase>(w.phase); });
 }
 
 uint64_t dem_phase_start_step(const dem_world* h) {
-  const WorldD* w = as_world(h);
-  return w ? w->phase_start : 0;
+  return with_world_or(h, uint64_t(0), [](const auto& w) { return w.phase_start; });
 }
 
 dem_status dem_step(dem_world* h, uint32_t n, uint32_t* out_done) {
-  WorldD* w = as_world(h);
   if (out_done) *out_done = 0;
-  if (!w) return world_error(h);
-  if (w->halted != DEM_OK) return w->halted;  // nothing done
-  uint32_t done = 0;
-  dem_status s = DEM_OK;
-  while (done < n) {
-    s = world_step(*w);
-    if (s == DEM_ERR_UNSTABLE) ++done;  // the step was taken; its result is not finite
-    if (s != DEM_OK) break;
-    ++done;
-  }
-  if (out_done) *out_done = done;
-  return s;
+  return with_world(h, [&](auto& w) {
+    if (w.halted != DEM_OK) return w.halted;  // nothing done
+    uint32_t done = 0;
+    dem_status s = DEM_OK;
+    while (done < n) {
+      s = world_step(w);
+      if (s == DEM_ERR_UNSTABLE) ++done;  // the step was taken; its result is not finite
+      if (s != DEM_OK) break;
+      ++done;
+    }
+    if (out_done) *out_done = done;
+    return s;
+  });
 }
 
 dem_status dem_get_stats(const dem_world* h, dem_stats* out) {
-  const WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!out) return DEM_ERR_NULL;
-  out->step = w->step;
-  out->time = static_cast<double>(w->step) * w->p.dt;
-  out->phase = static_cast<dem_phase>(w->phase);
-  out->n_discs = w->n;
-  out->n_contacts = w->n_contacts;
-  out->n_wall_contacts = w->n_wall_contacts;
-  out->n_sliding = w->n_sliding;
-  out->n_pairs = w->np;
-  out->n_rebuilds = w->n_rebuilds;
-  const double ke = kinetic_energy(*w);
-  double s2 = 0.0;
-  for (uint32_t i = 0; i < w->n; ++i) s2 = num_max(s2, disc_speed2(w->body[i]));
-  out->kinetic_energy = ke;
-  out->max_speed = Num<double>::sqrt(s2);
-  out->warnings = w->warnings;
-  out->first_warning_step = w->first_warning_step;
-  out->deep_overlap_step = w->warning_step[0];
-  out->rest_timeout_step = w->warning_step[1];
-  return DEM_OK;
+  return with_world(h, [&](const auto& w) {
+    using R = decltype(w.r_bound);
+    if (!out) return DEM_ERR_NULL;
+    out->step = w.step;
+    out->time = static_cast<double>(w.step) * to_d(w.p.dt);
+    out->phase = static_cast<dem_phase>(w.phase);
+    out->n_discs = w.n;
+    out->n_contacts = w.n_contacts;
+    out->n_wall_contacts = w.n_wall_contacts;
+    out->n_sliding = w.n_sliding;
+    out->n_pairs = w.np;
+    out->n_rebuilds = w.n_rebuilds;
+    R s2 = R(0);
+    for (uint32_t i = 0; i < w.n; ++i) s2 = num_max(s2, disc_speed2(w.body[i]));
+    out->kinetic_energy = to_d(kinetic_energy(w));
+    out->max_speed = to_d(Num<R>::sqrt(s2));
+    out->warnings = w.warnings;
+    out->first_warning_step = w.first_warning_step;
+    out->deep_overlap_step = w.warning_step[0];
+    out->rest_timeout_step = w.warning_step[1];
+    return DEM_OK;
+  });
 }
 
 dem_status dem_contact_next(const dem_world* h, dem_contact_cursor* cur, dem_contact* out) {
-  const WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!cur || !out) return DEM_ERR_NULL;
-  if (cur->stamp == 0) {
-    cur->stamp = w->epoch;
-    cur->stage = 0;
-    cur->index = 0;
-  } else if (cur->stamp != w->epoch) {
-    return DEM_ERR_STATE;
-  }
-  const dem_status ls = ensure_list(w);
-  if (ls != DEM_OK) return ls;
-  ContactGeom<double> g;
-  if (cur->stage == 0) {
-    while (cur->index < w->np) {
-      const uint32_t k = cur->index++;
-      double aj;
-      if (!pair_contact(*w, k, &g, &aj)) continue;
-      const PairIJ pr = w->pairs[w->cur][k];
-      const Body<double>& a = w->body[pr.i];
-      out->kind = DEM_CONTACT_DISC;
-      out->i = pr.i;
-      out->j = pr.j;
-      out->cx = a.x + g.a * g.nx;
-      out->cy = a.y + g.a * g.ny;
-      out->nx = g.nx;
-      out->ny = g.ny;
-      out->overlap = g.h;
-      out->fn = g.fn;
-      out->fs = g.fs;
-      out->sliding = (w->pair_flags[w->cur][k] & kSliding) ? 1 : 0;
-      out->dissipation = w->pair_diss[w->cur][k];
-      return DEM_OK;
+  return with_world(h, [&](const auto& w) {
+    using R = decltype(w.r_bound);
+    if (!cur || !out) return DEM_ERR_NULL;
+    if (cur->stamp == 0) {
+      cur->stamp = w.epoch;
+      cur->stage = 0;
+      cur->index = 0;
+    } else if (cur->stamp != w.epoch) {
+      return DEM_ERR_STATE;
     }
-    cur->stage = 1;
-    cur->index = 0;
-  }
-  if (cur->stage == 1) {
-    while (cur->index < w->n * static_cast<uint32_t>(kWalls)) {
-      const uint32_t i = cur->index / kWalls;
-      const int k = static_cast<int>(cur->index % kWalls);
-      ++cur->index;
-      if (!wall_contact_geom(*w, i, k, &g)) continue;
-      const Body<double>& b = w->body[i];
-      out->kind = DEM_CONTACT_WALL;
-      out->i = i;
-      out->j = static_cast<uint32_t>(k);
-      out->cx = b.x + g.a * g.nx;
-      out->cy = b.y + g.a * g.ny;
-      out->nx = g.nx;
-      out->ny = g.ny;
-      out->overlap = g.h;
-      out->fn = g.fn;
-      out->fs = g.fs;
-      out->sliding = (w->wall_mask[i] & (16u << k)) ? 1 : 0;
-      out->dissipation = w->wall_diss[i][k];
-      return DEM_OK;
+    const dem_status ls = ensure_list(w);
+    if (ls != DEM_OK) return ls;
+    ContactGeom<R> g;
+    if (cur->stage == 0) {
+      while (cur->index < w.np) {
+        const uint32_t k = cur->index++;
+        R aj;
+        if (!pair_contact(w, k, &g, &aj)) continue;
+        const PairIJ pr = w.pairs[w.cur][k];
+        const Body<R>& a = w.body[pr.i];
+        out->kind = DEM_CONTACT_DISC;
+        out->i = pr.i;
+        out->j = pr.j;
+        out->cx = to_d(a.x + g.a * g.nx);
+        out->cy = to_d(a.y + g.a * g.ny);
+        out->nx = to_d(g.nx);
+        out->ny = to_d(g.ny);
+        out->overlap = to_d(g.h);
+        out->fn = to_d(g.fn);
+        out->fs = to_d(g.fs);
+        out->sliding = (w.pair_flags[w.cur][k] & kSliding) ? 1 : 0;
+        out->dissipation = to_d(w.pair_diss[w.cur][k]);
+        return DEM_OK;
+      }
+      cur->stage = 1;
+      cur->index = 0;
     }
-    cur->stage = 2;
-  }
-  return DEM_END;
+    if (cur->stage == 1) {
+      while (cur->index < w.n * static_cast<uint32_t>(kWalls)) {
+        const uint32_t i = cur->index / kWalls;
+        const int k = static_cast<int>(cur->index % kWalls);
+        ++cur->index;
+        if (!wall_contact_geom(w, i, k, &g)) continue;
+        const Body<R>& b = w.body[i];
+        out->kind = DEM_CONTACT_WALL;
+        out->i = i;
+        out->j = static_cast<uint32_t>(k);
+        out->cx = to_d(b.x + g.a * g.nx);
+        out->cy = to_d(b.y + g.a * g.ny);
+        out->nx = to_d(g.nx);
+        out->ny = to_d(g.ny);
+        out->overlap = to_d(g.h);
+        out->fn = to_d(g.fn);
+        out->fs = to_d(g.fs);
+        out->sliding = (w.wall_mask[i] & (16u << k)) ? 1 : 0;
+        out->dissipation = to_d(w.wall_diss[i][k]);
+        return DEM_OK;
+      }
+      cur->stage = 2;
+    }
+    return DEM_END;
+  });
 }
 
 dem_status dem_reset_contact_dissipation(dem_world* h) {
-  WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  for (uint32_t k = 0; k < w->np; ++k) w->pair_diss[w->cur][k] = 0.0;
-  for (uint32_t i = 0; i < w->n; ++i)
-    for (int k = 0; k < kWalls; ++k) w->wall_diss[i][k] = 0.0;
-  ++w->epoch;
-  return DEM_OK;
+  return with_world(h, [&](auto& w) {
+    using R = decltype(w.r_bound);
+    for (uint32_t k = 0; k < w.np; ++k) w.pair_diss[w.cur][k] = R(0);
+    for (uint32_t i = 0; i < w.n; ++i)
+      for (int k = 0; k < kWalls; ++k) w.wall_diss[i][k] = R(0);
+    ++w.epoch;
+    return DEM_OK;
+  });
 }
 
 dem_status dem_get_stresses(const dem_world* h, dem_stress* out, uint32_t count) {
-  const WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!out && w->n > 0) return DEM_ERR_NULL;
-  if (count < w->n) return DEM_ERR_BUFFER;
-  const dem_status ls = ensure_list(w);
-  if (ls != DEM_OK) return ls;
-  disc_stresses(*w, out);
-  return DEM_OK;
+  return with_world(h, [&](const auto& w) {
+    if (!out && w.n > 0) return DEM_ERR_NULL;
+    if (count < w.n) return DEM_ERR_BUFFER;
+    const dem_status ls = ensure_list(w);
+    if (ls != DEM_OK) return ls;
+    disc_stresses(w, out);
+    return DEM_OK;
+  });
 }
 
 dem_status dem_get_box_stress(const dem_world* h, double out[4]) {
-  const WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!out) return DEM_ERR_NULL;
-  box_stress(*w, out);
-  return DEM_OK;
+  return with_world(h, [&](const auto& w) {
+    if (!out) return DEM_ERR_NULL;
+    box_stress(w, out);
+    return DEM_OK;
+  });
 }
 
 dem_status dem_get_ledger(const dem_world* h, dem_ledger* out) {
-  const WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!out) return DEM_ERR_NULL;
-  const dem_status ls = ensure_list(w);
-  if (ls != DEM_OK) return ls;
-  const Ledger<double>& L = w->ledger;
-  const bool on = L.started != 0;
-  out->start_step = on ? L.start_step : w->step;
-  out->e_kinetic = kinetic_energy(*w);
-  out->e_elastic = elastic_energy(*w);
-  out->e_initial = on ? L.e_initial : out->e_kinetic + out->e_elastic;
-  out->w_walls = on ? L.w_walls : 0.0;
-  out->d_friction_dd = on ? L.d_dd : 0.0;
-  out->d_friction_dw = on ? L.d_dw : 0.0;
-  out->d_viscous = on ? L.d_visc : 0.0;
-  out->step_w_walls = on ? L.step_w_walls : 0.0;
-  out->step_d_friction_dd = on ? L.step_d_dd : 0.0;
-  out->step_d_friction_dw = on ? L.step_d_dw : 0.0;
-  out->step_d_viscous = on ? L.step_d_visc : 0.0;
-  out->e_residual = out->w_walls - (out->e_kinetic + out->e_elastic - out->e_initial) - out->d_friction_dd -
-                    out->d_friction_dw - out->d_viscous;
-  return DEM_OK;
+  return with_world(h, [&](const auto& w) {
+    if (!out) return DEM_ERR_NULL;
+    const dem_status ls = ensure_list(w);
+    if (ls != DEM_OK) return ls;
+    const auto& L = w.ledger;
+    const bool on = L.started != 0;
+    out->start_step = on ? L.start_step : w.step;
+    out->e_kinetic = to_d(kinetic_energy(w));
+    out->e_elastic = to_d(elastic_energy(w));
+    out->e_initial = on ? to_d(L.e_initial) : out->e_kinetic + out->e_elastic;
+    out->w_walls = on ? to_d(L.w_walls) : 0.0;
+    out->d_friction_dd = on ? to_d(L.d_dd) : 0.0;
+    out->d_friction_dw = on ? to_d(L.d_dw) : 0.0;
+    out->d_viscous = on ? to_d(L.d_visc) : 0.0;
+    out->step_w_walls = on ? to_d(L.step_w_walls) : 0.0;
+    out->step_d_friction_dd = on ? to_d(L.step_d_dd) : 0.0;
+    out->step_d_friction_dw = on ? to_d(L.step_d_dw) : 0.0;
+    out->step_d_viscous = on ? to_d(L.step_d_visc) : 0.0;
+    out->e_residual = out->w_walls - (out->e_kinetic + out->e_elastic - out->e_initial) - out->d_friction_dd -
+                      out->d_friction_dw - out->d_viscous;
+    return DEM_OK;
+  });
 }
 
 dem_status dem_state_hash(const dem_world* h, uint64_t* out) {
-  const WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!out) return DEM_ERR_NULL;
-  *out = state_hash(*w);
-  return DEM_OK;
+  return with_world(h, [&](const auto& w) {
+    if (!out) return DEM_ERR_NULL;
+    *out = state_hash(w);
+    return DEM_OK;
+  });
 }
 
 dem_status dem_snapshot_size(const dem_world* h, size_t* out) {
-  const WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!out) return DEM_ERR_NULL;
-  *out = static_cast<size_t>(snapshot_size(*w));
-  return DEM_OK;
+  return with_world(h, [&](const auto& w) {
+    if (!out) return DEM_ERR_NULL;
+    *out = static_cast<size_t>(snapshot_size(w));
+    return DEM_OK;
+  });
 }
 
 dem_status dem_snapshot_save(const dem_world* h, void* buf, size_t cap, size_t* out_written) {
-  const WorldD* w = as_world(h);
-  if (!w) return world_error(h);
-  if (!buf) return DEM_ERR_NULL;
-  const uint64_t need = snapshot_size(*w);
-  if (cap < need) return DEM_ERR_BUFFER;
-  snapshot_write(*w, static_cast<uint8_t*>(buf), need);
-  if (out_written) *out_written = static_cast<size_t>(need);
-  return DEM_OK;
+  return with_world(h, [&](const auto& w) {
+    if (!buf) return DEM_ERR_NULL;
+    const uint64_t need = snapshot_size(w);
+    if (cap < need) return DEM_ERR_BUFFER;
+    snapshot_write(w, static_cast<uint8_t*>(buf), need);
+    if (out_written) *out_written = static_cast<size_t>(need);
+    return DEM_OK;
+  });
 }
 
 dem_status dem_snapshot_load(void* mem, size_t bytes, const void* snap, size_t len, dem_world** out) {
   if (!mem || !snap || !out) return DEM_ERR_NULL;
-  if (bytes < sizeof(WorldD) || reinterpret_cast<uintptr_t>(mem) % alignof(WorldD) != 0) return DEM_ERR_BUFFER;
+  if (!memory_fits(mem, bytes)) return DEM_ERR_BUFFER;
   const uint8_t* in = static_cast<const uint8_t*>(snap);
   dem_status s = snapshot_header(in, len);
   if (s != DEM_OK) return s;
@@ -642,19 +804,10 @@ dem_status dem_snapshot_load(void* mem, size_t bytes, const void* snap, size_t l
   if (s != DEM_OK) return s;
   s = check_params(&def);
   if (s != DEM_OK) return DEM_ERR_CORRUPT;  // a checksummed snapshot with a bad definition
-  WorldD& w = *static_cast<WorldD*>(mem);
-  s = snapshot_read(w, in, len, false);  // checks everything, writes nothing
-  if (s != DEM_OK) return s;
-  w.magic = 0;
-  w.number = enum_int(def.number);
-  s = snapshot_read(w, in, len, true);
-  if (s != DEM_OK) return s;  // cannot happen after the same pass succeeded
-  params_from_def(w, w.def);
-  w.cur = 0;
-  reset_caches(w);
-  w.magic = kWorldMagic;
-  *out = reinterpret_cast<dem_world*>(&w);
-  return DEM_OK;
+  const int number = enum_int(def.number);
+  if (static_cast<uint32_t>(number) != snapshot_number(in)) return DEM_ERR_CORRUPT;  // header and payload disagree
+  if (number == DEM_NUMBER_FIXED) return load_as<Fixed>(mem, in, len, def, out);
+  return load_as<double>(mem, in, len, def, out);
 }
 
 int dem_fp_env_ok(void) { return fp_env_standard() ? 1 : 0; }

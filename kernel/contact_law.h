@@ -41,8 +41,8 @@ inline R lever_arm(R r, R h) {
 // (v_i - v_j).t + omega_i a_i + omega_j a_j; returns Fs, sets *sliding and, when
 // sliding, sets *plastic to the exact plastic work of the step, cap (|Fs*| - cap) / cs
 // (the slip beyond the elastic part, at the force cap; MODEL.md "Energy"), computed with
-// inv_cs = 1/cs (a measurement: a multiplication is cheaper than a division per sliding
-// contact, and the dynamics never read it).
+// inv_cs = 1/cs for double (a measurement: a multiplication is cheaper than a division
+// per sliding contact, and the dynamics never read it).
 template <class R>
 inline R tangential_force(R fs_old, R vt, R dt, R cs, R inv_cs, R cap, bool* sliding, R* plastic) {
   const R dd = dt * vt;
@@ -53,7 +53,14 @@ inline R tangential_force(R fs_old, R vt, R dt, R cs, R inv_cs, R cap, bool* sli
     return trial;
   }
   *sliding = true;
-  *plastic = cap * (mag - cap) * inv_cs;  // sliding needs cs > 0: with cs = 0, |Fs*| = 0
+  // Sliding needs cs > 0: with cs = 0, |Fs*| = 0. A fixed-point 1/cs is too coarse
+  // for the ledger (a bias of 6e-7), so that type divides (exactly rounded).
+  if constexpr (Num<R>::kReciprocalOk) {
+    *plastic = cap * (mag - cap) * inv_cs;
+  } else {
+    (void)inv_cs;
+    *plastic = cap * (mag - cap) / cs;
+  }
   return trial < R(0) ? -cap : cap;
 }
 

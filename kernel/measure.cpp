@@ -112,7 +112,8 @@ void ledger_start(World<R>& w) {
   L.started = 1;
   L.start_step = w.step;
   L.e_initial = kinetic_energy(w) + elastic_energy(w);
-  L.w_walls = L.d_dd = L.d_dw = L.d_visc = R(0);
+  using Acc = typename Num<R>::Acc;
+  L.w_walls = L.d_dd = L.d_dw = L.d_visc = Acc(0);
   L.step_w_walls = L.step_d_dd = L.step_d_dw = L.step_d_visc = R(0);
 }
 
@@ -196,7 +197,9 @@ void disc_stresses(const World<R>& w, dem_stress* out) {
 
 template <class R>
 void box_stress(const World<R>& w, double out[4]) {
-  R s[4] = {R(0), R(0), R(0), R(0)};
+  // Summed in double: a sum over every wall contact outgrows a fixed-point R at large
+  // N (6e9 at 1e5 discs); for R = double this is the same sum in the same order.
+  double s[4] = {0.0, 0.0, 0.0, 0.0};
   ContactGeom<R> g;
   for (uint32_t i = 0; i < w.n; ++i) {
     const Body<R>& b = w.body[i];
@@ -205,15 +208,15 @@ void box_stress(const World<R>& w, double out[4]) {
       const R fx = -(g.fn * g.nx) - g.fs * g.ny;
       const R fy = g.fs * g.nx - g.fn * g.ny;
       const R cx = b.x + g.a * g.nx, cy = b.y + g.a * g.ny;
-      s[0] = s[0] + fx * cx;
-      s[1] = s[1] + fx * cy;
-      s[2] = s[2] + fy * cx;
-      s[3] = s[3] + fy * cy;
+      s[0] = s[0] + Num<R>::to_double(fx * cx);
+      s[1] = s[1] + Num<R>::to_double(fx * cy);
+      s[2] = s[2] + Num<R>::to_double(fy * cx);
+      s[3] = s[3] + Num<R>::to_double(fy * cy);
     }
   }
   const R width = w.p.periodic_x ? w.p.period : w.walls[DEM_WALL_RIGHT].pos - w.walls[DEM_WALL_LEFT].pos;
-  const R area = width * (w.walls[DEM_WALL_TOP].pos - w.walls[DEM_WALL_BOTTOM].pos);
-  for (int k = 0; k < 4; ++k) out[k] = Num<R>::to_double(s[k] / area);
+  const double area = Num<R>::to_double(width * (w.walls[DEM_WALL_TOP].pos - w.walls[DEM_WALL_BOTTOM].pos));
+  for (int k = 0; k < 4; ++k) out[k] = s[k] / area;
 }
 
 template bool pair_contact<double>(const World<double>&, uint32_t, ContactGeom<double>*, double*);
@@ -223,5 +226,13 @@ template double elastic_energy<double>(const World<double>&);
 template void ledger_start<double>(World<double>&);
 template void disc_stresses<double>(const World<double>&, dem_stress*);
 template void box_stress<double>(const World<double>&, double*);
+
+template bool pair_contact<Fixed>(const World<Fixed>&, uint32_t, ContactGeom<Fixed>*, Fixed*);
+template bool wall_contact_geom<Fixed>(const World<Fixed>&, uint32_t, int, ContactGeom<Fixed>*);
+template Fixed kinetic_energy<Fixed>(const World<Fixed>&);
+template Fixed elastic_energy<Fixed>(const World<Fixed>&);
+template void ledger_start<Fixed>(World<Fixed>&);
+template void disc_stresses<Fixed>(const World<Fixed>&, dem_stress*);
+template void box_stress<Fixed>(const World<Fixed>&, double*);
 
 }  // namespace dem

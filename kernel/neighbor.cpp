@@ -229,5 +229,7 @@ dem_status rebuild_pairs(World<R>& w) {
 
 template dem_status rebuild_pairs<double>(World<double>&);
 template double max_radius<double>(const World<double>&);
+template dem_status rebuild_pairs<Fixed>(World<Fixed>&);
+template Fixed max_radius<Fixed>(const World<Fixed>&);
 
 }  // namespace dem

@@ -29,6 +29,9 @@ struct Num<double> {
   // Truncation toward zero, for cell indices and counts (finite, in range).
   static inline int64_t to_int(double v) { return static_cast<int64_t>(v); }
   using Acc = double;  // accumulator of cumulative sums (the ledger)
+  // Whether x * (1/c) may stand for x / c in measurements: for double it is within an
+  // ulp or two; a fixed-point 1/c can be relatively far off (1e-4 in Q32.32: 6.3e-7).
+  static constexpr bool kReciprocalOk = true;
   // A uniform number in [0, 1) from 64 random bits: the top 53 bits, exactly.
   static inline double unit(uint64_t bits) {
     return static_cast<double>(bits >> 11) * (1.0 / 9007199254740992.0);

@@ -248,5 +248,8 @@ dem_status protocol_start(World<R>& w, const Protocol<R>& def) {
 template void disc_init<double>(World<double>&, uint32_t, double, double, double, double, double);
 template dem_status fill_rsa<double>(World<double>&, double, double, double, uint32_t, uint32_t, uint32_t*);
 template dem_status protocol_start<double>(World<double>&, const Protocol<double>&);
+template void disc_init<Fixed>(World<Fixed>&, uint32_t, Fixed, Fixed, Fixed, Fixed, Fixed);
+template dem_status fill_rsa<Fixed>(World<Fixed>&, Fixed, Fixed, Fixed, uint32_t, uint32_t, uint32_t*);
+template dem_status protocol_start<Fixed>(World<Fixed>&, const Protocol<Fixed>&);
 
 }  // namespace dem

@@ -46,10 +46,8 @@ struct Hash64 {
 
 template <class R>
 inline uint64_t real_bits(R v) {
-  uint64_t u;
   static_assert(sizeof(R) == 8, "reals are 64-bit");
-  __builtin_memcpy(&u, &v, 8);
-  return u;
+  return __builtin_bit_cast(uint64_t, v);  // double: IEEE pattern; Fixed: its raw int64
 }
 
 inline uint64_t f64_bits(double v) { return real_bits(v); }
@@ -162,8 +160,7 @@ struct ReadVisitor {
     v = static_cast<int32_t>(static_cast<uint32_t>(get(4)));
   }
   R real_of(uint64_t bits) {
-    R v;
-    __builtin_memcpy(&v, &bits, 8);
+    const R v = __builtin_bit_cast(R, bits);
     if (!is_finite(Num<R>::to_double(v))) fail(DEM_ERR_CORRUPT);
     return v;
   }
@@ -233,11 +230,14 @@ dem_status snapshot_header(const uint8_t* in, uint64_t len) {
   for (int k = 0; k < 8; ++k)
     if (in[k] != kMagic[k]) return DEM_ERR_CORRUPT;
   if (get_le(in + 8, 4) != kVersion) return DEM_ERR_VERSION;
-  if (get_le(in + 12, 4) != DEM_NUMBER_DOUBLE) return DEM_ERR_VERSION;
+  const uint64_t number = get_le(in + 12, 4);
+  if (number != DEM_NUMBER_DOUBLE && number != DEM_NUMBER_FIXED) return DEM_ERR_VERSION;
   if (get_le(in + 16, 8) != len - kHeader - kTrailer) return DEM_ERR_CORRUPT;  // truncated or padded
   if (get_le(in + len - kTrailer, 8) != bytes_hash(in, len - kTrailer)) return DEM_ERR_CORRUPT;
   return DEM_OK;
 }
+
+uint32_t snapshot_number(const uint8_t* in) { return static_cast<uint32_t>(get_le(in + 12, 4)); }
 
 dem_status snapshot_params(const uint8_t* in, uint64_t len, dem_params* out) {
   ReadVisitor<double> v{in + kHeader, in + len - kTrailer, true};
@@ -257,5 +257,9 @@ template uint64_t state_hash<double>(const World<double>&);
 template uint64_t snapshot_size<double>(const World<double>&);
 template void snapshot_write<double>(const World<double>&, uint8_t*, uint64_t);
 template dem_status snapshot_read<double>(World<double>&, const uint8_t*, uint64_t, bool);
+template uint64_t state_hash<Fixed>(const World<Fixed>&);
+template uint64_t snapshot_size<Fixed>(const World<Fixed>&);
+template void snapshot_write<Fixed>(const World<Fixed>&, uint8_t*, uint64_t);
+template dem_status snapshot_read<Fixed>(World<Fixed>&, const uint8_t*, uint64_t, bool);
 
 }  // namespace dem

@@ -19,6 +19,8 @@ void snapshot_write(const World<R>& w, uint8_t* out, uint64_t total);
 
 // Magic, version, number type, length and checksum of a snapshot of len bytes.
 dem_status snapshot_header(const uint8_t* in, uint64_t len);
+// The number type the header names (after snapshot_header accepted it).
+uint32_t snapshot_number(const uint8_t* in);
 
 // The definition stored in a snapshot whose header checked out.
 dem_status snapshot_params(const uint8_t* in, uint64_t len, dem_params* out);

@@ -24,6 +24,7 @@ namespace dem {
 //                                       // first pass only validates, writing nothing)
 //   void u64(uint64_t&), u32(uint32_t&), u8(uint8_t&), i32(int32_t&), f64(double&);
 //   void real(R&);                      // a number of the world's type
+//                                       // (ledger sums: visit_acc)
 //   void measure(R&);                   // a measurement counter (not hashed)
 //   void cache_param(double&);          // a setting of the caches only (not hashed)
 //   void count(uint32_t& n, uint32_t max);  // loaders check n <= max
@@ -64,6 +65,22 @@ inline void visit_wall(V& v, Wall<R>& wl) {
   v.real(wl.moved);
   v.u8(wl.has_target);
   v.u8(wl.present);
+}
+
+// A ledger accumulator: as a real when it is R itself (double), else (FixedWide) as its
+// two 64-bit words, low then high.
+template <class V, class R>
+inline void visit_acc(V& v, R& a) {
+  v.real(a);
+}
+template <class V>
+inline void visit_acc(V& v, FixedWide& a) {
+  const fixed_detail::i128 raw = V::kLoads ? 0 : a.raw();
+  uint64_t lo = static_cast<uint64_t>(raw), hi = static_cast<uint64_t>(raw >> 64);
+  v.u64(lo);
+  v.u64(hi);
+  if (v.store() && v.ok())
+    a = FixedWide::from_raw(static_cast<fixed_detail::i128>((static_cast<fixed_detail::u128>(hi) << 64) | lo));
 }
 
 // Whether near-pair slot k carries state (see the file comment).
@@ -130,10 +147,10 @@ void visit_state(World<R>& w, V& v) {
   v.u8(L.started);
   v.u64(L.start_step);
   v.real(L.e_initial);
-  v.real(L.w_walls);
-  v.real(L.d_dd);
-  v.real(L.d_dw);
-  v.real(L.d_visc);
+  visit_acc(v, L.w_walls);
+  visit_acc(v, L.d_dd);
+  visit_acc(v, L.d_dw);
+  visit_acc(v, L.d_visc);
   v.real(L.step_w_walls);
   v.real(L.step_d_dd);
   v.real(L.step_d_dw);

@@ -329,8 +329,12 @@ bool force_pass_t(World<R>& w) {
   L.d_dd = L.d_dd + L.step_d_dd;
   L.d_dw = L.d_dw + L.step_d_dw;
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
-  if (w.phase == DEM_PHASE_REST) return euler ? finish_pass<R, true, true>(w) : finish_pass<R, false, true>(w);
-  return euler ? finish_pass<R, true, false>(w) : finish_pass<R, false, false>(w);
+  bool ok;
+  if (w.phase == DEM_PHASE_REST) ok = euler ? finish_pass<R, true, true>(w) : finish_pass<R, false, true>(w);
+  else ok = euler ? finish_pass<R, true, false>(w) : finish_pass<R, false, false>(w);
+  // The wall forces reach no disc check (a fixed-point overflow in their sums would
+  // otherwise show only as NaN in the ledger and the readers).
+  return ok && is_finite(ww);
 }
 
 template <class R>
@@ -432,5 +436,7 @@ dem_status world_step(World<R>& w) {
 
 template dem_status world_step<double>(World<double>&);
 template void protocol_enter<double>(World<double>&, int);
+template dem_status world_step<Fixed>(World<Fixed>&);
+template void protocol_enter<Fixed>(World<Fixed>&, int);
 
 }  // namespace dem

@@ -13,6 +13,7 @@
 #include <stdint.h>
 
 #include "dem.h"
+#include "fixed.h"
 #include "num.h"
 #include "rng.h"
 
@@ -157,6 +158,10 @@ inline R disc_speed2(const Body<R>& b) {
 }
 
 static_assert(sizeof(World<double>) <= DEM_WORLD_BYTES, "DEM_WORLD_BYTES formula too small");
+static_assert(sizeof(World<Fixed>) <= DEM_WORLD_BYTES, "DEM_WORLD_BYTES formula too small");
+static_assert(alignof(World<Fixed>) == alignof(World<double>), "one alignment for every number type");
+static_assert(offsetof(World<Fixed>, number) == offsetof(World<double>, number),
+              "magic and number at the same offsets: the ABI reads them before the type is known");
 
 }  // namespace dem
 #endif

@@ -81,8 +81,17 @@ typedef enum dem_lever {
                            conserves angular momentum */
 } dem_lever;
 
+/* The number type a world computes in, chosen at dem_world_init. Every call of this
+ * header takes and returns doubles whatever it is; a fixed-point world converts them at
+ * the boundary (inputs rounded to nearest; one that does not fit, or a value that must
+ * be > 0 and rounds to 0, is refused with DEM_ERR_RANGE). */
 typedef enum dem_number {
-  DEM_NUMBER_DOUBLE = 0 /* IEEE-754 binary64 */
+  DEM_NUMBER_DOUBLE = 0, /* IEEE-754 binary64 */
+  DEM_NUMBER_FIXED = 1   /* Q32.32 in an int64: resolution 2^-32 (2.3e-10), range
+                            +-2^31; integer-only steps, so bit-exact on any platform.
+                            An overflow halts the world with DEM_ERR_UNSTABLE. The same
+                            seed gives another RSA packing than with double (32 random
+                            bits per coordinate instead of 53). README "Fixed point". */
 } dem_number;
 
 typedef enum dem_phase {
