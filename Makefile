@@ -97,6 +97,7 @@ c-example: $(CEXAMPLE)
 test: $(LIB) $(TESTS) $(CEXAMPLE) $(DEMSIM)
 	$(MAKE) --no-print-directory check-freestanding
 	./$(CEXAMPLE) host_tests/golden/paper_u5.txt 5
+	./$(CEXAMPLE) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
 	./$(TESTS) --gtest_brief=1
 	bash host_tests/cli_test.sh ./$(DEMSIM)
 

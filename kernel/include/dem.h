@@ -89,9 +89,9 @@ typedef enum dem_number {
   DEM_NUMBER_DOUBLE = 0, /* IEEE-754 binary64 */
   DEM_NUMBER_FIXED = 1   /* Q32.32 in an int64: resolution 2^-32 (2.3e-10), range
                             +-2^31; integer-only steps, so bit-exact on any platform.
-                            An overflow halts the world with DEM_ERR_UNSTABLE. The same
-                            seed gives another RSA packing than with double (32 random
-                            bits per coordinate instead of 53). README "Fixed point". */
+                            An overflow halts the world with DEM_ERR_UNSTABLE. RSA draws
+                            32 random bits per coordinate (double: 53), so a seed gives
+                            nearly, not exactly, the double packing. README "Fixed point". */
 } dem_number;
 
 typedef enum dem_phase {

@@ -7,11 +7,12 @@
  * or the numbers make no sense.
  *
  * With arguments, it then reproduces golden state hashes from C (README, "Determinism"):
- *   c_example GOLDEN_FILE U
+ *   c_example GOLDEN_FILE U [double|fixed]
  * runs the paper's case with shear speed U (dem_default_params, seed 1; the default RSA;
- * dem_default_protocol_def with shear_speed U) and compares dem_state_hash with every
- * "step hash" line of GOLDEN_FILE (host_tests/golden/paper_u5.txt with U = 5: make test
- * does this). DEM_GOLDEN_CELL_SIZE and DEM_GOLDEN_SKIN set the cell size and the skin,
+ * dem_default_protocol_def with shear_speed U) in the number type given (default double;
+ * fixed: DEM_NUMBER_FIXED) and compares dem_state_hash with every "step hash" line of
+ * GOLDEN_FILE (make test does this for host_tests/golden/paper_u5.txt with U = 5, and
+ * paper_fixed_u005.txt with U = 0.05 fixed). DEM_GOLDEN_CELL_SIZE and DEM_GOLDEN_SKIN set the cell size and the skin,
  * which must not change the hashes. Exits 1 on the first differing hash.
  *
  * Build and run: make c-example
@@ -93,7 +94,7 @@ static int read_golden(const char* path, unsigned long long* steps, unsigned lon
 }
 
 /* The paper's case with shear speed U, hashed at the golden file's steps. */
-static int golden_check(const char* path, const char* speed) {
+static int golden_check(const char* path, const char* speed, const char* number) {
   static unsigned long long steps[MAX_GOLDEN], hashes[MAX_GOLDEN];
   dem_params params = dem_default_params();
   dem_rsa_def rsa = dem_default_rsa_def();
@@ -105,6 +106,8 @@ static int golden_check(const char* path, const char* speed) {
   char* end = NULL;
   int n, k;
 
+  if (strcmp(number, "fixed") == 0) params.number = DEM_NUMBER_FIXED;
+  else if (strcmp(number, "double") != 0) return fail("the number type must be double or fixed");
   proto.shear_speed = strtod(speed, &end);
   if (end == speed || *end != '\0') return fail("the shear speed U is not a number");
   if (env_double("DEM_GOLDEN_CELL_SIZE", 0.0, &params.cell_size) != 0) return 1;
@@ -131,8 +134,8 @@ static int golden_check(const char* path, const char* speed) {
       return 1;
     }
   }
-  printf("golden           %d state hashes of %s reproduced (U = %s, steps %llu .. %llu)\n", n, path, speed,
-         steps[0], steps[n - 1]);
+  printf("golden           %d state hashes of %s reproduced (U = %s, %s, steps %llu .. %llu)\n", n, path, speed,
+         number, steps[0], steps[n - 1]);
   return 0;
 }
 
@@ -140,12 +143,12 @@ static int experiment(void);
 
 int main(int argc, char** argv) {
   int rc;
-  if (argc != 1 && argc != 3) {
-    fprintf(stderr, "usage: c_example [GOLDEN_FILE U]\n");
+  if (argc != 1 && argc != 3 && argc != 4) {
+    fprintf(stderr, "usage: c_example [GOLDEN_FILE U [double|fixed]]\n");
     return 2;
   }
   rc = experiment();
-  if (rc == 0 && argc == 3) rc = golden_check(argv[1], argv[2]);
+  if (rc == 0 && argc >= 3) rc = golden_check(argv[1], argv[2], argc == 4 ? argv[3] : "double");
   return rc;
 }
 

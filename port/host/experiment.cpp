@@ -372,7 +372,7 @@ RunPlan plan_run(const Settings& k, bool read_init) {
   p.params.skin = k.real("skin");
   p.params.cell_size = k.real("cell_size");
   p.params.seed = k.whole("seed");
-  p.params.number = DEM_NUMBER_DOUBLE;
+  p.params.number = k.choice("number") == 1 ? DEM_NUMBER_FIXED : DEM_NUMBER_DOUBLE;
 
   p.rsa = dem_default_rsa_def();
   p.rsa.r = k.real("radius");

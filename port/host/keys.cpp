@@ -81,6 +81,8 @@ std::vector<KeySpec> make_table() {
       choice_key("normal_law", "linear", "linear|hertz", "normal force: cn h (linear) or cn h^1.5 (hertz)"),
       choice_key("lever", "radius", "radius|contact",
                  "lever arm of the tangential force: r_i, or r_i - h/2 (contact point)"),
+      choice_key("number", "double", "double|fixed",
+                 "number type: double, or fixed (Q32.32 integers: bit-exact on any platform)"),
       real_key("skin", "0.2", 0, closed, "near-pair margin (results do not depend on it)"),
       real_key("cell_size", "0", 0, closed,
                "grid cell size, 0 = automatic (results do not depend on it)"),

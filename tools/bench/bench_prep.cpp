@@ -96,6 +96,7 @@ std::string build_route(void* mem, const CaseDef& def, uint32_t tiles, uint32_t 
   dem_protocol_def q = dem_default_protocol_def();
   rsa.max_discs = DEM_MAX_DISCS / tiles;
   if (def.skin >= 0) p.skin = def.skin;
+  p.number = def.number;
   q.rest_max_time = def.rest_max_time;
   if (def.route != Route::kPaper) {
     const Scaled g = scaled_box(def.target_discs);

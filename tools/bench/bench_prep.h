@@ -36,6 +36,7 @@ struct CaseDef {
   uint32_t warmup_steps;    // shear steps after the shear phase began
   uint32_t tiles;           // kTiled only
   double skin = -1;         // near-pair skin; < 0: the kernel's default (0.2)
+  dem_number number = DEM_NUMBER_DOUBLE;  // the world's number type
 };
 
 // Timings and counts of one preparation, for the report.

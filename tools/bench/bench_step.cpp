@@ -206,6 +206,10 @@ int main(int argc, char** argv) {
   else  // fallback (README.md): nine copies of a strip made along the same route
     cases.push_back({"periodic_1e5_tiled9", Route::kTiled, 100000, 1, 2.0, 1.0, 500, 9});
 
+  // The fixed-point number type (DEM_NUMBER_FIXED) on the two wall-bounded cases.
+  cases.push_back({"paper_60_fixed", Route::kPaper, 0, 0, 1.0, 20.0, 500, 1});
+  cases.push_back({"walls_1e3_fixed", Route::kProtocol, 1000, 0, 1.0, 20.0, 500, 1});
+  cases[4].number = cases[5].number = DEM_NUMBER_FIXED;
   for (CaseDef& c : cases) c.skin = opt.skin;
 
   struct Reg { CaseDef def; uint32_t k; benchmark::TimeUnit unit; };
@@ -215,6 +219,8 @@ int main(int argc, char** argv) {
   regs.push_back({cases[1], 1, benchmark::kMicrosecond});
   regs.push_back({cases[2], 1, benchmark::kMicrosecond});
   regs.push_back({cases[3], 1, benchmark::kMillisecond});
+  regs.push_back({cases[4], 1, benchmark::kMicrosecond});
+  regs.push_back({cases[5], 1, benchmark::kMicrosecond});
 
   if (opt.prep_only) {
     std::string f = benchmark::GetBenchmarkFilter();
