@@ -862,3 +862,45 @@ TEST(FpEnv, FlushToZeroAndDenormalsAreZeroAreReportedAtInit) {
   GTEST_SKIP() << "no MXCSR on this target";
 #endif
 }
+
+// A fixed-point world computes in integers only: with flush-to-zero, denormals-are-zero
+// and rounding toward zero all set, it raises no warning and reproduces its golden
+// hashes (the first 5000 steps of the U = 5 case: compaction, rest and shear).
+TEST(FpEnv, FixedPointWorldIgnoresTheFloatingPointEnvironment) {
+#ifdef DEM_TEST_HAS_MXCSR
+  HashSeq want;
+  std::string why;
+  ASSERT_TRUE(read_golden(golden_path(kFixedU5), &want, &why)) << why;
+  TestWorld& tw = shared_world(0);
+  HashSeq got;
+  bool steps_ok = true;
+  uint32_t warnings = 0;
+  const unsigned saved = _mm_getcsr();
+  _mm_setcsr(saved | 0x8000u | 0x0040u | 0x6000u);  // FTZ, DAZ, round toward zero
+  {
+    dem_params p = dem_default_params();
+    p.number = DEM_NUMBER_FIXED;
+    dem_rsa_def r = dem_default_rsa_def();
+    dem_protocol_def q = dem_default_protocol_def();
+    dem_world* w = nullptr;
+    steps_ok = dem_world_init(tw.raw(), dem_world_size(), &p, &w) == DEM_OK && dem_fill_rsa(w, &r, nullptr) == DEM_OK &&
+               dem_protocol_start(w, &q) == DEM_OK;
+    for (uint32_t s = 0; steps_ok && s <= 5000; s += kGoldenEvery) {
+      uint64_t h = 0;
+      uint32_t done = 0;
+      steps_ok = dem_state_hash(w, &h) == DEM_OK;
+      got.emplace_back(s, h);
+      if (s < 5000) steps_ok = steps_ok && dem_step(w, kGoldenEvery, &done) == DEM_OK;
+    }
+    dem_stats st;
+    if (steps_ok && dem_get_stats(w, &st) == DEM_OK) warnings = st.warnings;
+  }
+  _mm_setcsr(saved);
+  ASSERT_TRUE(steps_ok);
+  EXPECT_EQ(warnings, 0u);
+  want.resize(got.size());
+  EXPECT_EQ(compare_seq(want, got, golden_path(kFixedU5) + " with FTZ, DAZ and round toward zero"), "");
+#else
+  GTEST_SKIP() << "no MXCSR on this target";
+#endif
+}

@@ -320,7 +320,8 @@ void world_init(World<R>& w, const dem_params& def, const Params<R>& p) {
   w.halted = DEM_OK;
   using Acc = typename Num<R>::Acc;
   w.ledger = Ledger<R>{0, 0, R(0), Acc(0), Acc(0), Acc(0), Acc(0), R(0), R(0), R(0), R(0)};
-  if (!fp_env_standard()) w.warnings = DEM_WARN_FP_ENV;  // raised at step 0
+  // Raised at step 0; not for a fixed-point world, which computes in integers only.
+  if (Num<R>::kFloatingPoint && !fp_env_standard()) w.warnings = DEM_WARN_FP_ENV;
   w.magic = kWorldMagic;
 }
 

@@ -420,6 +420,7 @@ template <>
 struct Num<Fixed> {
   using Acc = FixedWide;  // for cumulative sums (the ledger)
   static constexpr bool kReciprocalOk = false;  // see Num<double>; divide instead
+  static constexpr bool kFloatingPoint = false;  // the FP environment cannot change a step
   static constexpr Fixed sqrt(Fixed v) { return Fixed::sqrt(v); }
   static constexpr Fixed abs(Fixed v) { return Fixed::abs(v); }
   static constexpr Fixed from_double(double v) { return Fixed::from_double(v); }  // API input only

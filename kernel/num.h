@@ -32,6 +32,8 @@ struct Num<double> {
   // Whether x * (1/c) may stand for x / c in measurements: for double it is within an
   // ulp or two; a fixed-point 1/c can be relatively far off (1e-4 in Q32.32: 6.3e-7).
   static constexpr bool kReciprocalOk = true;
+  // Results depend on the floating-point environment (DEM_WARN_FP_ENV is raised for it).
+  static constexpr bool kFloatingPoint = true;
   // A uniform number in [0, 1) from 64 random bits: the top 53 bits, exactly.
   static inline double unit(uint64_t bits) {
     return static_cast<double>(bits >> 11) * (1.0 / 9007199254740992.0);

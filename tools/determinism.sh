@@ -9,12 +9,14 @@
 #   - continues a snapshot written by the first build with the golden hashes
 #     (Golden.SnapshotContinuesTheGoldenRun with DEM_GOLDEN_SNAPSHOT_IN),
 #   - reproduces the three golden files from C (build-det/<config>/c_example FILE U),
+#     and the three fixed-point ones (c_example FILE U fixed),
 #   - runs demsim's default case (the U = 5 paper case) with the golden state hashes
 #     in its state_hash column, and with the same output, byte for byte, as the first
 #     build (time series, discs, stress and contacts files).
 # The "caps" build has other capacities and runs with another cell size and skin, the
 # "tiny" one has capacities just large enough (the hashes must not depend on them). Rows marked "must differ" are controls built with
-# flags the contract excludes: they pass when their hashes do NOT match (C example only).
+# flags the contract excludes: they pass when their double hashes do NOT match (C example
+# only) while their fixed-point hashes still do (integer arithmetic does not care).
 #
 # Usage: tools/determinism.sh [config ...]     (default: every config; `make determinism`)
 #        tools/determinism.sh --list
@@ -58,6 +60,10 @@ selected() {
 }
 
 GOLDEN=(host_tests/golden/paper_u5.txt:5 host_tests/golden/paper_u05.txt:0.5 host_tests/golden/paper_u005.txt:0.05)
+# The fixed-point cases (number = DEM_NUMBER_FIXED): integer arithmetic, so every build,
+# the controls included, must reproduce them.
+FIXED_GOLDEN=(host_tests/golden/paper_fixed_u5.txt:5 host_tests/golden/paper_fixed_u05.txt:0.5
+              host_tests/golden/paper_fixed_u005.txt:0.05)
 mkdir -p "$ROOT"
 SNAP="$ROOT/golden_u05_step7000.snap"  # written by the first full build
 REF_CLI=""                             # the first full build's demsim output checksum
@@ -98,6 +104,10 @@ for c in "${CONFIGS[@]}"; do
     for g in "${GOLDEN[@]}"; do
       # shellcheck disable=SC2086
       env $runenv "$dir/c_example" "${g%%:*}" "${g##*:}" >>"$log" 2>&1 || cex=FAIL
+    done
+    for g in "${FIXED_GOLDEN[@]}"; do
+      # shellcheck disable=SC2086
+      env $runenv "$dir/c_example" "${g%%:*}" "${g##*:}" fixed >>"$log" 2>&1 || cex=FAIL
     done
     # demsim: the default run with every output file, byte for byte against the first build.
     cdir="$dir/cli"
@@ -147,6 +157,10 @@ for c in "${CONFIGS[@]}"; do
       elif ! grep -q "the state hash differs first" <<<"$out"; then
         cex=ERROR  # failed for another reason than a differing hash
       fi
+    done
+    # ... while the fixed-point cases, integers only, reproduce even with these flags.
+    for g in "${FIXED_GOLDEN[@]}"; do
+      "$dir/c_example" "${g%%:*}" "${g##*:}" fixed >>"$log" 2>&1 || cex=FIXED-FAIL
     done
     if [ $cex = differs ]; then result=pass; else result=FAIL; fi
   else

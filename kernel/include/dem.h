@@ -242,7 +242,8 @@ enum {
   DEM_WARN_REST_TIMEOUT = 2u, /* the rest phase ended on rest_max_time, not at rest */
   DEM_WARN_FP_ENV = 4u        /* at init, the floating-point unit flushed subnormals
                                  (FTZ/DAZ) or did not round to nearest: results will not
-                                 match other machines */
+                                 match other machines (double worlds only: a fixed-point
+                                 world does not depend on it) */
 };
 
 typedef struct dem_stats {
