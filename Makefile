@@ -27,6 +27,10 @@ LIB        := $(BUILD)/libdem.a
 HOST_SRC  := $(wildcard port/host/*.cpp)
 HOST_HDR  := $(wildcard port/host/*.h)
 HOST_OBJ  := $(patsubst port/host/%.cpp,$(BUILD)/host/%.o,$(HOST_SRC))
+# The named experiments (demsim run exp=NAME), embedded in demsim as a generated string table.
+EXP_FILES := $(sort $(wildcard port/host/experiments/*.exp))
+EXP_GEN   := $(BUILD)/host/experiments_gen.cpp
+HOST_OBJ  += $(BUILD)/host/experiments_gen.o
 DEMSIM    := $(BUILD)/demsim
 
 TEST_SRC  := $(wildcard host_tests/*.cpp)
@@ -47,7 +51,8 @@ help:
 	@echo "make run        build and run the paper's default case (CSV on stdout)"
 	@echo "make test       build and run every test and check"
 	@echo "make bench      Google Benchmark: time per step for 60 .. 1e5 discs"
-	@echo "make deps       install the optional tools (Debian: lammps) with apt-get"
+	@echo "make deps       install the optional tools (Debian: lammps, gnuplot-nox) with apt-get"
+	@echo "make figures    run the paper's experiments, draw its figures into $(BUILD)/figures/ (gnuplot)"
 	@echo "make compare-lammps  side-by-side check of the contact law against LAMMPS"
 
 $(BUILD)/kernel/%.o: kernel/%.cpp $(KERNEL_HDR) Makefile
@@ -62,10 +67,22 @@ $(BUILD)/host/%.o: port/host/%.cpp $(HOST_HDR) $(KERNEL_HDR) Makefile
 	@mkdir -p $(dir $@)
 	$(CXX) $(HOST_FLAGS) -c $< -o $@
 
+# Regenerated on every make (cheap), replaced only when its text changes: an added,
+# edited or removed .exp file rebuilds demsim, nothing else does.
+.PHONY: embed-experiments-always
+$(EXP_GEN): embed-experiments-always
+	@mkdir -p $(dir $@)
+	@sh port/host/experiments/embed.sh $(EXP_FILES) >$@.tmp && \
+	 if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+
+$(BUILD)/host/experiments_gen.o: $(EXP_GEN) port/host/exp_file.h Makefile
+	$(CXX) $(HOST_FLAGS) -Iport/host -c $< -o $@
+
 $(DEMSIM): $(HOST_OBJ) $(LIB)
 	$(CXX) $(HOST_FLAGS) $^ -o $@
 
-$(BUILD)/tests/%.o: host_tests/%.cpp $(TEST_HDR) $(KERNEL_HDR) Makefile
+# Some tests include the port's header-only analysis code (analyze_*.h, lyapunov.h).
+$(BUILD)/tests/%.o: host_tests/%.cpp $(TEST_HDR) $(KERNEL_HDR) $(HOST_HDR) Makefile
 	@mkdir -p $(dir $@)
 	$(CXX) $(HOST_FLAGS) -Ikernel -Ihost_tests -c $< -o $@
 
@@ -100,13 +117,23 @@ test: $(LIB) $(TESTS) $(CEXAMPLE) $(DEMSIM)
 	./$(CEXAMPLE) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
 	./$(TESTS) --gtest_brief=1
 	bash host_tests/cli_test.sh ./$(DEMSIM)
+	bash host_tests/cli_exp_test.sh ./$(DEMSIM)
+	bash host_tests/cli_lyapunov_test.sh ./$(DEMSIM)
 
 bench: $(BENCH)
 	./$(BENCH) --benchmark_counters_tabular=true
 
-# Optional tools, not needed by make test.
+# Optional tools, not needed by make test: lammps (make compare-lammps), gnuplot-nox
+# (make figures). Run as root (or: sudo make deps).
 deps:
-	apt-get update && apt-get install -y lammps
+	apt-get update && apt-get install -y lammps gnuplot-nox
+
+# The paper's figures (README "Reproducing the paper"): runs the named experiments
+# paper-u5, paper-u0.5, paper-u0.05 and draws PNGs into $(BUILD)/figures/ with gnuplot
+# (the numbers behind them in $(BUILD)/figures/summary.txt), copied to docs/figures/.
+.PHONY: figures
+figures: $(DEMSIM)
+	bash tools/figures/figures.sh ./$(DEMSIM) $(BUILD)/figures docs/figures
 
 compare-lammps: $(DEMSIM)
 	bash tools/lammps_compare/run.sh

@@ -423,5 +423,79 @@ else
   echo "skip FTZ/DAZ warning (needs x86_64 and a C compiler)"
 fi
 
+# ==== demsim analyze (stick-slip statistics) ==================================================
+# A synthetic series (columns reordered, an extra one): rest rows, then shear rows every 0.1
+# at friction_rate 1 but for the rows at t = 1.0 and 1.1 (rate 100). Shear intervals: 15 over
+# (0.5, 2.0]; mean rate 14.2; quiet (<= 1.42) 13 of them; one event (0.9, 1.1], energy 20.
+AN_SUMMARY='n_rows,t_start,t_end,duration,energy,mean_rate,median_rate,cv_rate,ref_rate,quiet_threshold,quiet_fraction,on_rate,off_rate,n_events,n_complete,event_time_fraction,event_energy_fraction,emin,n_b,b_value,b_error,b_error_shi_bolt,beta,n_waits,mean_wait,std_wait,cv_wait,n_multizone,mean_hot_share'
+AN_EVENTS='event,start,end,duration,energy,excess,peak_rate,t_peak,truncated,n_blocks,contact_energy,hot_i,hot_j,hot_wall,hot_x,hot_y,hot_share,n_hot,n_zones'
+mkdir -p an && (cd an && {
+  echo "extra,friction_rate,phase,t"
+  for t in 0 0.1 0.2 0.3 0.4; do echo "x,7,rest,$t"; done
+  for t in 0.5 0.6 0.7 0.8 0.9 1.0 1.1 1.2 1.3 1.4 1.5 1.6 1.7 1.8 1.9 2.0; do
+    case $t in 1.0|1.1) r=100 ;; *) r=1 ;; esac; echo "x,$r,shear,$t"; done
+} >syn.csv)
+# an_val FILE COLUMN: the value of COLUMN in the first data row.
+an_val() { awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i } NR == 2 && c { print $c }' "$1"; }
+"$DEMSIM" analyze an/syn.csv >an/syn.out 2>an/syn.err; rc=$?
+if [ $rc -eq 0 ] && [ "$(head -n 1 an/syn.out)" = "$AN_SUMMARY" ] && [ "$(wc -l <an/syn.out)" = 2 ] && [ ! -s an/syn.err ] &&
+   csv_shape an/syn.out 29 >/dev/null; then ok "analyze: summary is one header row and one value row"; else bad "analyze: summary is one header row and one value row" "rc=$rc $(head -c 300 an/syn.err)"; fi
+got="$(an_val an/syn.out n_rows) $(an_val an/syn.out n_events) $(an_val an/syn.out n_complete)"
+if [ "$got" = "16 1 1" ] && awk -v q="$(an_val an/syn.out quiet_fraction)" -v m="$(an_val an/syn.out mean_rate)" "$AWK_FUNCS"'
+     BEGIN { exit !(rel_ok(q, 13 / 15, 1e-9) && rel_ok(m, 14.2, 1e-9)) }'; then
+  ok "analyze: shear rows only, quiet fraction 13/15, mean rate 14.2, one event"; else bad "analyze: shear rows only, quiet fraction 13/15, mean rate 14.2, one event" "$got"; fi
+"$DEMSIM" analyze an/syn.csv output=events events=an/syn_events.csv >an/ev.out 2>an/ev.err; rc=$?
+ev=$(awk -F, "$AWK_FUNCS"'NR == 2 { print (rel_ok($2, 0.9, 1e-12) && rel_ok($3, 1.1, 1e-12) && rel_ok($5, 20, 1e-9) && $7 == 100 && rel_ok($8, 1.0, 1e-12) && $9 == 0 && $19 == "nan") }' an/ev.out)
+if [ $rc -eq 0 ] && [ "$(head -n 1 an/ev.out)" = "$AN_EVENTS" ] && [ "$(wc -l <an/ev.out)" = 2 ] && [ "$ev" = 1 ] && cmp -s an/ev.out an/syn_events.csv; then
+  ok "analyze output=events: the planted event (0.9, 1.1], energy 20, peak 100 at 1.0; events=FILE the same"; else bad "analyze output=events: the planted event (0.9, 1.1], energy 20, peak 100 at 1.0; events=FILE the same" "rc=$rc ev=$ev $(head -c 300 an/ev.err)"; fi
+"$DEMSIM" analyze an/syn.csv phase=all >an/all.out 2>/dev/null
+if [ "$(an_val an/all.out n_rows)" = 21 ]; then ok "analyze phase=all: every row"; else bad "analyze phase=all: every row" "$(an_val an/all.out n_rows)"; fi
+"$DEMSIM" analyze an/syn.csv t_to=1.05 >an/to.out 2>/dev/null
+if [ "$(an_val an/to.out n_rows) $(an_val an/to.out n_complete)" = "6 0" ]; then ok "analyze t_to: window cut, the event at its end is truncated"; else bad "analyze t_to: window cut, the event at its end is truncated" "$(cat an/to.out)"; fi
+
+# A real short run with its contacts file.
+AN_RUN='shear_time=0.5 output_every=10 contacts_every=10 rest_max_time=0.5 compact_speed=5'
+(cd an && "$DEMSIM" run $AN_RUN series=run.csv contacts=run_c.csv >/dev/null 2>&1)
+"$DEMSIM" analyze an/run.csv contacts=an/run_c.csv output=events event_on=1 event_off=0.5 >an/run_ev.out 2>an/run_ev.err; rc=$?
+if [ $rc -eq 0 ] && [ "$(head -n 1 an/run_ev.out)" = "$AN_EVENTS" ] && csv_shape an/run_ev.out 19 >/dev/null && [ "$(wc -l <an/run_ev.out)" -ge 2 ] &&
+   awk -F, 'NR > 1 && !($10 > 0 && $11 > 0 && $19 >= 1) { exit 1 }' an/run_ev.out; then
+  ok "analyze a real run with contacts=: events with blocks, contact energy, zones"; else bad "analyze a real run with contacts=: events with blocks, contact energy, zones" "rc=$rc $(head -c 300 an/run_ev.err)"; fi
+
+# Bad input: a message on stderr, exit 2, nothing on stdout.
+printf 't,phase,friction_rate\n0,shear,1\n0.1,shear,abc\n' >an/nan.csv
+printf 't,phase\n0,shear\n0.1,shear\n' >an/nocol.csv
+printf 't,phase,friction_rate\n0,rest,1\n0.1,rest,1\n' >an/norows.csv
+printf 't,phase,friction_rate\n0,shear,1\n0.1,shear,1\n0.1,shear,1\n' >an/flat.csv
+printf 't,phase,friction_rate\n0,shear,1\n0.1,shear\n' >an/short.csv
+printf 'step,t,i,j,kind,cx,cy,nx,ny,overlap,fn,fs,sliding,dissipation\n10,1,0,1,rod,0,0,1,0,0.1,1,0,0,0.5\n' >an/badc.csv
+expect_analyze_error() {  # name word args...
+  local name=$1 word=$2; shift 2
+  "$DEMSIM" analyze "$@" >an/e.out 2>an/e.err; local rc=$?
+  if [ $rc -eq 2 ] && [ ! -s an/e.out ] && grep -qF -- "$word" an/e.err; then ok "analyze $name: exit 2, '$word', nothing on stdout"
+  else bad "analyze $name: exit 2, '$word', nothing on stdout" "rc=$rc $(head -c 200 an/e.err)"; fi
+}
+expect_analyze_error "without a file" "usage: demsim analyze" 
+expect_analyze_error "of a missing file" "an/no_such.csv: cannot read" an/no_such.csv
+expect_analyze_error "of a file without friction_rate" "no column 'friction_rate'" an/nocol.csv
+expect_analyze_error "of a non-numeric value" "an/nan.csv:3: friction_rate 'abc'" an/nan.csv
+expect_analyze_error "of a short row" "an/short.csv:3: 2 fields" an/short.csv
+expect_analyze_error "of t not increasing" "an/flat.csv:4: t does not increase" an/flat.csv
+expect_analyze_error "without shear rows" "phase=all" an/norows.csv
+expect_analyze_error "with an unknown key" "unknown key 'nosuch'" an/syn.csv nosuch=1
+expect_analyze_error "with a bad value" "bad value for key 'quiet'" an/syn.csv quiet=-1
+expect_analyze_error "with a bad ref" "bad value for key 'ref'" an/syn.csv ref=mode
+expect_analyze_error "with event_off above event_on" "event_off" an/syn.csv event_on=1 event_off=2
+expect_analyze_error "with a key twice" "given twice" an/syn.csv quiet=0.1 quiet=0.2
+expect_analyze_error "with a missing contacts file" "an/no_such_c.csv: cannot read" an/syn.csv contacts=an/no_such_c.csv
+expect_analyze_error "with a bad contacts row" "an/badc.csv:2: kind 'rod'" an/syn.csv contacts=an/badc.csv
+expect_analyze_error "with an unwritable events=FILE" "events=an/no_dir/e.csv" an/syn.csv events=an/no_dir/e.csv
+"$DEMSIM" help >an/help.out 2>/dev/null
+missing=""
+for k in contacts output events phase t_from t_to ref quiet event_on event_off merge_gap min_duration size emin zone_share zone_dist period_x; do
+  grep -Eq "^ +$k=" an/help.out || missing="$missing $k"; done
+if [ -z "$missing" ] && grep -q 'demsim analyze FILE.csv' an/help.out && grep -qF "$AN_EVENTS" <(tr -d ' \n' <an/help.out); then
+  ok "help: analyze, its keys and columns"; else bad "help: analyze, its keys and columns" "missing:$missing"; fi
+# ==== end of demsim analyze ===================================================================
+
 echo "cli: $passed passed, $failed failed"
 [ $failed -eq 0 ]

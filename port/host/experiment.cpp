@@ -49,6 +49,9 @@ class WorldMemory {
   size_t bytes_ = 0, align_ = 8;
 };
 
+}  // namespace
+
+// (Public: experiment.h; demsim lyapunov uses these two.)
 void print_warnings(const dem_world* w) {
   dem_stats s;
   if (dem_get_stats(w, &s) != DEM_OK) return;
@@ -67,9 +70,9 @@ void print_warnings(const dem_world* w) {
 }
 
 // Builds the world in mem: discs from init or RSA, then the protocol.
-dem_world* build_world(const RunPlan& plan, WorldMemory& mem) {
+dem_world* build_plan_world(const RunPlan& plan, void* mem, size_t bytes) {
   dem_world* w = nullptr;
-  check(dem_world_init(mem.data(), mem.bytes(), &plan.params, &w), "dem_world_init", 0);
+  check(dem_world_init(mem, bytes, &plan.params, &w), "dem_world_init", 0);
   if (!plan.init_path.empty()) {
     for (const InitDisc& d : plan.init) {
       dem_status s = dem_add_disc(w, &d.def, nullptr);
@@ -83,6 +86,12 @@ dem_world* build_world(const RunPlan& plan, WorldMemory& mem) {
   }
   check(dem_protocol_start(w, &plan.protocol), "dem_protocol_start", 0);
   return w;
+}
+
+namespace {
+
+dem_world* build_world(const RunPlan& plan, WorldMemory& mem) {
+  return build_plan_world(plan, mem.data(), mem.bytes());
 }
 
 

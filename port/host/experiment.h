@@ -40,6 +40,16 @@ struct RunPlan {
 // takes the discs from the checkpoint). Throws UsageError.
 RunPlan plan_run(const Settings& settings, bool read_init = true);
 
+// The world of plan in mem (bytes long, aligned to dem_world_align()): dem_world_init,
+// the discs of init= (or random sequential addition), then the protocol started; not
+// stepped. Throws UsageError for an init disc the kernel refuses, RunError for another
+// kernel failure. (run and verify; demsim lyapunov builds its reference world so.)
+dem_world* build_plan_world(const RunPlan& plan, void* mem, size_t bytes);
+
+// The kernel's warnings that concern a finished run (deep overlap, rest timeout), one
+// "demsim: warning: ..." line each on stderr.
+void print_warnings(const dem_world* w);
+
 // demsim run. Time series on stdout or series=FILE (with its sidecar FILE.run; for
 // stdout, when it is a regular file), discs=, stress=, contacts=FILE, checkpoints, then
 // the kernel's warnings on stderr. Throws UsageError for a problem found before any

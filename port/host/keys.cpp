@@ -44,6 +44,8 @@ KeySpec path_key(const char* name, const char* meaning) {
 std::vector<KeySpec> make_table() {
   const bool open = true, closed = false;
   return {
+      path_key("exp",
+               "keys of a named experiment (below) or a .exp file, read first; given keys win"),
       whole_key("seed", "1", 0, kU64, "seed of the world's PRNG (random sequential addition)"),
       real_key("U", "5", 0, closed, "shear speed: bottom wall belt +U, top wall -U"),
       real_key("dt", "1e-3", 0, open, "time step"),
@@ -182,7 +184,7 @@ void print_key_help(std::FILE* out) {
     } else if (k.default_from) {
       lhs += k.default_from;
     } else {
-      lhs += "FILE";
+      lhs += std::strcmp(k.name, "exp") == 0 ? "NAME|FILE" : "FILE";
     }
     std::string rhs = k.meaning;
     if (k.kind == KeyKind::Choice) rhs = std::string(k.choices) + ": " + rhs;

@@ -1,7 +1,9 @@
 // main.cpp - demsim: subcommands and exit codes.
-//   demsim run [key=value ...]   the experiment; time-series CSV on stdout or series=FILE
+//   demsim run [exp=NAME|FILE] [key=value ...]   the experiment (exp_file.h: a named or
+//                                a file's set of keys first); time-series CSV on stdout or series=FILE
 //   demsim verify FILE.csv       re-run the settings of FILE.csv.run, compare state_hash
 //   demsim resume FILE [max_steps=N]  continue the run of a checkpoint
+//   demsim analyze FILE.csv [key=value ...]  stick-slip statistics of a time series (CSV)
 //   demsim help | --help | -h    usage and every key with its default
 // Exit codes: 0 ok, 1 kernel or run error (verify: a difference), 2 bad command line
 // or input file (verify: no sidecar, malformed CSV; resume: a bad checkpoint).
@@ -11,19 +13,25 @@
 #include <string>
 #include <vector>
 
+#include "analyze.h"
 #include "csv_out.h"
 #include "errors.h"
+#include "exp_file.h"
 #include "experiment.h"
 #include "keys.h"
+#include "lyapunov.h"
 
 namespace {
 
 void print_usage(std::FILE* out) {
   std::fputs(
-      "usage: demsim run [key=value ...]   run the experiment (CSV on stdout or series=FILE)\n"
+      "usage: demsim run [exp=NAME|FILE] [key=value ...]\n"
+      "                                    run the experiment (CSV on stdout or series=FILE)\n"
       "       demsim verify FILE.csv       re-run the run of FILE.csv (its sidecar FILE.csv.run)\n"
       "                                    and compare state_hash row by row\n"
       "       demsim resume FILE [max_steps=N]  continue the run of checkpoint FILE\n"
+      "       demsim analyze FILE.csv [key=value ...]  stick-slip statistics of a series (CSV)\n"
+      "       demsim lyapunov [key=value ...]  separation of two runs, one disc moved by eps\n"
       "       demsim help                  list every key with its default\n",
       out);
 }
@@ -69,6 +77,12 @@ void print_help(std::FILE* out) {
   demsim::print_key_help(out);
   std::fputs(
       "\n"
+      "named experiments (demsim run exp=NAME [key=value ...]; keys given win over the\n"
+      "experiment's; exp=path/to/file.exp reads a file of key=value lines instead):\n",
+      out);
+  demsim::print_experiment_help(out);
+  std::fputs(
+      "\n"
       "columns (README.md explains each one, its units and signs; wall forces are those\n"
       "the discs exert on the walls; stresses are tension positive):\n",
       out);
@@ -78,12 +92,27 @@ void print_help(std::FILE* out) {
   print_columns(out, "stress=FILE, at step 0 and multiples of stress_every", demsim::kStressHeader);
   print_columns(out, "contacts=FILE, at step 0 and multiples of contacts_every",
                 demsim::kContactsHeader);
+  demsim::print_analyze_help(out);
+  print_columns(out, "demsim analyze, stdout (one row)", demsim::kAnalyzeSummaryHeader);
+  print_columns(out, "demsim analyze output=events or events=FILE (one row per event)",
+                demsim::kAnalyzeEventsHeader);
+  std::fputs(
+      "\n"
+      "demsim lyapunov runs the run keys' experiment (exp= too; not the files discs,\n"
+      "stress, contacts, series, checkpoint) to the shear start, moves one disc by eps in\n"
+      "a twin of the world, steps both to shear_time and prints their separation; then a\n"
+      "fit of ln d_pos over the growth window: lambda, its window, the horizon (stderr,\n"
+      "summary=FILE). Its own keys:\n",
+      out);
+  demsim::print_lyapunov_key_help(out);
+  print_columns(out, "demsim lyapunov, stdout, at the shear start and every output_every steps",
+                demsim::kLyapunovHeader);
+  print_columns(out, "demsim lyapunov, summary=FILE (one row)", demsim::kLyapunovSummaryHeader);
 }
 
 int run_command(int argc, char** argv) {
   std::vector<std::string> args(argv + 2, argv + argc);
-  demsim::Settings settings;
-  settings.apply_all(args);
+  const demsim::Settings settings = demsim::run_settings(args);
   demsim::RunPlan plan = demsim::plan_run(settings);
   return demsim::execute_run(plan);
 }
@@ -97,6 +126,14 @@ int resume_command(int argc, char** argv) {
   if (argc < 3) throw demsim::UsageError("usage: demsim resume FILE [max_steps=N]");
   std::vector<std::string> overrides(argv + 3, argv + argc);
   return demsim::execute_resume(argv[2], overrides);
+}
+
+int analyze_command(int argc, char** argv) {
+  return demsim::execute_analyze(std::vector<std::string>(argv + 2, argv + argc));
+}
+
+int lyapunov_command(int argc, char** argv) {
+  return demsim::execute_lyapunov(std::vector<std::string>(argv + 2, argv + argc));
 }
 
 }  // namespace
@@ -115,6 +152,8 @@ int main(int argc, char** argv) {
   if (!std::strcmp(cmd, "run")) command = run_command;
   if (!std::strcmp(cmd, "verify")) command = verify_command;
   if (!std::strcmp(cmd, "resume")) command = resume_command;
+  if (!std::strcmp(cmd, "analyze")) command = analyze_command;
+  if (!std::strcmp(cmd, "lyapunov")) command = lyapunov_command;
   if (!command) {
     std::fprintf(stderr, "demsim: unknown subcommand '%s'\n", cmd);
     print_usage(stderr);

@@ -1,0 +1,559 @@
+// lyapunov.cpp - `demsim lyapunov`: predictability of the stick-slip experiments.
+//
+// The reference world runs the plan of `demsim run` (same keys, exp= too) up to the step
+// at which the shear phase begins (or perturb_at later). Its snapshot is loaded into a
+// second world, the twin. Both then get the same dem_set_disc calls, each disc's state
+// as read (every disc with set_discs=all, the default; only the moved one with
+// set_discs=one), except that the twin's disc k is moved by eps along x or y.
+// dem_set_disc keeps the contact histories, drops the disc's accelerations (one kick
+// without force, alike in both worlds) and restarts the ledger; so with eps = 0 the two
+// worlds stay bit-identical (same_state column), and with set_discs=all the reference
+// does not depend on which disc is moved. Then both are stepped one step at a time, in
+// lock step, until shear_time.
+#include "lyapunov.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <string_view>
+
+#include "csv_out.h"
+#include "errors.h"
+#include "exp_file.h"
+#include "experiment.h"
+#include "kernel_check.h"
+#include "keys.h"
+#include "numfmt.h"
+#include "progress.h"
+
+namespace demsim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Run keys that name outputs demsim lyapunov does not write (refused: a user giving them
+// expects a file). Their intervals (stress_every, contacts_every, checkpoint_every) are
+// accepted and have no effect, so the experiment files of exp= work unchanged.
+const char* const kRefusedRunKeys[] = {"discs", "stress", "contacts", "series", "checkpoint"};
+
+struct OwnKey {
+  const char* name;
+  const char* def;
+  const char* meaning;
+};
+
+const OwnKey kOwnKeys[] = {
+    {"perturb_at", "0", "time after the shear start at which the twin is made and perturbed"},
+    {"eps", "1e-12", "size of the displacement of the perturbed disc (0: twin runs, d = 0)"},
+    {"perturb_disc", "centre", "disc moved (id), default the disc nearest the box centre"},
+    {"perturb_dir", "x", "x|y: direction of the displacement"},
+    {"tau", "sqrt(mass/cn)", "time scale of d_phase = sqrt(d_pos^2 + tau^2 d_vel^2)"},
+    {"fit_from", "1e3", "fit window starts when d_pos >= fit_from * d0 (> 1)"},
+    {"fit_to", "1e-3", "fit window ends when d_pos >= fit_to * r_mean (> 0)"},
+    {"horizon", "0.1", "predictability horizon: first t with d_pos >= horizon * r_mean"},
+    {"set_discs", "all", "all|one: dem_set_disc (state as read) on every disc or the moved one"},
+    {"summary", "FILE", "write the summary to FILE as a one-row CSV (also on stderr)"},
+};
+
+// dem_world_size() bytes aligned to dem_world_align(), owned.
+class WorldBuffer {
+ public:
+  WorldBuffer() {
+    size_t align = dem_world_align();
+    if (align < alignof(std::max_align_t)) align = alignof(std::max_align_t);
+    bytes_ = dem_world_size();
+    const size_t rounded = (bytes_ + align - 1) / align * align;
+    mem_ = std::aligned_alloc(align, rounded);
+    if (!mem_) throw RunError("cannot allocate " + std::to_string(rounded) + " bytes for a world");
+  }
+  ~WorldBuffer() { std::free(mem_); }
+  WorldBuffer(const WorldBuffer&) = delete;
+  WorldBuffer& operator=(const WorldBuffer&) = delete;
+  void* data() const { return mem_; }
+  size_t bytes() const { return bytes_; }
+
+ private:
+  void* mem_ = nullptr;
+  size_t bytes_ = 0;
+};
+
+[[noreturn]] void bad_value(std::string_view key, std::string_view text, const std::string& why) {
+  throw UsageError("bad value for key '" + std::string(key) + "': '" + std::string(text) + "': " + why);
+}
+
+double real_value(std::string_view key, std::string_view text, double min, bool open) {
+  double v = 0.0;
+  if (const char* why = parse_real(text, v)) bad_value(key, text, why);
+  if (open ? !(v > min) : !(v >= min)) {
+    bad_value(key, text, std::string("must be ") + (open ? "> " : ">= ") + format_double(min));
+  }
+  return v;
+}
+
+// The separation of the two worlds now.
+struct Separation {
+  double d_pos = 0.0, d_vel = 0.0, d_phase = 0.0, d_max = 0.0;
+  bool same_state = false;
+  double ke_ref = 0.0, ke_pert = 0.0;  // kinetic energies of the two worlds
+};
+
+Separation separation(const dem_world* a, const dem_world* b, uint32_t n, double tau,
+                      double period, uint64_t step) {
+  Separation s;
+  double sp = 0.0, sv = 0.0, mx = 0.0;
+  for (uint32_t i = 0; i < n; ++i) {
+    dem_disc_state p, q;
+    check(dem_get_disc(a, i, &p), "dem_get_disc", step);
+    check(dem_get_disc(b, i, &q), "dem_get_disc", step);
+    double dx = p.x - q.x;
+    if (period > 0.0) dx -= period * std::nearbyint(dx / period);  // minimum image
+    const double dy = p.y - q.y;
+    const double dvx = p.vx - q.vx, dvy = p.vy - q.vy, dw = (p.omega - q.omega) * p.r;
+    const double d2 = dx * dx + dy * dy;
+    sp += d2;
+    sv += dvx * dvx + dvy * dvy + dw * dw;
+    if (d2 > mx) mx = d2;
+  }
+  s.d_pos = std::sqrt(sp);
+  s.d_vel = std::sqrt(sv);
+  s.d_phase = std::sqrt(sp + tau * tau * sv);
+  s.d_max = std::sqrt(mx);
+  uint64_t ha = 0, hb = 0;
+  check(dem_state_hash(a, &ha), "dem_state_hash", step);
+  check(dem_state_hash(b, &hb), "dem_state_hash", step);
+  s.same_state = ha == hb;
+  dem_stats sa, sb;
+  check(dem_get_stats(a, &sa), "dem_get_stats", step);
+  check(dem_get_stats(b, &sb), "dem_get_stats", step);
+  s.ke_ref = sa.kinetic_energy;
+  s.ke_pert = sb.kinetic_energy;
+  return s;
+}
+
+void field(std::string& out, double v) {
+  out += ',';
+  append_double(out, v);
+}
+
+void append_row(std::string& out, uint64_t step, double t, const Separation& s) {
+  append_u64(out, step);
+  field(out, t);
+  field(out, s.d_pos);
+  field(out, s.d_vel);
+  field(out, s.d_phase);
+  field(out, s.d_max);
+  field(out, std::log10(s.d_pos));  // -inf for 0 (pandas reads it)
+  field(out, std::log10(s.d_phase));
+  out += s.same_state ? ",1" : ",0";
+  field(out, s.ke_ref);
+  field(out, s.ke_pert);
+  out += '\n';
+}
+
+uint64_t world_step(const dem_world* w) {
+  dem_stats s;
+  check(dem_get_stats(w, &s), "dem_get_stats", 0);
+  return s.step;
+}
+
+// The disc nearest the centre of the walls (lowest id on a tie).
+uint32_t centre_disc(const dem_world* w, uint32_t n) {
+  dem_wall_state l, r, b, t;
+  check(dem_get_wall(w, DEM_WALL_LEFT, &l), "dem_get_wall", 0);
+  check(dem_get_wall(w, DEM_WALL_RIGHT, &r), "dem_get_wall", 0);
+  check(dem_get_wall(w, DEM_WALL_BOTTOM, &b), "dem_get_wall", 0);
+  check(dem_get_wall(w, DEM_WALL_TOP, &t), "dem_get_wall", 0);
+  const double cx = 0.5 * (l.position + r.position), cy = 0.5 * (b.position + t.position);
+  uint32_t best = 0;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (uint32_t i = 0; i < n; ++i) {
+    dem_disc_state s;
+    check(dem_get_disc(w, i, &s), "dem_get_disc", 0);
+    const double d2 = (s.x - cx) * (s.x - cx) + (s.y - cy) * (s.y - cy);
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = i;
+    }
+  }
+  return best;
+}
+
+void warn_fp_env() {
+  if (!dem_fp_env_ok()) {
+    std::fputs("demsim: warning: the floating-point unit flushes subnormals to zero (FTZ/DAZ): "
+               "results will not be bit-reproducible\n", stderr);
+  }
+}
+
+std::string num(double v) { return format_double(v); }
+// Six significant digits, for the human lines on stderr (the CSVs round-trip).
+std::string g6(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+const char* const kLyapunovHeader =
+    "step,t,d_pos,d_vel,d_phase,d_max,log10_d_pos,log10_d_phase,same_state,ke_ref,ke_pert";
+
+const char* const kLyapunovSummaryHeader =
+    "U,seed,n_discs,perturb_disc,perturb_dir,set_discs,eps,t_perturb,d0,r_mean,tau,shear_time,t_last,fit_d_lo,"
+    "fit_d_hi,status,fit_t_start,fit_t_end,fit_rows,lambda,lambda_se,lambda_secant,fit_r2,"
+    "lambda_over_U,horizon_d,t_horizon,U_t_horizon,d_pos_end,d_pos_max,ke_ref_end,ke_pert_end";
+
+void print_lyapunov_key_help(std::FILE* out) {
+  for (const OwnKey& k : kOwnKeys) {
+    const std::string lhs = std::string(k.name) + "=" + k.def;
+    std::fprintf(out, "  %-22s %s\n", lhs.c_str(), k.meaning);
+  }
+}
+
+LyapunovOptions parse_lyapunov_keys(const std::vector<std::string>& args,
+                                    std::vector<std::string>& run_args) {
+  LyapunovOptions o;
+  std::vector<std::string> seen;
+  for (const std::string& a : args) {
+    const size_t eq = a.find('=');
+    const std::string_view name = eq == std::string::npos ? std::string_view() : std::string_view(a).substr(0, eq);
+    bool own = false;
+    for (const OwnKey& k : kOwnKeys) own = own || name == k.name;
+    if (!own) {
+      run_args.push_back(a);
+      continue;
+    }
+    for (const std::string& s : seen) {
+      if (s == name) throw UsageError("key '" + std::string(name) + "' given twice");
+    }
+    seen.emplace_back(name);
+    const std::string_view text = std::string_view(a).substr(eq + 1);
+    if (name == "eps") {
+      o.eps = real_value(name, text, 0.0, false);
+    } else if (name == "perturb_disc") {
+      uint64_t u = 0;
+      if (const char* why = parse_whole(text, 0xffffffffu, u)) bad_value(name, text, why);
+      o.disc = u;
+      o.disc_given = true;
+    } else if (name == "perturb_dir") {
+      if (text == "x") {
+        o.dir = 0;
+      } else if (text == "y") {
+        o.dir = 1;
+      } else {
+        bad_value(name, text, "must be one of x|y");
+      }
+    } else if (name == "set_discs") {
+      if (text == "all") {
+        o.set_all = true;
+      } else if (text == "one") {
+        o.set_all = false;
+      } else {
+        bad_value(name, text, "must be one of all|one");
+      }
+    } else if (name == "perturb_at") {
+      o.perturb_at = real_value(name, text, 0.0, false);
+    } else if (name == "tau") {
+      o.tau = real_value(name, text, 0.0, true);
+    } else if (name == "fit_from") {
+      o.fit_from = real_value(name, text, 1.0, true);
+    } else if (name == "fit_to") {
+      o.fit_to = real_value(name, text, 0.0, true);
+    } else if (name == "horizon") {
+      o.horizon = real_value(name, text, 0.0, true);
+    } else if (name == "summary") {
+      if (text.empty()) bad_value(name, text, "empty file name");
+      o.summary_path = std::string(text);
+    }
+  }
+  return o;
+}
+
+int execute_lyapunov(const std::vector<std::string>& args) {
+  std::vector<std::string> run_args;
+  const LyapunovOptions opt = parse_lyapunov_keys(args, run_args);
+  const Settings settings = run_settings(run_args);  // exp= too, as demsim run
+  for (const char* k : kRefusedRunKeys) {
+    if (settings.given(k)) {
+      throw UsageError(std::string("key '") + k +
+                       "' has no meaning for demsim lyapunov (it writes the separation on stdout "
+                       "and summary=FILE)");
+    }
+  }
+  const RunPlan plan = plan_run(settings);
+  if (opt.perturb_at > 0.0 && !(opt.perturb_at < plan.shear_time)) {
+    throw UsageError("key 'perturb_at' (" + num(opt.perturb_at) + ") must be below shear_time (" +
+                     num(plan.shear_time) + ")");
+  }
+  if (!opt.summary_path.empty() && opt.summary_path == plan.init_path) {
+    throw UsageError("keys 'init' and 'summary' name the same file '" + opt.summary_path + "'");
+  }
+  const double dt = plan.params.dt;
+  const double tau = opt.tau > 0.0 ? opt.tau : std::sqrt(settings.real("mass") / plan.params.cn);
+  const double period = plan.params.periodic_x ? plan.params.box_right - plan.params.box_left : 0.0;
+
+  CsvSink summary;  // opened first, so an unwritable file is a usage error; removed on one
+  if (!opt.summary_path.empty()) summary.open(opt.summary_path, "summary");
+  try {
+    WorldBuffer mem_ref, mem_twin;
+    dem_world* ref = build_plan_world(plan, mem_ref.data(), mem_ref.bytes());
+    warn_fp_env();
+
+    // The reference up to the step at which the shear phase begins.
+    Progress progress;
+    uint64_t step = world_step(ref);
+    while (dem_world_phase(ref) != DEM_PHASE_SHEAR) {
+      if (step >= plan.max_steps) {
+        throw RunError("max_steps=" + std::to_string(plan.max_steps) +
+                       " reached before the shear phase began (phase " +
+                       dem_phase_str(dem_world_phase(ref)) + ")");
+      }
+      const dem_phase phase = dem_world_phase(ref);
+      uint32_t done = 0;
+      const dem_status s = dem_step(ref, 1, &done);
+      step += done;
+      check(s, "dem_step", step + 1);
+      progress.tick(step, static_cast<double>(step) * dt, phase, 0.0, plan.shear_time);
+    }
+    const uint64_t shear_start = dem_phase_start_step(ref);
+    // perturb_at: the reference goes on shearing alone that long first.
+    while (static_cast<double>(step - shear_start) * dt < opt.perturb_at) {
+      if (step >= plan.max_steps) {
+        throw RunError("max_steps=" + std::to_string(plan.max_steps) + " reached before perturb_at");
+      }
+      uint32_t done = 0;
+      const dem_status s = dem_step(ref, 1, &done);
+      step += done;
+      check(s, "dem_step", step + 1);
+      progress.tick(step, static_cast<double>(step) * dt, DEM_PHASE_SHEAR,
+                    static_cast<double>(step - shear_start) * dt, plan.shear_time);
+    }
+    progress.clear();
+    const uint64_t perturb_step = step;
+    const double t_perturb = static_cast<double>(perturb_step - shear_start) * dt;
+    const uint32_t n = dem_disc_count(ref);
+    if (n == 0) throw UsageError("no discs: nothing to perturb");
+    double r_sum = 0.0;
+    for (uint32_t i = 0; i < n; ++i) {
+      dem_disc_state s;
+      check(dem_get_disc(ref, i, &s), "dem_get_disc", step);
+      r_sum += s.r;
+    }
+    const double r_mean = r_sum / n;
+
+    // The twin: the reference's state, through a snapshot.
+    size_t size = 0, written = 0;
+    check(dem_snapshot_size(ref, &size), "dem_snapshot_size", step);
+    std::vector<unsigned char> snap(size);
+    check(dem_snapshot_save(ref, snap.data(), snap.size(), &written), "dem_snapshot_save", step);
+    dem_world* twin = nullptr;
+    check(dem_snapshot_load(mem_twin.data(), mem_twin.bytes(), snap.data(), written, &twin),
+          "dem_snapshot_load", step);
+    snap.clear();
+    snap.shrink_to_fit();
+
+    // The same call in both worlds; only the twin's position differs, by eps.
+    const uint32_t k = opt.disc_given ? static_cast<uint32_t>(opt.disc) : centre_disc(ref, n);
+    if (opt.disc_given && opt.disc >= n) {
+      throw UsageError("bad value for key 'perturb_disc': '" + std::to_string(opt.disc) +
+                       "': the packing has " + std::to_string(n) + " discs (0.." +
+                       std::to_string(n - 1) + ")");
+    }
+    // dem_set_disc in both worlds, with each disc's state as read: for every disc
+    // (set_discs=all: the reference does not depend on perturb_disc) or only the
+    // perturbed one (set_discs=one). It drops the disc's acceleration (one kick without
+    // force) alike in both worlds; only the twin's disc k is moved.
+    double dropped = 0.0;  // largest |(ax, ay, alpha r)| dropped
+    for (uint32_t i = opt.set_all ? 0 : k; i < (opt.set_all ? n : k + 1); ++i) {
+      dem_disc_state ds;
+      check(dem_get_disc(ref, i, &ds), "dem_get_disc", step);
+      dem_disc_def def = dem_default_disc_def();
+      def.x = ds.x;
+      def.y = ds.y;
+      def.r = ds.r;
+      def.m = ds.m;
+      def.inertia = ds.inertia;
+      def.theta = ds.theta;
+      def.vx = ds.vx;
+      def.vy = ds.vy;
+      def.omega = ds.omega;
+      dem_disc_def moved = def;
+      if (i == k) {
+        (opt.dir == 0 ? moved.x : moved.y) += opt.eps;
+        if (opt.eps > 0.0 && moved.x == def.x && moved.y == def.y) {
+          throw UsageError("bad value for key 'eps': '" + num(opt.eps) + "': below half an ulp of disc " +
+                           std::to_string(k) + "'s coordinate (" + num(opt.dir == 0 ? def.x : def.y) +
+                           "): the disc would not move");
+        }
+      }
+      const double a = std::sqrt(ds.ax * ds.ax + ds.ay * ds.ay + ds.alpha * ds.r * ds.alpha * ds.r);
+      if (a > dropped) dropped = a;
+      check(dem_set_disc(ref, i, &def), "dem_set_disc", step);
+      const dem_status moved_status = dem_set_disc(twin, i, &moved);
+      if (moved_status != DEM_OK) {
+        throw UsageError("disc " + std::to_string(k) + " moved by eps=" + num(opt.eps) +
+                         " is refused by the kernel: " + dem_status_str(moved_status));
+      }
+    }
+    if (opt.eps > 0.0) {  // the kernel's number type may round the move away (fixed point)
+      dem_disc_state a, b;
+      check(dem_get_disc(ref, k, &a), "dem_get_disc", step);
+      check(dem_get_disc(twin, k, &b), "dem_get_disc", step);
+      if (a.x == b.x && a.y == b.y) {
+        throw UsageError("bad value for key 'eps': '" + num(opt.eps) +
+                         "': below the resolution of the world's number type: the disc did not move");
+      }
+    }
+
+    // Output starts: the separation every output_every steps of shear, and the last step.
+    std::printf("%s\n", kLyapunovHeader);
+    std::vector<double> ts, dpos;
+    std::string row;
+    Separation last{};
+    double d_max_seen = 0.0;
+    auto emit = [&](uint64_t s) {
+      const double t = static_cast<double>(s - shear_start) * dt;
+      last = separation(ref, twin, n, tau, period, s);
+      row.clear();
+      append_row(row, s, t, last);
+      if (std::fwrite(row.data(), 1, row.size(), stdout) != row.size()) {
+        throw RunError("cannot write to stdout");
+      }
+      ts.push_back(t);
+      dpos.push_back(last.d_pos);
+      if (last.d_pos > d_max_seen) d_max_seen = last.d_pos;
+    };
+    emit(step);
+    const double d0 = last.d_pos;
+    uint64_t last_row = step;
+    int rc = 0;
+    try {
+      while (static_cast<double>(step - shear_start) * dt < plan.shear_time) {
+        if (step >= plan.max_steps) {
+          throw RunError("max_steps=" + std::to_string(plan.max_steps) +
+                         " reached before the end of the shear phase");
+        }
+        uint32_t done = 0;
+        dem_status s = dem_step(ref, 1, &done);
+        check(s, "dem_step (reference)", step + 1);
+        s = dem_step(twin, 1, &done);
+        check(s, "dem_step (perturbed)", step + 1);
+        ++step;
+        if ((step - shear_start) % plan.output_every == 0) {
+          emit(step);
+          last_row = step;
+        }
+        progress.tick(step, static_cast<double>(step) * dt, DEM_PHASE_SHEAR,
+                      static_cast<double>(step - shear_start) * dt, plan.shear_time);
+      }
+      if (last_row != step) emit(step);
+    } catch (const RunError& e) {
+      progress.clear();
+      std::fflush(stdout);
+      std::fprintf(stderr, "demsim: %s\n", e.what());
+      rc = kExitRunError;
+    }
+    progress.clear();
+    if (std::fflush(stdout) != 0 && rc == 0) {
+      std::fprintf(stderr, "demsim: cannot write to stdout\n");
+      rc = kExitRunError;
+    }
+
+    // The summary, from the rows written (also after an error: what was seen).
+    const double d_lo = opt.fit_from * d0, d_hi = opt.fit_to * r_mean;
+    GrowthFit fit;
+    if (d0 > 0.0) {
+      fit = fit_growth(ts, dpos, d_lo, d_hi);
+    } else {
+      fit = fit_growth({}, {}, 1.0, 1.0);
+      fit.status = "no_perturbation";
+    }
+    const double horizon_d = opt.horizon * r_mean;
+    // A duration: from the perturbation to the first row with d_pos >= horizon_d.
+    const double t_horizon = d0 > 0.0 ? first_reaching(ts, dpos, horizon_d) - t_perturb : kNaN;
+    const char* dir_word = opt.dir == 0 ? "x" : "y";
+    const double U = plan.protocol.shear_speed;
+    const double t_last = ts.empty() ? kNaN : ts.back();
+    const bool estimated = !std::isnan(fit.slope);
+
+    std::fprintf(stderr, "demsim: lyapunov: U=%s seed=%llu: disc %u moved by eps=%s along %s "
+                 "(d0 = %s) at t = %s after the shear start (step %llu); r_mean %s; dem_set_disc dropped the "
+                 "acceleration%s (|(ax, ay, alpha r)| up to %.3g) in both worlds\n",
+                 num(U).c_str(), static_cast<unsigned long long>(plan.params.seed), k,
+                 num(opt.eps).c_str(), dir_word, num(d0).c_str(), g6(t_perturb).c_str(),
+                 static_cast<unsigned long long>(perturb_step), num(r_mean).c_str(), opt.set_all ? "s of every disc" : "", dropped);
+    if (estimated) {
+      std::fprintf(stderr, "demsim: lyapunov: lambda = %.4g +- %.2g per unit time (secant %.4g, "
+                   "R^2 %.3f), fit of ln d_pos over t = [%s, %s] (%zu rows; window from d_pos >= %s "
+                   "to %s): %s\n",
+                   fit.slope, fit.slope_se, fit.secant, fit.r2, g6(fit.t_start).c_str(),
+                   g6(fit.t_end).c_str(), fit.n, num(d_lo).c_str(),
+                   fit.status == "ok" ? num(d_hi).c_str() : "the maximum of d_pos",
+                   fit.status == "ok" ? "ok"
+                   : fit.status == "plateau"
+                       ? "plateau (d_pos stopped growing below fit_to x r_mean: the slope is a transient's)"
+                       : "unsaturated (d_pos still below fit_to x r_mean at the end: run longer)");
+    } else if (fit.status == "no_growth") {
+      std::fprintf(stderr, "demsim: lyapunov: no estimate (no_growth): d_pos never reached %s "
+                   "(fit_from x d0) up to t = %s\n", num(d_lo).c_str(), g6(t_last).c_str());
+    } else {
+      std::fprintf(stderr, "demsim: lyapunov: no estimate (%s)\n", fit.status.c_str());
+    }
+    if (std::isnan(t_horizon)) {
+      std::fprintf(stderr, "demsim: lyapunov: horizon: d_pos stayed below %s (%s r_mean) up to t = %s "
+                   "(d_pos at the end %s)\n", num(horizon_d).c_str(), num(opt.horizon).c_str(),
+                   g6(t_last).c_str(), g6(ts.empty() ? kNaN : dpos.back()).c_str());
+    } else {
+      std::fprintf(stderr, "demsim: lyapunov: horizon: d_pos reached %s (%s r_mean) %s after the "
+                   "perturbation (wall travel U t = %s)\n", num(horizon_d).c_str(), num(opt.horizon).c_str(),
+                   g6(t_horizon).c_str(), g6(U * t_horizon).c_str());
+    }
+    if (summary.active()) {
+      std::string s = std::string(kLyapunovSummaryHeader) + "\n";
+      s += num(U);
+      s += ',';
+      append_u64(s, plan.params.seed);
+      s += ',';
+      append_u64(s, n);
+      s += ',';
+      append_u64(s, k);
+      s += std::string(",") + dir_word + (opt.set_all ? ",all" : ",one");
+      for (double v : {opt.eps, t_perturb, d0, r_mean, tau, plan.shear_time, t_last, d_lo, d_hi}) field(s, v);
+      s += "," + fit.status;
+      field(s, fit.t_start);
+      field(s, fit.t_end);
+      s += ',';
+      append_u64(s, fit.n);
+      for (double v : {fit.slope, fit.slope_se, fit.secant, fit.r2, U > 0.0 ? fit.slope / U : kNaN,
+                       horizon_d, t_horizon, U * t_horizon, ts.empty() ? kNaN : dpos.back(),
+                       d_max_seen, last.ke_ref, last.ke_pert}) {
+        field(s, v);
+      }
+      s += "\n";
+      try {
+        summary.write(s);
+        summary.finish();
+      } catch (const RunError& e) {
+        std::fprintf(stderr, "demsim: %s\n", e.what());
+        rc = kExitRunError;
+      }
+    }
+    print_warnings(ref);
+    dem_stats a, b;
+    if (dem_get_stats(ref, &a) == DEM_OK && dem_get_stats(twin, &b) == DEM_OK && a.warnings != b.warnings) {
+      std::fputs("demsim: the perturbed world's warnings:\n", stderr);
+      print_warnings(twin);
+    }
+    return rc;
+  } catch (const UsageError&) {
+    summary.discard();
+    throw;
+  } catch (const RunError&) {  // before output started: nothing on stdout
+    summary.discard();
+    throw;
+  }
+}
+
+}  // namespace demsim

@@ -1,0 +1,155 @@
+#!/usr/bin/env bash
+# figures.sh - `make figures`: runs the paper's three named experiments (demsim run
+# exp=paper-u5, paper-u0.5, paper-u0.05), checks each with demsim verify, and draws the
+# paper's figures with gnuplot into OUT/ (PNG), with the numbers behind them in
+# OUT/summary.txt; then copies the PNGs to DOCS/ (the ones the README shows).
+#
+# Usage: bash tools/figures/figures.sh path/to/demsim OUT [DOCS]
+# Environment: FIG_TERM=png (default: libgd, 256 colours, a few tens of KB per figure)
+#              or pngcairo (antialiased; 3 to 10 times larger files).
+set -euo pipefail
+DEMSIM=${1:?usage: figures.sh path/to/demsim OUT [DOCS]}
+OUT=${2:?usage: figures.sh path/to/demsim OUT [DOCS]}
+DOCS=${3:-}
+HERE=$(cd "$(dirname "$0")" && pwd)
+case $DEMSIM in /*) ;; *) DEMSIM=$PWD/$DEMSIM ;; esac
+case $DOCS in /* | '') ;; *) DOCS=$PWD/$DOCS ;; esac
+START=$(date +%s.%N)
+
+if ! command -v gnuplot >/dev/null 2>&1; then
+  cat >&2 <<'MSG'
+make figures: gnuplot is not installed. Install it (Debian, Ubuntu) with
+    sudo apt-get install -y gnuplot-nox
+(as root without sudo: apt-get install -y gnuplot-nox; or `make deps`), then run make figures again.
+MSG
+  exit 1
+fi
+TERMINAL=${FIG_TERM:-png}
+if ! gnuplot -e "set terminal $TERMINAL" >/dev/null 2>&1; then
+  for t in png pngcairo; do
+    if gnuplot -e "set terminal $t" >/dev/null 2>&1; then TERMINAL=$t; break; fi
+  done
+  if ! gnuplot -e "set terminal $TERMINAL" >/dev/null 2>&1; then
+    echo "make figures: this gnuplot has neither the png nor the pngcairo terminal (Debian: gnuplot-nox has both)" >&2
+    exit 1
+  fi
+  echo "figures: terminal ${FIG_TERM:-png} not available, using $TERMINAL" >&2
+fi
+
+mkdir -p "$OUT/data"
+OUT=$(cd "$OUT" && pwd)
+D=$OUT/data
+cd "$D"
+rm -f ./*.png
+
+gp() {  # gp script.gp 'gnuplot assignments'
+  gnuplot -e "term='$TERMINAL'; $2" "$HERE/$1"
+}
+# col FILE NAME: the value of column NAME in the last row of a CSV.
+col() { awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next } END { print $c }' "$1"; }
+# key FILE.run NAME: a setting of a run's sidecar.
+key() { grep "^$2=" "$1" | cut -d= -f2-; }
+
+# ---- the runs ----------------------------------------------------------------------------
+echo "figures: running the experiments"
+"$DEMSIM" run exp=paper-u5 series=u5.csv discs=u5.discs.csv stress=u5.stress.csv contacts=u5.contacts.csv
+"$DEMSIM" run exp=paper-u0.5 series=u0.5.csv
+"$DEMSIM" run exp=paper-u0.05 series=u0.05.csv contacts=u0.05.contacts.csv
+for r in u5 u0.5 u0.05; do
+  printf 'figures: demsim verify %s.csv: ' "$r"
+  "$DEMSIM" verify "$r.csv"
+done
+
+# t0: the time shear started (the run ends shear_time after it); s0: its step.
+declare -A T0 S0 U DUR
+for r in u5 u0.5 u0.05; do
+  U[$r]=$(key "$r.csv.run" U)
+  DUR[$r]=$(key "$r.csv.run" shear_time)
+  dt=$(key "$r.csv.run" dt)
+  T0[$r]=$(awk -F, -v st="${DUR[$r]}" 'END { printf "%.9g", $2 - st }' "$r.csv")
+  S0[$r]=$(awk -v t0="${T0[$r]}" -v dt="$dt" 'BEGIN { printf "%d", t0 / dt + 0.5 }')
+  awk -F, -v U="${U[$r]}" -v t0="${T0[$r]}" -f "$HERE/series.awk" "$r.csv" >"$r.dat"
+done
+DT=$(key u5.csv.run dt)
+BOX="$(col u5.csv wall_left_x) $(col u5.csv wall_right_x) $(col u5.csv wall_bottom_y) $(col u5.csv wall_top_y)"
+read -r XL XR YB YT <<<"$BOX"
+# step_at S0 SECONDS EVERY: the first multiple of EVERY at or after S0 + SECONDS/dt.
+step_at() { awk -v s0="$1" -v sec="$2" -v dt="$DT" -v e="$3" 'BEGIN { s = s0 + int(sec / dt + 0.5); printf "%d", int((s + e - 1) / e) * e }'; }
+
+# ---- Fig 3 and Fig 4 (U = 5): stresses, force chains, principal compressions -----------------
+SE=$(key u5.csv.run stress_every)
+CE=$(key u5.csv.run contacts_every)
+[ "$SE" = "$CE" ] || { echo "figures: paper-u5 needs stress_every = contacts_every" >&2; exit 1; }
+frames=""; chains=""; labels=""
+for sec in 0 2 10; do
+  s=$(step_at "${S0[u5]}" "$sec" "$SE")
+  awk -F, -v step="$s" -f "$HERE/frame.awk" u5.stress.csv >"frame_$sec.dat"
+  awk -F, -v step="$s" -f "$HERE/chains.awk" u5.stress.csv u5.contacts.csv >"chains_$sec.dat"
+  frames="$frames frame_$sec.dat"; chains="$chains chains_$sec.dat"
+  labels="$labels|$(awk -v s="$s" -v s0="${S0[u5]}" -v dt="$DT" 'BEGIN { printf "%.3g s of shear", (s - s0) * dt }')"
+done
+labels=${labels#|}
+gp fig3_stress.gp "frames='${frames# }'; chains='${chains# }'; labels='$labels'; box='$BOX'; U='${U[u5]}'; out='fig3_stress.png'"
+gp fig4_compression.gp "frames='frame_0.dat frame_10.dat'; labels='$(echo "$labels" | cut -d'|' -f1)|$(echo "$labels" | cut -d'|' -f3)'; box='$BOX'; U='${U[u5]}'; out='fig4_compression.png'"
+
+# ---- Figs 5-7: dissipation rate per unit U ------------------------------------------------
+gp fig5_7_dissipation.gp "files='u5.dat u0.5.dat u0.05.dat'; speeds='${U[u5]} ${U[u0.5]} ${U[u0.05]}'; durations='${DUR[u5]} ${DUR[u0.5]} ${DUR[u0.05]}'; out='fig5_7_dissipation.png'"
+
+# ---- Fig 8 (U = 5): displacements, velocity profile, corners ----------------------------------
+OE=$(key u5.csv.run output_every)
+disps=""; dl=""; k=0
+for w in "0 1.5" "1.5 3" "3 4.5" "4.5 6"; do
+  read -r a b <<<"$w"; k=$((k + 1))
+  awk -F, -v a="$(step_at "${S0[u5]}" "$a" "$OE")" -v b="$(step_at "${S0[u5]}" "$b" "$OE")" \
+      -f "$HERE/displacement.awk" u5.discs.csv >"disp_$k.dat"
+  disps="$disps disp_$k.dat"; dl="$dl|$a-$b s"
+done
+dl="displacement ${dl#|}"
+NB=$(awk -v a="$YB" -v b="$YT" 'BEGIN { printf "%d", (b - a) / 2 + 0.5 }')  # bins of one diameter
+for w in "0 1.5" "1.5 5.5"; do
+  read -r a b <<<"$w"
+  awk -F, -v t0="${T0[u5]}" -v ta="$a" -v tb="$b" -v U="${U[u5]}" -v ylo="$YB" -v yhi="$YT" -v nb="$NB" \
+      -f "$HERE/profile.awk" u5.discs.csv >"profile_$a.dat"
+done
+SIDE=$(awk -v a="$XL" -v b="$XR" 'BEGIN { printf "%.6g", (b - a) / 3 }')
+awk -F, -v t0="${T0[u5]}" -v xl="$XL" -v xr="$XR" -v yb="$YB" -v yt="$YT" -v side="$SIDE" \
+    -f "$HERE/corners.awk" u5.discs.csv >corners.dat
+gp fig8_motion.gp "disps='${disps# }'; labels='$dl'; profiles='profile_0.dat profile_1.5.dat'; plabels='0-1.5 s|1.5-5.5 s'; corners='corners.dat'; box='$BOX'; U='${U[u5]}'; out='fig8_motion.png'"
+
+# ---- the energy ledger -----------------------------------------------------------------------
+gp energy_ledger.gp "files='u5.dat u0.05.dat'; speeds='${U[u5]} ${U[u0.05]}'; t0s='${T0[u5]} ${T0[u0.05]}'; out='energy_ledger.png'"
+
+# ---- the numbers -----------------------------------------------------------------------------
+{
+  echo "# make figures: the numbers behind the figures (tools/figures/figures.sh)"
+  for r in u5 u0.5 u0.05; do awk -v U="${U[$r]}" -f "$HERE/summary_series.awk" "$r.dat"; done
+  echo "Fig 8 (U = ${U[u5]}): mean vx/U by height (bin centre: mean vx/U, mean |vx|/U, mean |v|/U)"
+  for a in 0 1.5; do
+    printf '  from %s s:' "$a"
+    awk '{ printf "  y=%g: %.3f %.3f %.3f;", $1, $2, $3, $4 }' "profile_$a.dat"; echo
+  done
+  awk 'NR == 1 { printf "Fig 8: discs per corner square (side %s) at the start of shear: BL %d BR %d TL %d TR %d", side, $2, $3, $4, $5 }
+       { last = $0 } END { split(last, f, " "); printf "; at the end (%.1f s): BL %d BR %d TL %d TR %d\n", f[1], f[2], f[3], f[4], f[5] }' \
+      side="$SIDE" <(awk '$1 >= 0' corners.dat)
+  for sec in 0 10; do
+    # Mean direction of the principal compressions, weighted by magnitude (doubled angles).
+    awk -v sec="$sec" '{ if ($7 > 0) { c += $7 * cos(2 * $8); s += $7 * sin(2 * $8); w += $7 } }
+         END { a = atan2(s, c) / 2; if (a < 0) a += atan2(0, -1); printf "Fig 4: at %s s of shear the compressions point on average at %.0f deg (alignment %.2f: 0 random, 1 parallel)\n", sec, a * 180 / atan2(0, -1), sqrt(c * c + s * s) / w }' "frame_$sec.dat"
+  done
+  echo "U = ${U[u0.05]}, where the friction goes (contacts= every $(key u0.05.csv.run contacts_every) steps):"
+  awk -F, -v t0="${T0[u0.05]}" -f "$HERE/summary_contacts.awk" u0.05.contacts.csv
+  for r in u5 u0.05; do
+    awk -v r="$r" '!/^#/ { last = $0 } END { split(last, f, " "); printf "energy ledger %s: w_walls %.4g, friction disc-disc %.4g, disc-wall %.4g, viscous %.4g, d(kinetic+elastic) %.4g, residual %.3g (%.2g of w_walls)\n", r, f[5], f[7], f[8], f[9], f[6], f[10], f[10] / f[5] }' "$r.dat"
+  done
+} >"$OUT/summary.txt"
+cat "$OUT/summary.txt"
+
+mv ./*.png "$OUT/"
+if [ -n "$DOCS" ]; then
+  mkdir -p "$DOCS"
+  cp "$OUT"/fig3_stress.png "$OUT"/fig4_compression.png "$OUT"/fig5_7_dissipation.png \
+     "$OUT"/fig8_motion.png "$OUT"/energy_ledger.png "$DOCS/"
+fi
+echo "figures: $(cd "$OUT" && ls ./*.png | sed 's|^\./||' | tr '\n' ' ')in $OUT${DOCS:+ (copied to $DOCS)}"
+ls -l "$OUT"/*.png | awk '{ printf "  %s %d KB\n", $NF, ($5 + 512) / 1024 }'
+awk -v s="$START" -v e="$(date +%s.%N)" 'BEGIN { printf "figures: done in %.1f s\n", e - s }'
