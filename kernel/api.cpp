@@ -538,6 +538,9 @@ dem_rsa_def dem_default_rsa_def(void) {
   d.inertia = 0.0;
   d.max_failures = 1000;
   d.max_discs = DEM_MAX_DISCS;
+  d.radii = nullptr;
+  d.n_radii = 0;
+  d.density = 0.0;
   return d;
 }
 
@@ -546,12 +549,42 @@ dem_status dem_fill_rsa(dem_world* h, const dem_rsa_def* def, uint32_t* out_adde
     using R = decltype(w.r_bound);
     if (!def) return DEM_ERR_NULL;
     if (w.halted != DEM_OK) return DEM_ERR_STATE;
-    DiscConstants<R> c;
-    const dem_status s = disc_constants_in(def->r, def->m, def->inertia, &c);
-    if (s != DEM_OK) return s;
     if (def->max_failures == 0) return DEM_ERR_RANGE;
-    if (w.p.periodic_x && !period_fits(w, num_max(c.r, w.r_bound))) return DEM_ERR_GEOMETRY;
-    return fill_rsa(w, c.r, c.m, c.inertia, def->max_failures, def->max_discs, out_added);
+    if (!fin(def->density)) return DEM_ERR_NOT_FINITE;
+    // A table, or a density, fixes the inertia (uniform discs): a given one is refused.
+    if (def->density < 0.0 || ((def->radii || def->density > 0.0) && def->inertia != 0.0) ||
+        (def->radii && def->n_radii == 0))
+      return DEM_ERR_RANGE;
+    RsaSizes<R> sz;
+    Inputs<R> in;
+    sz.density = in.get(def->density, def->density > 0.0);
+    if (in.status != DEM_OK) return in.status;
+    DiscConstants<R> c;
+    // The one size, or the mass shared by every size of the table.
+    const dem_status s = disc_constants_in(def->radii ? 1.0 : def->r, def->m, def->radii ? 0.0 : def->inertia, &c);
+    if (s != DEM_OK) return s;
+    sz.r = sz.r_max = c.r;
+    sz.m = c.m;
+    sz.inertia = c.inertia;
+    if (def->radii) {
+      sz.table = def->radii;
+      sz.n_table = def->n_radii;
+      sz.r_max = R(0);
+    }
+    // Every size the call can draw must make a valid disc (mass from the density too).
+    for (uint32_t k = 0; k < (def->radii ? def->n_radii : 1u); ++k) {
+      R r = sz.r;
+      if (def->radii) {
+        const double rk = def->radii[k];
+        if (!fin(rk)) return DEM_ERR_NOT_FINITE;
+        if (!(rk > 0.0)) return DEM_ERR_RANGE;
+        r = in.get(rk, true);
+        if (in.status != DEM_OK) return in.status;
+      }
+      if (!rsa_disc_valid(sz, r)) return DEM_ERR_RANGE;
+      sz.r_max = num_max(sz.r_max, r);
+    }
+    return fill_rsa(w, sz, def->max_failures, def->max_discs, out_added);
   });
 }
 

@@ -51,7 +51,7 @@ void disc_init(World<R>& w, uint32_t i, R x, R y, R r, R m, R inertia) {
 }
 
 template <class R>
-dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uint32_t max_discs,
+dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures, uint32_t max_discs,
                     uint32_t* out_added) {
   const bool per = w.p.periodic_x != 0;
   const R x0 = w.walls[DEM_WALL_LEFT].pos, x1 = w.walls[DEM_WALL_RIGHT].pos;
@@ -61,8 +61,9 @@ dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uin
   const uint32_t n0 = w.n;
 
   // Grid: any disc that can overlap a new one is in a neighbouring cell.
-  const R rmax = num_max(w.r_bound, r);
-  R c = (r + rmax) * Num<R>::from_ratio(1048577, 1048576);
+  const R r_new = sizes.r_max;  // the largest new disc (the one radius without a table)
+  const R rmax = num_max(w.r_bound, r_new);
+  R c = (r_new + rmax) * Num<R>::from_ratio(1048577, 1048576);
   int32_t ncx, ncy;
   for (;;) {
     const int64_t gx = per ? num_max<int64_t>(1, Num<R>::to_int(lx / c)) : Num<R>::to_int(lx / c) + 1;
@@ -74,7 +75,7 @@ dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uin
     }
     c = c * Num<R>::from_ratio(3, 2);
   }
-  if (per && !(Num<R>::from_int(2) * (r + rmax) < period)) return DEM_ERR_GEOMETRY;
+  if (per && !(Num<R>::from_int(2) * (r_new + rmax) < period)) return DEM_ERR_GEOMETRY;
   const R inv_cx = per ? Num<R>::from_int(ncx) / lx : Num<R>::from_int(1) / c;
   const R inv_cy = Num<R>::from_int(1) / c;
   // Linked lists per cell: head in cell_start, next in cell_disc (scratch arrays).
@@ -101,10 +102,14 @@ dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uin
     nxoff = 2;
   }
 
-  // Accepted centres go to the scratch columns disp_x/disp_y beyond n (not state yet).
+  // Accepted centres go to the scratch columns disp_x/disp_y beyond n, their radii to
+  // mass[] beyond n (not state yet).
   Rng rng = w.rng;
   uint32_t added = 0, failures = 0;
   while (failures < max_failures && added < max_discs) {
+    // With a table the radius is drawn first (one more draw per throw; without a table
+    // the sequence of draws is the monodisperse one).
+    const R r = sizes.table ? Num<R>::from_double(sizes.table[rng_next(&rng) % sizes.n_table]) : sizes.r;
     const R x = x0 + Num<R>::unit(rng_next(&rng)) * lx;
     const R y = y0 + Num<R>::unit(rng_next(&rng)) * ly;
     bool ok = (y - r >= y0) && (y + r <= y1);
@@ -126,7 +131,7 @@ dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uin
                j != kNone; j = next[j]) {
             const R xj = j < n0 ? w.body[j].x : w.disp_x[j];
             const R yj = j < n0 ? w.body[j].y : w.disp_y[j];
-            const R rj = j < n0 ? w.body[j].r : r;
+            const R rj = j < n0 ? w.body[j].r : w.mass[j];
             R dx = xj - x;
             if (per) dx = wrap_dx(dx, period, half);
             const R dyy = yj - y;
@@ -147,15 +152,16 @@ dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uin
     const uint32_t id = n0 + added;
     w.disp_x[id] = x;
     w.disp_y[id] = y;
+    w.mass[id] = r;
     insert(id, x, y);
     ++added;
     failures = 0;
   }
 
-  // Number the new discs in space order: bands of height 2r from the bottom, left to
-  // right within a band (a counting sort on the band, then insertion sort on x).
+  // Number the new discs in space order: bands of height 2 r_max from the bottom, left
+  // to right within a band (a counting sort on the band, then insertion sort on x).
   // This keeps neighbours close in memory; RSA acceptance order has no meaning.
-  const R inv_band = Num<R>::from_int(1) / (r + r);
+  const R inv_band = Num<R>::from_int(1) / (r_new + r_new);
   int64_t nbands64 = Num<R>::to_int(ly * inv_band) + 1;
   if (nbands64 > static_cast<int64_t>(kMaxCells)) nbands64 = kMaxCells;
   const int32_t nbands = static_cast<int32_t>(nbands64);
@@ -185,18 +191,24 @@ dem_status fill_rsa(World<R>& w, R r, R m, R inertia, uint32_t max_failures, uin
     lo = hi;
   }
 
-  // Commit.
+  // Commit (every scratch value is read before disc_init overwrites mass[]).
+  R r_added = R(0);
   for (uint32_t k = 0; k < added; ++k) {
     const uint32_t src = n0 + order[k];
     w.body[n0 + k].x = w.disp_x[src];
     w.body[n0 + k].y = w.disp_y[src];
+    w.body[n0 + k].r = w.mass[src];
+    r_added = num_max(r_added, w.mass[src]);
   }
   for (uint32_t k = 0; k < added; ++k) {
     const uint32_t id = n0 + k;
+    const R r = w.body[id].r;
+    R m, inertia;
+    rsa_disc_constants(sizes, r, &m, &inertia);
     disc_init(w, id, w.body[id].x, w.body[id].y, r, m, inertia);
   }
   w.rng = rng;
-  if (added) w.r_bound = num_max(w.r_bound, r);
+  if (added) w.r_bound = num_max(w.r_bound, r_added);
   w.n = n0 + added;
   w.list_valid = 0;
   w.ledger.started = 0;
@@ -246,10 +258,10 @@ dem_status protocol_start(World<R>& w, const Protocol<R>& def) {
 }
 
 template void disc_init<double>(World<double>&, uint32_t, double, double, double, double, double);
-template dem_status fill_rsa<double>(World<double>&, double, double, double, uint32_t, uint32_t, uint32_t*);
+template dem_status fill_rsa<double>(World<double>&, const RsaSizes<double>&, uint32_t, uint32_t, uint32_t*);
 template dem_status protocol_start<double>(World<double>&, const Protocol<double>&);
 template void disc_init<Fixed>(World<Fixed>&, uint32_t, Fixed, Fixed, Fixed, Fixed, Fixed);
-template dem_status fill_rsa<Fixed>(World<Fixed>&, Fixed, Fixed, Fixed, uint32_t, uint32_t, uint32_t*);
+template dem_status fill_rsa<Fixed>(World<Fixed>&, const RsaSizes<Fixed>&, uint32_t, uint32_t, uint32_t*);
 template dem_status protocol_start<Fixed>(World<Fixed>&, const Protocol<Fixed>&);
 
 }  // namespace dem

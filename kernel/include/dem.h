@@ -196,11 +196,23 @@ dem_status dem_set_wall_velocity(dem_world* w, dem_wall wall, double ux, double 
  * box; a throw is accepted when the disc overlaps no disc and no wall; stop after
  * max_failures consecutive failures or when max_discs discs were added. The accepted
  * discs are then numbered in space order (bands of height 2r from the bottom, left to
- * right within a band) and appended with zero velocity. */
+ * right within a band) and appended with zero velocity.
+ *
+ * Polydisperse discs: with radii != NULL each throw first draws its radius, one of the
+ * n_radii entries of the caller's table with equal probability (so a table of the
+ * quantiles of a distribution samples that distribution); the table is read during the
+ * call only. With density > 0 a disc's mass is density pi r^2 (m is ignored). Either
+ * way, with a table the inertia must be 0 (uniform discs, m r^2 / 2). The RSA then
+ * favours small discs late in the fill (only they still fit): the accepted sizes are
+ * not the table's distribution. */
 typedef struct dem_rsa_def {
-  double r, m, inertia;   /* as in dem_disc_def (inertia 0: uniform disc) */
+  double r, m, inertia;   /* as in dem_disc_def (inertia 0: uniform disc); r unused
+                             with a radius table */
   uint32_t max_failures;  /* 1000 (the paper)                    [>= 1] */
   uint32_t max_discs;     /* stop after this many accepted discs (DEM_MAX_DISCS) */
+  const double* radii;    /* NULL (one radius r), or a table of n_radii radii [> 0] */
+  uint32_t n_radii;       /* entries of radii                    [>= 1 with a table] */
+  double density;         /* 0: every disc has mass m; > 0: mass density pi r^2 [>= 0] */
 } dem_rsa_def;
 
 dem_rsa_def dem_default_rsa_def(void);

@@ -1,5 +1,6 @@
 // experiment.cpp - `demsim run`: build the world, run consolidation, rest and shear.
 #include "experiment.h"
+#include "radius_dist.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -82,7 +83,12 @@ dem_world* build_plan_world(const RunPlan& plan, void* mem, size_t bytes) {
       }
     }
   } else {
-    check(dem_fill_rsa(w, &plan.rsa, nullptr), "dem_fill_rsa", 0);
+    dem_rsa_def rsa = plan.rsa;
+    if (!plan.radii.empty()) {
+      rsa.radii = plan.radii.data();
+      rsa.n_radii = static_cast<uint32_t>(plan.radii.size());
+    }
+    check(dem_fill_rsa(w, &rsa, nullptr), "dem_fill_rsa", 0);
   }
   check(dem_protocol_start(w, &plan.protocol), "dem_protocol_start", 0);
   return w;
@@ -388,6 +394,18 @@ RunPlan plan_run(const Settings& k, bool read_init) {
   p.rsa.m = k.real("mass");
   p.rsa.inertia = k.real("inertia");
   p.rsa.max_failures = static_cast<uint32_t>(k.whole("rsa_failures"));
+  p.rsa.density = k.real("density");
+  RadiusDistDef rd;
+  rd.dist = static_cast<RadiusDist>(k.choice("radius_dist"));
+  rd.radius = k.real("radius");
+  rd.r_min = k.real("r_min");
+  rd.r_max = k.real("r_max");
+  rd.sigma = k.real("r_sigma");
+  rd.exponent = k.real("r_exponent");
+  p.radii = radius_table(rd);
+  if ((!p.radii.empty() || p.rsa.density > 0.0) && p.rsa.inertia != 0.0) {
+    throw UsageError("key 'inertia' must be 0 with radius_dist or density (discs are uniform)");
+  }
 
   p.protocol = dem_default_protocol_def();
   p.protocol.target_width = box1;

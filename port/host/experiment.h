@@ -15,7 +15,8 @@ namespace demsim {
 // Everything a run needs, derived from the settings and checked.
 struct RunPlan {
   dem_params params;
-  dem_rsa_def rsa;
+  dem_rsa_def rsa;              // its radii pointer is set from `radii` where it is used
+  std::vector<double> radii;    // radius table (radius_dist.h); empty: one radius
   dem_protocol_def protocol;
   std::string init_path;        // "" : random sequential addition
   std::vector<InitDisc> init;   // the discs of init_path
