@@ -342,6 +342,7 @@ void expect_every_call_refuses(dem_world* w, dem_status want) {
   EXPECT_EQ(dem_world_get_params(w, &p), want);
   EXPECT_EQ(dem_add_disc(w, &d, &u), want);
   EXPECT_EQ(dem_set_disc(w, 0, &d), want);
+  EXPECT_EQ(dem_move_disc(w, 0, 1e-3, 0.0), want);
   EXPECT_EQ(dem_disc_count(w), 0u);
   EXPECT_EQ(dem_get_disc(w, 0, &ds), want);
   EXPECT_EQ(dem_get_wall(w, DEM_WALL_LEFT, &ws), want);
@@ -434,6 +435,12 @@ TEST(Abi, RefusedCallsChangeNothing) {
   dem_disc_def good = disc_def(10, 10);
   refused("set_disc n", DEM_ERR_INDEX, dem_set_disc(w, n, &good));
   refused("set_disc max", DEM_ERR_INDEX, dem_set_disc(w, 0xFFFFFFFFu, &good));
+  refused("move_disc n", DEM_ERR_INDEX, dem_move_disc(w, n, 1e-3, 0.0));
+  // Moves: non-finite, or out of the box (the box is [0, 20]^2 here; far beyond it).
+  refused("move_disc dx NaN", DEM_ERR_NOT_FINITE, dem_move_disc(w, 0, kNaN, 0.0));
+  refused("move_disc dy inf", DEM_ERR_NOT_FINITE, dem_move_disc(w, 0, 0.0, kInf));
+  refused("move_disc out of the box", DEM_ERR_GEOMETRY, dem_move_disc(w, 0, 1e3, 0.0));
+  refused("move_disc below the box", DEM_ERR_GEOMETRY, dem_move_disc(w, 0, 0.0, -1e3));
 
   // Wall velocities.
   refused("wall ux NaN", DEM_ERR_NOT_FINITE, dem_set_wall_velocity(w, DEM_WALL_LEFT, kNaN, 0));
@@ -669,4 +676,41 @@ TEST(Abi, PeriodicProtocolTargetWidthMustBeThePeriod) {
   EXPECT_EQ(diff(before, take_snapshot(tw)), "");
   q.target_width = 14.0;
   EXPECT_EQ(dem_protocol_start(tw, &q), DEM_OK);
+}
+
+// dem_move_disc moves one disc and keeps everything else (velocities, accelerations,
+// contact histories); a move by (0, 0) is no change at all; a move and the opposite
+// move of a dyadic amount restore the state exactly (the hash too, but the ledger,
+// which restarts).
+TEST(Abi, MoveDiscKeepsTheDynamicStateAndZeroIsNoChange) {
+  TestWorld& tw = shared_world();
+  build_busy_world(tw);
+  ASSERT_FALSE(HasFatalFailure());
+  const Snapshot before = take_snapshot(tw);
+  uint64_t h0 = 0, h1 = 0;
+  ASSERT_EQ(dem_state_hash(tw, &h0), DEM_OK);
+  ASSERT_EQ(dem_move_disc(tw, 2, 0.0, 0.0), DEM_OK);
+  ASSERT_EQ(dem_state_hash(tw, &h1), DEM_OK);
+  EXPECT_EQ(h0, h1);
+  EXPECT_EQ(diff(before, take_snapshot(tw)), "");
+  const dem_disc_state a = disc(tw, 2);
+  ASSERT_EQ(dem_move_disc(tw, 2, 0.0078125, -0.015625), DEM_OK);  // 2^-7, -2^-6
+  const dem_disc_state b = disc(tw, 2);
+  EXPECT_EQ(b.x, a.x + 0.0078125);
+  EXPECT_EQ(b.y, a.y - 0.015625);
+  EXPECT_EQ(b.vx, a.vx);
+  EXPECT_EQ(b.vy, a.vy);
+  EXPECT_EQ(b.omega, a.omega);
+  EXPECT_EQ(b.ax, a.ax);  // kept (dem_set_disc would zero them)
+  EXPECT_EQ(b.ay, a.ay);
+  EXPECT_EQ(b.alpha, a.alpha);
+  uint64_t h2 = 0;
+  ASSERT_EQ(dem_state_hash(tw, &h2), DEM_OK);
+  EXPECT_NE(h2, h0);
+  // Back: the discs, walls and contacts as before (only the ledger restarted).
+  ASSERT_EQ(dem_move_disc(tw, 2, -0.0078125, 0.015625), DEM_OK);
+  const dem_disc_state c = disc(tw, 2);
+  EXPECT_EQ(c.x, a.x);
+  EXPECT_EQ(c.y, a.y);
+  for (uint32_t i = 0; i < dem_disc_count(tw); ++i) EXPECT_EQ(disc(tw, i).ax, before.discs[i].ax);
 }

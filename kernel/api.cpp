@@ -475,6 +475,32 @@ dem_status dem_set_disc(dem_world* h, uint32_t id, const dem_disc_def* def) {
   });
 }
 
+dem_status dem_move_disc(dem_world* h, uint32_t id, double dx, double dy) {
+  return with_world(h, [&](auto& w) {
+    using R = decltype(w.r_bound);
+    if (id >= w.n) return DEM_ERR_INDEX;
+    if (w.halted != DEM_OK) return DEM_ERR_STATE;
+    if (!fin(dx) || !fin(dy)) return DEM_ERR_NOT_FINITE;
+    if (dx == 0.0 && dy == 0.0) return DEM_OK;
+    Inputs<R> in;
+    const R mx = in.get(dx), my = in.get(dy);
+    if (in.status != DEM_OK) return in.status;
+    Body<R>& b = w.body[id];
+    const R x = b.x + mx, y = b.y + my;
+    if (!is_finite(x) || !is_finite(y)) return DEM_ERR_RANGE;
+    const Wall<R>* wl = w.walls;
+    const bool inside_x = w.p.periodic_x ? (x >= wl[DEM_WALL_LEFT].pos && x < wl[DEM_WALL_RIGHT].pos)
+                                         : (x >= wl[DEM_WALL_LEFT].pos && x <= wl[DEM_WALL_RIGHT].pos);
+    if (!inside_x || !(y >= wl[DEM_WALL_BOTTOM].pos && y <= wl[DEM_WALL_TOP].pos)) return DEM_ERR_GEOMETRY;
+    b.x = x;
+    b.y = y;
+    w.list_valid = 0;  // the near pairs and near-wall discs are rebuilt from the new position
+    w.ledger.started = 0;
+    ++w.epoch;
+    return DEM_OK;
+  });
+}
+
 uint32_t dem_disc_count(const dem_world* h) {
   return with_world_or(h, uint32_t(0), [](const auto& w) { return w.n; });
 }

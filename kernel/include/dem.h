@@ -167,6 +167,15 @@ dem_status dem_add_disc(dem_world* w, const dem_disc_def* def, uint32_t* out_id)
 /* Replace disc id's state (position, velocity, constants). Its contact histories are
  * kept (a moved disc whose contacts open loses them at the next step). */
 dem_status dem_set_disc(dem_world* w, uint32_t id, const dem_disc_def* def);
+/* Move disc id by (dx, dy), and change nothing else: its velocities, accelerations and
+ * contact histories are kept (dem_set_disc instead restarts the disc: its accelerations
+ * are dropped, a kick of a dt). The next step kicks it with the acceleration of its old
+ * position, as for any perturbation of the state between two steps. For perturbation
+ * experiments (demsim lyapunov). Refused like dem_set_disc
+ * when the new centre lies outside the box (DEM_ERR_GEOMETRY) or does not fit the number
+ * type (DEM_ERR_RANGE). A move by (0, 0) changes nothing at all; any other restarts the
+ * energy ledger (the elastic energy jumps). */
+dem_status dem_move_disc(dem_world* w, uint32_t id, double dx, double dy);
 uint32_t dem_disc_count(const dem_world* w); /* 0 for an invalid world */
 
 typedef struct dem_disc_state {
@@ -334,7 +343,8 @@ dem_status dem_get_box_stress(const dem_world* w, double out[4]);
 
 /* ---- Energy ledger (MODEL.md eq 23 and "Energy") ------------------------------------ */
 /* Cumulative since the ledger started: at the first step, and again whenever discs are
- * added or changed (dem_add_disc, dem_set_disc, dem_fill_rsa), when it restarts at zero.
+ * added or changed (dem_add_disc, dem_set_disc, dem_move_disc, dem_fill_rsa), when it
+ * restarts at zero.
  *   e_residual = w_walls - (e_kinetic + e_elastic - e_initial)
  *                - d_friction_dd - d_friction_dw - d_viscous
  * is the integrator's error. Discrete bookkeeping (central difference, v at half steps):
