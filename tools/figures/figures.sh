@@ -2,7 +2,8 @@
 # figures.sh - `make figures`: runs the paper's three named experiments (demsim run
 # exp=paper-u5, paper-u0.5, paper-u0.05), checks each with demsim verify, and draws the
 # paper's figures with gnuplot into OUT/ (PNG), with the numbers behind them in
-# OUT/summary.txt; then copies the PNGs to DOCS/ (the ones the README shows).
+# OUT/summary.txt; then copies the PNGs to DOCS/ (the ones the README shows). Beyond the
+# paper, it also runs exp=poly-lognormal (polydisperse discs) and draws fig_poly.png.
 #
 # Usage: bash tools/figures/figures.sh path/to/demsim OUT [DOCS]
 # Environment: FIG_TERM=png (default: libgd, 256 colours, a few tens of KB per figure)
@@ -119,6 +120,56 @@ gp fig8_motion.gp "disps='${disps# }'; labels='$dl'; profiles='profile_0.dat pro
 # ---- the energy ledger -----------------------------------------------------------------------
 gp energy_ledger.gp "files='u5.dat u0.05.dat'; speeds='${U[u5]} ${U[u0.05]}'; t0s='${T0[u5]} ${T0[u0.05]}'; out='energy_ledger.png'"
 
+# ==== beyond the paper: polydisperse discs (fig_poly.png) ====================================
+# exp=poly-lognormal (lognormal radii, mass and inertia from the radius; U = 0.5, 300 s of
+# shear) next to the paper's packing at the same U for as long (exp=paper-u0.5
+# shear_time=300): (a) the polydisperse packing at POLY_AT s of shear, coloured by -sigma22,
+# with its force chains; (b) the radius distribution: intended (radius_dist) against the
+# radii RSA accepted, in this run and pooled over seeds 1..POLY_SEEDS (fills only,
+# shear_time=0); (c) the friction dissipation rate per unit U, 1 s means.
+POLY_AT=30
+POLY_SEEDS=20
+echo "figures: running the polydisperse experiment (exp=poly-lognormal) and the paper's packing at its U"
+"$DEMSIM" run exp=poly-lognormal series=poly.csv stress=poly.stress.csv contacts=poly.contacts.csv
+"$DEMSIM" run exp=paper-u0.5 shear_time="$(key poly.csv.run shear_time)" series=mono.csv stress=mono.stress.csv
+for r in poly mono; do
+  printf 'figures: demsim verify %s.csv: ' "$r"
+  "$DEMSIM" verify "$r.csv"
+  U[$r]=$(key "$r.csv.run" U)
+  DUR[$r]=$(key "$r.csv.run" shear_time)
+  T0[$r]=$(awk -F, -v st="${DUR[$r]}" 'END { printf "%.9g", $2 - st }' "$r.csv")
+  S0[$r]=$(awk -v t0="${T0[$r]}" -v dt="$DT" 'BEGIN { printf "%d", t0 / dt + 0.5 }')
+  awk -F, -v U="${U[$r]}" -v t0="${T0[$r]}" -f "$HERE/series.awk" "$r.csv" >"$r.dat"
+  awk -v w=1 -f "$HERE/blocks.awk" "$r.dat" >"$r.blocks"
+  awk -F, 'NR > 1 && $1 == 0 { print $6 }' "$r.stress.csv" >"$r.radii"   # the RSA discs
+done
+[ "${U[poly]}" = "${U[mono]}" ] || { echo "figures: poly-lognormal and paper-u0.5 need the same U" >&2; exit 1; }
+# LOCK: the time of shear from which every disc stays below 1e-3 U (-1: still moving in the last 0.5 s).
+declare -A LOCK
+for r in poly mono; do
+  LOCK[$r]=$(awk '!/^#/ && $1 > 0 { if ($13 > 1e-3) last = $1; end = $1 } END { printf "%.6g", (last < end - 0.5) ? last : -1 }' "$r.dat")
+done
+for s in $(seq 1 "$POLY_SEEDS"); do
+  "$DEMSIM" run exp=poly-lognormal seed="$s" shear_time=0 output_every=10000000 series=pool_$s.csv discs=pool_$s.discs.csv >/dev/null
+  awk -F, 'NR > 1 && $1 == 0 { print $10 }' pool_$s.discs.csv
+done >pool.radii
+PBOX="$(col poly.csv wall_left_x) $(col poly.csv wall_right_x) $(col poly.csv wall_bottom_y) $(col poly.csv wall_top_y)"
+[ "$(key poly.csv.run stress_every)" = "$(key poly.csv.run contacts_every)" ] || { echo "figures: poly-lognormal needs stress_every = contacts_every" >&2; exit 1; }
+s=$(step_at "${S0[poly]}" "$POLY_AT" "$(key poly.csv.run stress_every)")
+awk -F, -v step="$s" -f "$HERE/frame.awk" poly.stress.csv >poly_frame.dat
+awk -F, -v step="$s" -f "$HERE/chains.awk" poly.stress.csv poly.contacts.csv >poly_chains.dat
+flabel=$(awk -v s="$s" -v s0="${S0[poly]}" -v dt="$DT" 'BEGIN { printf "%.3g s of shear", (s - s0) * dt }')
+awk -v dist="$(key poly.csv.run radius_dist)" -v radius="$(key poly.csv.run radius)" -v sigma="$(key poly.csv.run r_sigma)" \
+    -v rmin="$(key poly.csv.run r_min)" -v rmax="$(key poly.csv.run r_max)" -v expo="$(key poly.csv.run r_exponent)" \
+    -v lo=0.4 -v hi=2.4 -v w=0.1 -f "$HERE/radius_hist.awk" poly.radii pool.radii >poly_hist.dat
+# The legend of (b): counts and mean radii from the comment lines of radius_hist.awk.
+hnames=$(awk -v seeds="$POLY_SEEDS" '/^# intended/ { split($0, a, "mean radius "); i = a[2] + 0; d = $3; gsub(/[():]/, "", d) }
+  /^# run:/ { nr = $3; split($0, a, "mean radius "); mr = a[2] + 0 }
+  /^# pool:/ { np = $3; split($0, a, "mean radius "); mp = a[2] + 0 }
+  END { printf "accepted, seeds 1-%d: %d discs, mean r %.3f|accepted, this run: %d discs, mean r %.3f|intended: %s, mean r %.3f", seeds, np, mp, nr, mr, d, i }' poly_hist.dat)
+names="polydisperse (exp=poly-lognormal, $(wc -l <poly.radii) discs)|paper (exp=paper-u0.5, $(wc -l <mono.radii) unit discs)"
+gp fig_poly.gp "frame='poly_frame.dat'; chains='poly_chains.dat'; flabel='$flabel'; box='$PBOX'; hist='poly_hist.dat'; hnames='$hnames'; blocks='poly.blocks mono.blocks'; names='$names'; locks='${LOCK[poly]} ${LOCK[mono]}'; U='${U[poly]}'; duration='${DUR[poly]}'; bw='1'; out='fig_poly.png'"
+
 # ---- the numbers -----------------------------------------------------------------------------
 {
   echo "# make figures: the numbers behind the figures (tools/figures/figures.sh)"
@@ -141,6 +192,27 @@ gp energy_ledger.gp "files='u5.dat u0.05.dat'; speeds='${U[u5]} ${U[u0.05]}'; t0
   for r in u5 u0.05; do
     awk -v r="$r" '!/^#/ { last = $0 } END { split(last, f, " "); printf "energy ledger %s: w_walls %.4g, friction disc-disc %.4g, disc-wall %.4g, viscous %.4g, d(kinetic+elastic) %.4g, residual %.3g (%.2g of w_walls)\n", r, f[5], f[7], f[8], f[9], f[6], f[10], f[10] / f[5] }' "$r.dat"
   done
+  echo "Beyond the paper, polydisperse discs (fig_poly): exp=poly-lognormal against exp=paper-u0.5 shear_time=${DUR[poly]}, U = ${U[poly]}"
+  grep '^#' poly_hist.dat | sed 's/^# /  radii, /'
+  for r in poly mono; do
+    # Nominal area fraction after consolidation: sum pi r^2 over the box at the end (walls fixed in shear).
+    rbox="$(col "$r.csv" wall_left_x) $(col "$r.csv" wall_right_x) $(col "$r.csv" wall_bottom_y) $(col "$r.csv" wall_top_y)"
+    awk -v r="$r" -v box="$rbox" '{ a += atan2(0, -1) * $1 * $1; n++ }
+         END { split(box, b, " "); printf "  %s: %d discs, nominal area fraction after consolidation (sum pi r^2 / box area) %.4f\n", r, n, a / ((b[2] - b[1]) * (b[4] - b[3])) }' "$r.radii"
+    awk -v U="${U[$r]}" -f "$HERE/summary_series.awk" "$r.dat" | sed "s/^  /    /; s/^U=/  $r: U=/"
+    printf '    every disc below 1e-3 U from %s s of shear on (-1: not locked)\n' "${LOCK[$r]}"
+    # demsim analyze over all of the shear, and (when it locked) until it locked.
+    for w in all prelock; do
+      tt=""
+      if [ $w = prelock ]; then
+        [ "${LOCK[$r]}" = -1 ] && continue
+        tt="t_to=$(awk -v a="${T0[$r]}" -v b="${LOCK[$r]}" 'BEGIN { printf "%.9g", a + b }')"
+      fi
+      "$DEMSIM" analyze "$r.csv" $tt | awk -F, -v w="$w" -v U="${U[$r]}" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+        { printf "    demsim analyze (%s): duration %.1f s, mean rate/U %.4g, quiet_fraction %.4f, cv_rate %.3f, n_events %d, b_value %.3f +- %.3f (n_b %d)\n",
+                 w == "all" ? "all of the shear" : "until locked", $c["duration"], $c["mean_rate"] / U, $c["quiet_fraction"], $c["cv_rate"], $c["n_events"], $c["b_value"], $c["b_error"], $c["n_b"] }'
+    done
+  done
 } >"$OUT/summary.txt"
 cat "$OUT/summary.txt"
 
@@ -148,7 +220,7 @@ mv ./*.png "$OUT/"
 if [ -n "$DOCS" ]; then
   mkdir -p "$DOCS"
   cp "$OUT"/fig3_stress.png "$OUT"/fig4_compression.png "$OUT"/fig5_7_dissipation.png \
-     "$OUT"/fig8_motion.png "$OUT"/energy_ledger.png "$DOCS/"
+     "$OUT"/fig8_motion.png "$OUT"/energy_ledger.png "$OUT"/fig_poly.png "$DOCS/"
 fi
 echo "figures: $(cd "$OUT" && ls ./*.png | sed 's|^\./||' | tr '\n' ' ')in $OUT${DOCS:+ (copied to $DOCS)}"
 ls -l "$OUT"/*.png | awk '{ printf "  %s %d KB\n", $NF, ($5 + 512) / 1024 }'
