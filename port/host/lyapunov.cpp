@@ -2,13 +2,13 @@
 //
 // The reference world runs the plan of `demsim run` (same keys, exp= too) up to the step
 // at which the shear phase begins (or perturb_at later). Its snapshot is loaded into a
-// second world, the twin. Both then get the same dem_set_disc calls, each disc's state
-// as read (every disc with set_discs=all, the default; only the moved one with
-// set_discs=one), except that the twin's disc k is moved by eps along x or y.
-// dem_set_disc keeps the contact histories, drops the disc's accelerations (one kick
-// without force, alike in both worlds) and restarts the ledger; so with eps = 0 the two
-// worlds stay bit-identical (same_state column), and with set_discs=all the reference
-// does not depend on which disc is moved. Then both are stepped one step at a time, in
+// second world, the twin, and the twin's disc k is moved by eps along x or y with
+// dem_move_disc, which changes nothing else (velocities, accelerations, contact
+// histories kept; the twin's ledger restarts). The reference gets no call at all: it is
+// bit for bit the trajectory of `demsim run` with the same keys (its dem_state_hash is
+// the state_hash_ref column, equal to the state_hash of run's series at the same step),
+// whichever disc is moved. With eps = 0 the move is no change at all, so the two worlds
+// stay bit-identical (same_state column). Then both are stepped one step at a time, in
 // lock step, until shear_time.
 #include "lyapunov.h"
 
@@ -53,7 +53,6 @@ const OwnKey kOwnKeys[] = {
     {"fit_from", "1e3", "fit window starts when d_pos >= fit_from * d0 (> 1)"},
     {"fit_to", "1e-3", "fit window ends when d_pos >= fit_to * r_mean (> 0)"},
     {"horizon", "0.1", "predictability horizon: first t with d_pos >= horizon * r_mean"},
-    {"set_discs", "all", "all|one: dem_set_disc (state as read) on every disc or the moved one"},
     {"summary", "FILE", "write the summary to FILE as a one-row CSV (also on stderr)"},
 };
 
@@ -97,6 +96,7 @@ struct Separation {
   double d_pos = 0.0, d_vel = 0.0, d_phase = 0.0, d_max = 0.0;
   bool same_state = false;
   double ke_ref = 0.0, ke_pert = 0.0;  // kinetic energies of the two worlds
+  uint64_t hash_ref = 0;               // dem_state_hash of the reference (run's state_hash)
 };
 
 Separation separation(const dem_world* a, const dem_world* b, uint32_t n, double tau,
@@ -124,6 +124,7 @@ Separation separation(const dem_world* a, const dem_world* b, uint32_t n, double
   check(dem_state_hash(a, &ha), "dem_state_hash", step);
   check(dem_state_hash(b, &hb), "dem_state_hash", step);
   s.same_state = ha == hb;
+  s.hash_ref = ha;
   dem_stats sa, sb;
   check(dem_get_stats(a, &sa), "dem_get_stats", step);
   check(dem_get_stats(b, &sb), "dem_get_stats", step);
@@ -149,6 +150,8 @@ void append_row(std::string& out, uint64_t step, double t, const Separation& s) 
   out += s.same_state ? ",1" : ",0";
   field(out, s.ke_ref);
   field(out, s.ke_pert);
+  out += ',';
+  append_hex16(out, s.hash_ref);
   out += '\n';
 }
 
@@ -198,10 +201,11 @@ std::string g6(double v) {
 }  // namespace
 
 const char* const kLyapunovHeader =
-    "step,t,d_pos,d_vel,d_phase,d_max,log10_d_pos,log10_d_phase,same_state,ke_ref,ke_pert";
+    "step,t,d_pos,d_vel,d_phase,d_max,log10_d_pos,log10_d_phase,same_state,ke_ref,ke_pert,"
+    "state_hash_ref";
 
 const char* const kLyapunovSummaryHeader =
-    "U,seed,n_discs,perturb_disc,perturb_dir,set_discs,eps,t_perturb,d0,r_mean,tau,shear_time,t_last,fit_d_lo,"
+    "U,seed,n_discs,perturb_disc,perturb_dir,eps,t_perturb,d0,r_mean,tau,shear_time,t_last,fit_d_lo,"
     "fit_d_hi,status,fit_t_start,fit_t_end,fit_rows,lambda,lambda_se,lambda_secant,fit_r2,"
     "lambda_over_U,horizon_d,t_horizon,U_t_horizon,d_pos_end,d_pos_max,ke_ref_end,ke_pert_end";
 
@@ -244,14 +248,6 @@ LyapunovOptions parse_lyapunov_keys(const std::vector<std::string>& args,
         o.dir = 1;
       } else {
         bad_value(name, text, "must be one of x|y");
-      }
-    } else if (name == "set_discs") {
-      if (text == "all") {
-        o.set_all = true;
-      } else if (text == "one") {
-        o.set_all = false;
-      } else {
-        bad_value(name, text, "must be one of all|one");
       }
     } else if (name == "perturb_at") {
       o.perturb_at = real_value(name, text, 0.0, false);
@@ -354,56 +350,30 @@ int execute_lyapunov(const std::vector<std::string>& args) {
     snap.clear();
     snap.shrink_to_fit();
 
-    // The same call in both worlds; only the twin's position differs, by eps.
+    // Only the twin's disc k moves, by eps; the reference is left as it is.
     const uint32_t k = opt.disc_given ? static_cast<uint32_t>(opt.disc) : centre_disc(ref, n);
     if (opt.disc_given && opt.disc >= n) {
       throw UsageError("bad value for key 'perturb_disc': '" + std::to_string(opt.disc) +
                        "': the packing has " + std::to_string(n) + " discs (0.." +
                        std::to_string(n - 1) + ")");
     }
-    // dem_set_disc in both worlds, with each disc's state as read: for every disc
-    // (set_discs=all: the reference does not depend on perturb_disc) or only the
-    // perturbed one (set_discs=one). It drops the disc's acceleration (one kick without
-    // force) alike in both worlds; only the twin's disc k is moved.
-    double dropped = 0.0;  // largest |(ax, ay, alpha r)| dropped
-    for (uint32_t i = opt.set_all ? 0 : k; i < (opt.set_all ? n : k + 1); ++i) {
-      dem_disc_state ds;
-      check(dem_get_disc(ref, i, &ds), "dem_get_disc", step);
-      dem_disc_def def = dem_default_disc_def();
-      def.x = ds.x;
-      def.y = ds.y;
-      def.r = ds.r;
-      def.m = ds.m;
-      def.inertia = ds.inertia;
-      def.theta = ds.theta;
-      def.vx = ds.vx;
-      def.vy = ds.vy;
-      def.omega = ds.omega;
-      dem_disc_def moved = def;
-      if (i == k) {
-        (opt.dir == 0 ? moved.x : moved.y) += opt.eps;
-        if (opt.eps > 0.0 && moved.x == def.x && moved.y == def.y) {
-          throw UsageError("bad value for key 'eps': '" + num(opt.eps) + "': below half an ulp of disc " +
-                           std::to_string(k) + "'s coordinate (" + num(opt.dir == 0 ? def.x : def.y) +
-                           "): the disc would not move");
-        }
-      }
-      const double a = std::sqrt(ds.ax * ds.ax + ds.ay * ds.ay + ds.alpha * ds.r * ds.alpha * ds.r);
-      if (a > dropped) dropped = a;
-      check(dem_set_disc(ref, i, &def), "dem_set_disc", step);
-      const dem_status moved_status = dem_set_disc(twin, i, &moved);
-      if (moved_status != DEM_OK) {
-        throw UsageError("disc " + std::to_string(k) + " moved by eps=" + num(opt.eps) +
-                         " is refused by the kernel: " + dem_status_str(moved_status));
-      }
+    const double dx = opt.dir == 0 ? opt.eps : 0.0, dy = opt.dir == 0 ? 0.0 : opt.eps;
+    const dem_status moved_status = dem_move_disc(twin, k, dx, dy);
+    if (moved_status != DEM_OK) {
+      throw UsageError("disc " + std::to_string(k) + " moved by eps=" + num(opt.eps) +
+                       " is refused by the kernel: " + dem_status_str(moved_status));
     }
-    if (opt.eps > 0.0) {  // the kernel's number type may round the move away (fixed point)
+    if (opt.eps > 0.0) {  // the move may round away: half an ulp (double), 2^-32 (fixed)
       dem_disc_state a, b;
       check(dem_get_disc(ref, k, &a), "dem_get_disc", step);
       check(dem_get_disc(twin, k, &b), "dem_get_disc", step);
       if (a.x == b.x && a.y == b.y) {
-        throw UsageError("bad value for key 'eps': '" + num(opt.eps) +
-                         "': below the resolution of the world's number type: the disc did not move");
+        const double c = opt.dir == 0 ? a.x : a.y;
+        throw UsageError("bad value for key 'eps': '" + num(opt.eps) + "': " +
+                         (c + opt.eps == c ? "below half an ulp of disc " + std::to_string(k) +
+                                                 "'s coordinate (" + num(c) + ")"
+                                           : std::string("below the resolution of the world's number type")) +
+                         ": the disc did not move");
       }
     }
 
@@ -478,12 +448,11 @@ int execute_lyapunov(const std::vector<std::string>& args) {
     const double t_last = ts.empty() ? kNaN : ts.back();
     const bool estimated = !std::isnan(fit.slope);
 
-    std::fprintf(stderr, "demsim: lyapunov: U=%s seed=%llu: disc %u moved by eps=%s along %s "
-                 "(d0 = %s) at t = %s after the shear start (step %llu); r_mean %s; dem_set_disc dropped the "
-                 "acceleration%s (|(ax, ay, alpha r)| up to %.3g) in both worlds\n",
+    std::fprintf(stderr, "demsim: lyapunov: U=%s seed=%llu: disc %u of the twin moved by eps=%s along %s "
+                 "(d0 = %s) at t = %s after the shear start (step %llu); r_mean %s\n",
                  num(U).c_str(), static_cast<unsigned long long>(plan.params.seed), k,
                  num(opt.eps).c_str(), dir_word, num(d0).c_str(), g6(t_perturb).c_str(),
-                 static_cast<unsigned long long>(perturb_step), num(r_mean).c_str(), opt.set_all ? "s of every disc" : "", dropped);
+                 static_cast<unsigned long long>(perturb_step), num(r_mean).c_str());
     if (estimated) {
       std::fprintf(stderr, "demsim: lyapunov: lambda = %.4g +- %.2g per unit time (secant %.4g, "
                    "R^2 %.3f), fit of ln d_pos over t = [%s, %s] (%zu rows; window from d_pos >= %s "
@@ -519,7 +488,7 @@ int execute_lyapunov(const std::vector<std::string>& args) {
       append_u64(s, n);
       s += ',';
       append_u64(s, k);
-      s += std::string(",") + dir_word + (opt.set_all ? ",all" : ",one");
+      s += std::string(",") + dir_word;
       for (double v : {opt.eps, t_perturb, d0, r_mean, tau, plan.shear_time, t_last, d_lo, d_hi}) field(s, v);
       s += "," + fit.status;
       field(s, fit.t_start);

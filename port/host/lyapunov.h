@@ -1,10 +1,11 @@
 // lyapunov.h - `demsim lyapunov`: predictability of the stick-slip experiments.
 //
 // Two worlds share the consolidated packing at the start of the shear phase; in one of
-// them a disc is moved by eps along x or y. Both are stepped in lock step and the CSV on
-// stdout gives their separation against the time since the shear start. The summary
-// (stderr, and summary=FILE as a one-row CSV) gives a fit of ln d(t) over the growth
-// window (README "Predictability: demsim lyapunov").
+// them, the twin, a disc is moved by eps along x or y (dem_move_disc: nothing else
+// changes; the reference is exactly the trajectory of `demsim run`). Both are stepped in
+// lock step and the CSV on stdout gives their separation against the time since the
+// shear start. The summary (stderr, and summary=FILE as a one-row CSV) gives a fit of
+// ln d(t) over the growth window (README "Predictability: demsim lyapunov").
 #ifndef DEMSIM_LYAPUNOV_H
 #define DEMSIM_LYAPUNOV_H
 
@@ -18,7 +19,7 @@
 
 namespace demsim {
 
-extern const char* const kLyapunovHeader;         // stdout: "step,t,d_pos,...,same_state"
+extern const char* const kLyapunovHeader;         // stdout: "step,t,d_pos,...,state_hash_ref"
 extern const char* const kLyapunovSummaryHeader;  // summary=FILE: "U,seed,...,d_pos_max"
 
 // The keys demsim lyapunov adds to the run keys.
@@ -28,7 +29,6 @@ struct LyapunovOptions {
   bool disc_given = false;   // perturb_disc= given; else the disc nearest the box centre
   uint64_t disc = 0;         // perturb_disc=
   int dir = 0;               // perturb_dir=x|y: 0 x, 1 y
-  bool set_all = true;       // set_discs=all|one: dem_set_disc for every disc or only the moved one
   double tau = 0.0;          // tau=: time scale of d_phase (> 0); 0: sqrt(mass / cn)
   double fit_from = 1e3;     // fit_from=: window starts when d_pos >= fit_from * d0  (> 1)
   double fit_to = 1e-3;      // fit_to=: window ends when d_pos >= fit_to * r_mean    (> 0)
