@@ -52,7 +52,7 @@ help:
 	@echo "make test       build and run every test and check"
 	@echo "make bench      Google Benchmark: time per step for 60 .. 1e5 discs"
 	@echo "make deps       install the optional tools (Debian: lammps, gnuplot-nox) with apt-get"
-	@echo "make figures    run the paper's experiments, draw its figures into $(BUILD)/figures/ (gnuplot)"
+	@echo "make figures    run the paper's experiments and the polydisperse example, draw the figures into $(BUILD)/figures/ (gnuplot)"
 	@echo "make compare-lammps  side-by-side check of the contact law against LAMMPS"
 
 $(BUILD)/kernel/%.o: kernel/%.cpp $(KERNEL_HDR) Makefile
@@ -128,8 +128,9 @@ bench: $(BENCH)
 deps:
 	apt-get update && apt-get install -y lammps gnuplot-nox
 
-# The paper's figures (README "Reproducing the paper"): runs the named experiments
-# paper-u5, paper-u0.5, paper-u0.05 and draws PNGs into $(BUILD)/figures/ with gnuplot
+# The paper's figures (README "Reproducing the paper", docs/paper.md): runs the named
+# experiments paper-u5, paper-u0.5, paper-u0.05 and poly-lognormal (with paper-u0.5 for
+# 300 s beside it) and draws PNGs into $(BUILD)/figures/ with gnuplot
 # (the numbers behind them in $(BUILD)/figures/summary.txt), copied to docs/figures/.
 .PHONY: figures
 figures: $(DEMSIM)

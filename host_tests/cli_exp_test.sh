@@ -5,16 +5,8 @@
 # Usage: bash host_tests/cli_exp_test.sh ./build/demsim
 # Prints one line per check and finally "cli_exp: N passed, M failed"; exits 1 on any failure.
 set -u
-DEMSIM=${1:?usage: cli_exp_test.sh path/to/demsim}
-case $DEMSIM in /*) ;; *) DEMSIM=$PWD/$DEMSIM ;; esac
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/cli_exp_test.XXXXXX") || exit 1
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1  # not the repository: named experiments must not need its files
-
-passed=0
-failed=0
-ok()  { echo "ok   $1"; passed=$((passed + 1)); }
-bad() { echo "FAIL $1${2:+: $2}"; failed=$((failed + 1)); }
+. "$(dirname "$0")/cli_lib.sh" cli_exp "${1:-}"
+# (in a temporary directory, not the repository: named experiments must not need its files)
 
 NAMES='paper-u5 paper-u0.5 paper-u0.05'
 # A short protocol (as cli_test.sh's): about 0.7 s of simulated time.
@@ -146,5 +138,4 @@ if [ "$(cat ck/rc)" = 0 ] && cmp -s ck/ts.csv full.csv && grep -q '^identical' c
   ok "checkpoint and resume of an exp= run: the uninterrupted series, verify identical"
 else bad "checkpoint and resume of an exp= run: the uninterrupted series, verify identical" "rc=$(cat ck/rc) $(head -c 200 ck/err) $(cat ck/v.out)"; fi
 
-echo "cli_exp: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+cli_finish

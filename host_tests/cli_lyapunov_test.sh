@@ -2,16 +2,7 @@
 # cli_lyapunov_test.sh - checks of `demsim lyapunov`. Usage: bash host_tests/cli_lyapunov_test.sh ./build/demsim
 # Prints one line per check and finally "cli_lyapunov: N passed, M failed"; exits 1 on any failure.
 set -u
-DEMSIM=${1:?usage: cli_lyapunov_test.sh path/to/demsim}
-case $DEMSIM in /*) ;; *) DEMSIM=$PWD/$DEMSIM ;; esac
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/cli_lyapunov_test.XXXXXX") || exit 1
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-
-passed=0
-failed=0
-ok()  { echo "ok   $1"; passed=$((passed + 1)); }
-bad() { echo "FAIL $1${2:+: $2}"; failed=$((failed + 1)); }
+. "$(dirname "$0")/cli_lib.sh" cli_lyapunov "${1:-}"
 
 HEADER='step,t,d_pos,d_vel,d_phase,d_max,log10_d_pos,log10_d_phase,same_state,ke_ref,ke_pert,state_hash_ref'
 NCOLS=12
@@ -117,5 +108,4 @@ done
 "$DEMSIM" lyapunov $SHORT perturb_disc=1000 summary=gone.csv >/dev/null 2>&1
 if [ ! -e gone.csv ]; then ok "a usage error leaves no summary file"; else bad "a usage error leaves no summary file"; fi
 
-echo "cli_lyapunov: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+cli_finish

@@ -2,16 +2,7 @@
 # cli_test.sh - checks of the demsim command line. Usage: bash host_tests/cli_test.sh ./build/demsim
 # Prints one line per check and finally "cli: N passed, M failed"; exits 1 on any failure.
 set -u
-DEMSIM=${1:?usage: cli_test.sh path/to/demsim}
-case $DEMSIM in /*) ;; *) DEMSIM=$PWD/$DEMSIM ;; esac
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/cli_test.XXXXXX") || exit 1
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-
-passed=0
-failed=0
-ok()  { echo "ok   $1"; passed=$((passed + 1)); }
-bad() { echo "FAIL $1${2:+: $2}"; failed=$((failed + 1)); }
+. "$(dirname "$0")/cli_lib.sh" cli "${1:-}"
 
 HEADER='step,t,phase,n_discs,n_contacts,n_wall_contacts,n_sliding,kinetic_energy,max_speed,wall_left_x,wall_right_x,wall_bottom_y,wall_top_y,fx_left,fy_left,fx_right,fy_right,fx_bottom,fy_bottom,fx_top,fy_top,sxx_box,sxy_box,syx_box,syy_box,w_walls,e_kinetic,e_elastic,d_friction_dd,d_friction_dw,d_viscous,e_residual,friction_rate,e_initial,state_hash'
 NCOLS=35
@@ -497,5 +488,4 @@ if [ -z "$missing" ] && grep -q 'demsim analyze FILE.csv' an/help.out && grep -q
   ok "help: analyze, its keys and columns"; else bad "help: analyze, its keys and columns" "missing:$missing"; fi
 # ==== end of demsim analyze ===================================================================
 
-echo "cli: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+cli_finish

@@ -28,28 +28,6 @@ static_assert(DEM_INTEGRATOR_CENTRAL == 0 && DEM_INTEGRATOR_EULER == 1, "integra
 static_assert(DEM_NORMAL_LINEAR == 0 && DEM_NORMAL_HERTZ == 1, "normal_law words");
 static_assert(DEM_LEVER_RADIUS == 0 && DEM_LEVER_CONTACT == 1, "lever words");
 
-// dem_world_size() bytes aligned to dem_world_align(), owned.
-class WorldMemory {
- public:
-  WorldMemory() {
-    align_ = dem_world_align();
-    if (align_ < alignof(std::max_align_t)) align_ = alignof(std::max_align_t);
-    bytes_ = dem_world_size();
-    size_t rounded = (bytes_ + align_ - 1) / align_ * align_;  // aligned_alloc's rule
-    mem_ = std::aligned_alloc(align_, rounded);
-    if (!mem_) throw RunError("cannot allocate " + std::to_string(rounded) + " bytes for the world");
-  }
-  ~WorldMemory() { std::free(mem_); }
-  WorldMemory(const WorldMemory&) = delete;
-  WorldMemory& operator=(const WorldMemory&) = delete;
-  void* data() const { return mem_; }
-  size_t bytes() const { return bytes_; }
-
- private:
-  void* mem_ = nullptr;
-  size_t bytes_ = 0, align_ = 8;
-};
-
 }  // namespace
 
 // (Public: experiment.h; demsim lyapunov uses these two.)
@@ -69,6 +47,16 @@ void print_warnings(const dem_world* w) {
                  static_cast<unsigned long long>(s.rest_timeout_step));
   }
 }
+
+WorldMemory::WorldMemory() {
+  align_ = dem_world_align();
+  if (align_ < alignof(std::max_align_t)) align_ = alignof(std::max_align_t);
+  bytes_ = dem_world_size();
+  size_t rounded = (bytes_ + align_ - 1) / align_ * align_;  // aligned_alloc's rule
+  mem_ = std::aligned_alloc(align_, rounded);
+  if (!mem_) throw RunError("cannot allocate " + std::to_string(rounded) + " bytes for a world");
+}
+WorldMemory::~WorldMemory() { std::free(mem_); }
 
 // Builds the world in mem: discs from init or RSA, then the protocol.
 dem_world* build_plan_world(const RunPlan& plan, void* mem, size_t bytes) {

@@ -2,6 +2,7 @@
 #ifndef DEMSIM_EXPERIMENT_H
 #define DEMSIM_EXPERIMENT_H
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -11,6 +12,22 @@
 #include "keys.h"
 
 namespace demsim {
+
+// dem_world_size() bytes aligned to dem_world_align() (at least max_align_t), owned:
+// the memory of one world in the host port. Throws RunError when it cannot be had.
+class WorldMemory {
+ public:
+  WorldMemory();
+  ~WorldMemory();
+  WorldMemory(const WorldMemory&) = delete;
+  WorldMemory& operator=(const WorldMemory&) = delete;
+  void* data() const { return mem_; }
+  size_t bytes() const { return bytes_; }
+
+ private:
+  void* mem_ = nullptr;
+  size_t bytes_ = 0, align_ = 8;
+};
 
 // Everything a run needs, derived from the settings and checked.
 struct RunPlan {

@@ -56,28 +56,6 @@ const OwnKey kOwnKeys[] = {
     {"summary", "FILE", "write the summary to FILE as a one-row CSV (also on stderr)"},
 };
 
-// dem_world_size() bytes aligned to dem_world_align(), owned.
-class WorldBuffer {
- public:
-  WorldBuffer() {
-    size_t align = dem_world_align();
-    if (align < alignof(std::max_align_t)) align = alignof(std::max_align_t);
-    bytes_ = dem_world_size();
-    const size_t rounded = (bytes_ + align - 1) / align * align;
-    mem_ = std::aligned_alloc(align, rounded);
-    if (!mem_) throw RunError("cannot allocate " + std::to_string(rounded) + " bytes for a world");
-  }
-  ~WorldBuffer() { std::free(mem_); }
-  WorldBuffer(const WorldBuffer&) = delete;
-  WorldBuffer& operator=(const WorldBuffer&) = delete;
-  void* data() const { return mem_; }
-  size_t bytes() const { return bytes_; }
-
- private:
-  void* mem_ = nullptr;
-  size_t bytes_ = 0;
-};
-
 [[noreturn]] void bad_value(std::string_view key, std::string_view text, const std::string& why) {
   throw UsageError("bad value for key '" + std::string(key) + "': '" + std::string(text) + "': " + why);
 }
@@ -293,7 +271,7 @@ int execute_lyapunov(const std::vector<std::string>& args) {
   CsvSink summary;  // opened first, so an unwritable file is a usage error; removed on one
   if (!opt.summary_path.empty()) summary.open(opt.summary_path, "summary");
   try {
-    WorldBuffer mem_ref, mem_twin;
+    WorldMemory mem_ref, mem_twin;
     dem_world* ref = build_plan_world(plan, mem_ref.data(), mem_ref.bytes());
     warn_fp_env();
 
