@@ -253,6 +253,18 @@ void write_disc(World<R>& w, uint32_t id, const DiscIn<R>& d) {
   ++w.epoch;
 }
 
+// The geometry and forces of a contact of disc a, as dem_contact reports them.
+template <class R>
+void write_contact(const Body<R>& a, const ContactGeom<R>& g, dem_contact* out) {
+  out->cx = to_d(a.x + g.a * g.nx);
+  out->cy = to_d(a.y + g.a * g.ny);
+  out->nx = to_d(g.nx);
+  out->ny = to_d(g.ny);
+  out->overlap = to_d(g.h);
+  out->fn = to_d(g.fn);
+  out->fs = to_d(g.fs);
+}
+
 // Caches and bookkeeping that are not state, as after init (list rebuilt next step).
 template <class R>
 void reset_caches(World<R>& w) {
@@ -726,17 +738,10 @@ dem_status dem_contact_next(const dem_world* h, dem_contact_cursor* cur, dem_con
         R aj;
         if (!pair_contact(w, k, &g, &aj)) continue;
         const PairIJ pr = w.pairs[w.cur][k];
-        const Body<R>& a = w.body[pr.i];
+        write_contact(w.body[pr.i], g, out);
         out->kind = DEM_CONTACT_DISC;
         out->i = pr.i;
         out->j = pr.j;
-        out->cx = to_d(a.x + g.a * g.nx);
-        out->cy = to_d(a.y + g.a * g.ny);
-        out->nx = to_d(g.nx);
-        out->ny = to_d(g.ny);
-        out->overlap = to_d(g.h);
-        out->fn = to_d(g.fn);
-        out->fs = to_d(g.fs);
         out->sliding = (w.pair_flags[w.cur][k] & kSliding) ? 1 : 0;
         out->dissipation = to_d(w.pair_diss[w.cur][k]);
         return DEM_OK;
@@ -750,17 +755,10 @@ dem_status dem_contact_next(const dem_world* h, dem_contact_cursor* cur, dem_con
         const int k = static_cast<int>(cur->index % kWalls);
         ++cur->index;
         if (!wall_contact_geom(w, i, k, &g)) continue;
-        const Body<R>& b = w.body[i];
+        write_contact(w.body[i], g, out);
         out->kind = DEM_CONTACT_WALL;
         out->i = i;
         out->j = static_cast<uint32_t>(k);
-        out->cx = to_d(b.x + g.a * g.nx);
-        out->cy = to_d(b.y + g.a * g.ny);
-        out->nx = to_d(g.nx);
-        out->ny = to_d(g.ny);
-        out->overlap = to_d(g.h);
-        out->fn = to_d(g.fn);
-        out->fs = to_d(g.fs);
         out->sliding = (w.wall_mask[i] & (16u << k)) ? 1 : 0;
         out->dissipation = to_d(w.wall_diss[i][k]);
         return DEM_OK;
