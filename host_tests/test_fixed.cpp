@@ -258,6 +258,10 @@ TEST(FixedRounding, LongDivision128By64) {
     const uint64_t q = dem::fixed_detail::udiv128_64(u1, u0, v, &rem);
     ASSERT_EQ(q, static_cast<uint64_t>(n / v)) << u1 << ":" << u0 << " / " << v;
     ASSERT_EQ(rem, static_cast<uint64_t>(n % v)) << u1 << ":" << u0 << " / " << v;
+    // The portable long division (constant evaluation, targets without divq) too.
+    uint64_t rem_p = 0;
+    ASSERT_EQ(dem::fixed_detail::udiv128_64_portable(u1, u0, v, &rem_p), q) << u1 << ":" << u0 << " / " << v;
+    ASSERT_EQ(rem_p, rem);
   };
   for (int k = 0; k < 300000; ++k) {
     const int lv = 1 + static_cast<int>(g() % 64);

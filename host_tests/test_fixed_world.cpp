@@ -265,12 +265,13 @@ struct Ensemble {
   double min_sxy = 1e300, max_sxy = -1e300, min_rate = 1e300, max_rate = -1e300;
 };
 
-// Shear statistics of `members` runs, member k with disc 7k (mod n) moved by dx in x.
+// Shear statistics of `members` runs, member k with disc 7k (mod n) moved by dx in x
+// (and, past n members, by (1 + k / n) dx: every member a different start).
 Ensemble ensemble(TestWorld& tw, dem_number number, const std::vector<Centre>& c, int members, double dx) {
   Ensemble e;
   double s2 = 0.0, r2 = 0.0;
   for (int k = 0; k < members; ++k) {
-    start_from(tw, number, c, 5.0, int((7 * k) % c.size()), dx);
+    start_from(tw, number, c, 5.0, int((7 * k) % c.size()), dx * (1.0 + double(k / int(c.size()))));
     if (::testing::Test::HasFatalFailure()) return e;
     const ShearStats st = shear_stats(tw, 20.0);
     e.mean_sxy += st.mean_sxy;
@@ -303,7 +304,9 @@ Ensemble ensemble(TestWorld& tw, dem_number number, const std::vector<Centre>& c
 TEST(FixedAccuracy, ShearStatisticsAgreeWithDoubleAsEnsembles) {
   const std::vector<Centre> c = paper_packing();
   TestWorld& tw = shared_world(0);
-  constexpr int kMembers = 16;
+  // DEM_FIXED_ENSEMBLE=N runs N members per type instead (a tighter comparison, offline).
+  const char* env = std::getenv("DEM_FIXED_ENSEMBLE");
+  const int kMembers = env && std::atoi(env) >= 2 ? std::atoi(env) : 16;
   constexpr double kDx = 1e-6;
   const Ensemble d = ensemble(tw, DEM_NUMBER_DOUBLE, c, kMembers, kDx);
   ASSERT_FALSE(HasFatalFailure());

@@ -45,9 +45,10 @@
 // holds +-4e28. Num<Fixed>::Acc names it (Num<double>::Acc would be double).
 //
 // Freestanding: only <stdint.h> and the compiler's builtins. 128-bit division is never
-// used (it would call __divti3/__udivti3 in libgcc): the only divisions are 64-bit
-// hardware divisions inside udiv128_64, a two-digit long division (Hacker's Delight,
-// divlu). Implementation-defined behaviour relied on (GCC and clang both define it so,
+// used (it would call __divti3/__udivti3 in libgcc): the only divisions are inside
+// udiv128_64, the x86-64 128/64 divq instruction at run time on x86-64, elsewhere (and
+// in constant evaluation) 64-bit hardware divisions in a two-digit long division
+// (Hacker's Delight, divlu); both give the exact quotient and remainder. Implementation-defined behaviour relied on (GCC and clang both define it so,
 // and C++20 requires it): >> of a negative integer is arithmetic, and conversion of an
 // unsigned to a signed integer is modular.
 #ifndef DEM_FIXED_H
@@ -87,7 +88,8 @@ constexpr int bitlen128(u128 m) {
 // Quotient of the 128-bit number (u1, u0) by v, remainder in *rem. Requires u1 < v (so
 // the quotient fits in 64 bits; v != 0 follows). Long division in base 2^32 with 64-bit
 // hardware divisions (Hacker's Delight, 2nd ed., fig. 9-3, divlu): no libgcc call.
-constexpr uint64_t udiv128_64(uint64_t u1, uint64_t u0, uint64_t v, uint64_t* rem) {
+// The portable path; udiv128_64 below uses the CPU's 128/64 division where there is one.
+constexpr uint64_t udiv128_64_portable(uint64_t u1, uint64_t u0, uint64_t v, uint64_t* rem) {
   const uint64_t b = uint64_t(1) << 32;
   const int s = clz64(v);  // normalise: the divisor's top bit set
   v <<= s;
@@ -111,6 +113,26 @@ constexpr uint64_t udiv128_64(uint64_t u1, uint64_t u0, uint64_t v, uint64_t* re
   }
   *rem = (un21 * b + un0 - q0 * v) >> s;
   return q1 * b + q0;
+}
+
+#if defined(__x86_64__)
+// x86-64 128/64 division, for run time (constant evaluation takes the portable code).
+// divq divides (rdx, rax) by a 64-bit operand: the exact quotient and remainder, the same
+// numbers as the long division; it traps when the quotient needs more than 64 bits,
+// which u1 < v excludes (the precondition of udiv128_64).
+__attribute__((always_inline)) inline uint64_t udiv128_64_x86(uint64_t u1, uint64_t u0, uint64_t v, uint64_t* rem) {
+  uint64_t q = 0, r = 0;
+  __asm__("divq %4" : "=a"(q), "=d"(r) : "0"(u0), "1"(u1), "rm"(v) : "cc");
+  *rem = r;
+  return q;
+}
+#endif
+
+constexpr uint64_t udiv128_64(uint64_t u1, uint64_t u0, uint64_t v, uint64_t* rem) {
+#if defined(__x86_64__)
+  if (!__builtin_is_constant_evaluated()) return udiv128_64_x86(u1, u0, v, rem);
+#endif
+  return udiv128_64_portable(u1, u0, v, rem);
 }
 
 // floor(sqrt(x)), bit by bit.
@@ -294,27 +316,36 @@ class Fixed {
   }
 
   // ---- arithmetic ------------------------------------------------------------------
+  // The overflow test is the CPU's (the overflow flag of the add or sub).
   friend DEM_FIXED_INLINE constexpr Fixed operator+(Fixed a, Fixed b) {
-    const int64_t r = static_cast<int64_t>(static_cast<uint64_t>(a.v_) + static_cast<uint64_t>(b.v_));
-    const bool ovf = ((a.v_ ^ r) & (b.v_ ^ r)) < 0;
-    return (a.is_poison() || b.is_poison() || ovf) ? poison() : from_raw(r);  // r = INT64_MIN is poison too
+    int64_t r = 0;
+    if (__builtin_add_overflow(a.v_, b.v_, &r)) return poison();
+    if (a.is_poison() || b.is_poison()) return poison();
+    return from_raw(r);
   }
   friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a, Fixed b) {
-    const int64_t r = static_cast<int64_t>(static_cast<uint64_t>(a.v_) - static_cast<uint64_t>(b.v_));
-    const bool ovf = ((a.v_ ^ b.v_) & (a.v_ ^ r)) < 0;
-    return (a.is_poison() || b.is_poison() || ovf) ? poison() : from_raw(r);
+    int64_t r = 0;
+    if (__builtin_sub_overflow(a.v_, b.v_, &r)) return poison();
+    if (a.is_poison() || b.is_poison()) return poison();
+    return from_raw(r);
   }
   friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a) { return a.is_poison() ? a : from_raw(-a.v_); }
   friend DEM_FIXED_INLINE constexpr Fixed operator*(Fixed a, Fixed b) {
     using fixed_detail::i128;
     if (a.is_poison() || b.is_poison()) return poison();
+    // p / 2^32 rounded to nearest, ties to even, is floor((p + c) / 2^32) with
+    // c = 2^31 - 1 + (bit 32 of p): with p = q 2^32 + rem, rem + c carries into q when
+    // rem > 2^31, or rem = 2^31 and q odd. Valid for either sign; |p| <= 2^126, so
+    // p + c does not overflow.
     const i128 p = static_cast<i128>(a.v_) * b.v_;
-    i128 q = p >> fixed_detail::kFrac;  // floor
-    const uint64_t rem = static_cast<uint64_t>(p) & (fixed_detail::kOne - 1);
-    // + 1 when rem > 1/2, or rem = 1/2 and q odd (ties to even); valid for either sign.
-    q += static_cast<i128>((rem + (static_cast<uint64_t>(q) & 1u) + (fixed_detail::kOne / 2 - 1)) >> fixed_detail::kFrac);
-    if (q > fixed_detail::kMaxRaw || q < -fixed_detail::kMaxRaw) return poison();
-    return from_raw(static_cast<int64_t>(q));
+    uint64_t lo = static_cast<uint64_t>(p), hi = static_cast<uint64_t>(p >> 64);
+    const uint64_t c = (fixed_detail::kOne / 2 - 1) + ((lo >> fixed_detail::kFrac) & 1u);
+    lo += c;
+    hi += lo < c;
+    // The rounded quotient (hi, lo) >> 32 fits in an int64 iff hi is in [-2^31, 2^31);
+    // its one value outside the range, INT64_MIN, is poison itself.
+    if (static_cast<uint64_t>(static_cast<int64_t>(static_cast<int32_t>(hi))) != hi) return poison();
+    return from_raw(static_cast<int64_t>((hi << (64 - fixed_detail::kFrac)) | (lo >> fixed_detail::kFrac)));
   }
   friend constexpr Fixed operator/(Fixed a, Fixed b) {
     if (a.is_poison() || b.is_poison()) return poison();

@@ -144,9 +144,36 @@ dem_status rebuild_pairs(World<R>& w) {
       const int32_t cx = static_cast<int32_t>(w.cell_of[i] % static_cast<uint32_t>(g.ncx));
       const int32_t cy = static_cast<int32_t>(w.cell_of[i] / static_cast<uint32_t>(g.ncx));
       const uint32_t row = count;
+      // Candidates j > i among the discs of a range of the cell order, appended to the row.
+      auto scan = [&](uint32_t s0, uint32_t s1) -> bool {
+        for (uint32_t s = s0; s < s1; ++s) {
+          const uint32_t j = w.cell_disc[s];
+          if (j <= i) continue;
+          const Body<R>& bj = w.body[j];
+          R dx = bj.x - bi.x;
+          if (w.p.periodic_x) dx = wrap_dx(dx, period, half);
+          const R dy2 = bj.y - bi.y;
+          const R cut = bi.r + bj.r + skin;
+          if (dx * dx + dy2 * dy2 < cut * cut) {
+            if (count >= kMaxPairs) return false;
+            out[count].i = i;
+            out[count].j = j;
+            ++count;
+          }
+        }
+        return true;
+      };
       for (int32_t dy = -1; dy <= 1; ++dy) {
         const int32_t yy = cy + dy;
         if (yy < 0 || yy >= g.ncy) continue;
+        const uint32_t rc = static_cast<uint32_t>(yy) * static_cast<uint32_t>(g.ncx);
+        if (nxoff == 3 && cx > 0 && cx + 1 < g.ncx) {
+          // Cells cx - 1, cx, cx + 1 of a grid row are consecutive in the cell order: their
+          // discs are one range (the set of candidates is the same; the row is sorted).
+          const uint32_t c = rc + static_cast<uint32_t>(cx);
+          if (!scan(start[c - 1], start[c + 2])) return DEM_ERR_CAPACITY;
+          continue;
+        }
         for (int k = 0; k < nxoff; ++k) {
           int32_t xx = cx + xoff[k];
           if (w.p.periodic_x) {
@@ -155,22 +182,8 @@ dem_status rebuild_pairs(World<R>& w) {
           } else if (xx < 0 || xx >= g.ncx) {
             continue;
           }
-          const uint32_t c = static_cast<uint32_t>(xx) + static_cast<uint32_t>(yy) * static_cast<uint32_t>(g.ncx);
-          for (uint32_t s = start[c]; s < start[c + 1]; ++s) {
-            const uint32_t j = w.cell_disc[s];
-            if (j <= i) continue;
-            const Body<R>& bj = w.body[j];
-            R dx = bj.x - bi.x;
-            if (w.p.periodic_x) dx = wrap_dx(dx, period, half);
-            const R dy2 = bj.y - bi.y;
-            const R cut = bi.r + bj.r + skin;
-            if (dx * dx + dy2 * dy2 < cut * cut) {
-              if (count >= kMaxPairs) return DEM_ERR_CAPACITY;
-              out[count].i = i;
-              out[count].j = j;
-              ++count;
-            }
-          }
+          const uint32_t c = static_cast<uint32_t>(xx) + rc;
+          if (!scan(start[c], start[c + 1])) return DEM_ERR_CAPACITY;
         }
       }
       // Sort the row by j (rows are short: the discs of nine cells).

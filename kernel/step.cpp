@@ -11,9 +11,41 @@
 #include "measure.h"
 #include "neighbor.h"
 
+// Where the target has SSE2, the double passes compute in SSE2 lanes (GCC vector
+// extensions and __builtin_ia32_* builtins, no header): the disc-disc pass two pairs at a
+// time (PairPass::two), integrate and finish_pass the x and y of a disc together. Each
+// lane does the IEEE operations of the scalar code on the same operands, so the results
+// are the same bits (checked against -DDEM_PAIR_SIMD=0, the scalar code, which the
+// fixed-point type and other targets use).
+#ifndef DEM_PAIR_SIMD
+#if defined(__SSE2__) && defined(__GNUC__)
+#define DEM_PAIR_SIMD 1
+#else
+#define DEM_PAIR_SIMD 0
+#endif
+#endif
+
 namespace dem {
 
 namespace {
+
+#if DEM_PAIR_SIMD
+typedef double v2d __attribute__((vector_size(16)));
+typedef long long v2l __attribute__((vector_size(16)));
+// Two adjacent doubles (8-byte aligned), as memcpy does it: no alignment or aliasing
+// assumption.
+inline v2d load2(const double* p) {
+  v2d v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store2(double* p, v2d v) { __builtin_memcpy(p, &v, sizeof v); }
+// load2/store2 take (x, y) and (vx, vy) of a Body and (x, y) of a Vec3 as pairs.
+static_assert(offsetof(Body<double>, y) == offsetof(Body<double>, x) + sizeof(double) &&
+                  offsetof(Body<double>, vy) == offsetof(Body<double>, vx) + sizeof(double) &&
+                  offsetof(Vec3<double>, y) == offsetof(Vec3<double>, x) + sizeof(double),
+              "x, y and vx, vy adjacent");
+#endif
 
 // ---- Step 1: move discs and walls ---------------------------------------------------
 
@@ -33,6 +65,45 @@ void integrate(World<R>& w) {
     acc[i] = Vec3<R>{R(0), R(0), R(0), R(0)};  // becomes the force accumulator of step 2
     const R vx0 = b.vx, vy0 = b.vy, w0 = b.w;
     R mx, my;
+#if DEM_PAIR_SIMD
+    if constexpr (Num<R>::kFloatingPoint) {  // (x, y) in two lanes: the same operations
+      const v2d dtv = v2d{dt, dt};
+      const v2d v0 = load2(&b.vx), axy = load2(&a.x);
+      v2d v, m;
+      if constexpr (kEuler) {
+        m = v0 * dtv;
+        w.theta[i] += b.w * dt;
+        v = v0 + axy * dtv;
+        b.w += a.z * dt;
+      } else {
+        v = v0 + axy * dtv;
+        b.w += a.z * dt;
+        m = v * dtv;
+        w.theta[i] += b.w * dt;
+      }
+      store2(&b.vx, v);
+      if (!kUnforced || !w.unforced[i]) {
+        const v2d t = v0 * (v0 + v);
+        lin = lin + (t[0] + t[1]);
+        rot = rot + w0 * (w0 + b.w);
+      }
+      if constexpr (kUnforced) w.unforced[i] = 0;
+      store2(&b.x, load2(&b.x) + m);
+      mx = m[0];
+      my = m[1];
+      w.disp_x[i] += mx;
+      w.disp_y[i] += my;
+      if constexpr (kPeriodic) {
+        if (b.x >= x1) {
+          b.x -= period;
+        } else if (b.x < x0) {
+          b.x += period;
+          if (b.x >= x1) b.x = x0;
+        }
+      }
+      continue;
+    }
+#endif
     if constexpr (kEuler) {  // eq (2) as printed: positions move with the old velocity
       mx = b.vx * dt;
       my = b.vy * dt;
@@ -104,20 +175,28 @@ struct PassCounts {
   R plastic_dd = R(0), plastic_dw = R(0);  // friction dissipation of this step
 };
 
+// The disc-disc pass. One near pair's contact (eqs 4-9) is PairPass::one; the forces
+// are added to f[i] and f[j] pair by pair in list order.
 template <class R, bool kPeriodic, int kLaw, int kLever>
-void pair_pass(World<R>& w, PassCounts<R>* pc) {
-  const R dt = w.p.dt, cn = w.p.cn, cs = w.p.cs, ck = w.p.ck, inv_cs = w.p.inv_cs;
-  const R period = w.p.period, half = period * Num<R>::from_ratio(1, 2);
-  const PairIJ* pairs = w.pairs[w.cur];
-  R* pfs = w.pair_fs[w.cur];
-  R* pdiss = w.pair_diss[w.cur];
-  uint8_t* flags = w.pair_flags[w.cur];
-  R plastic = R(0);
-  const Body<R>* body = w.body;
-  Vec3<R>* f = w.acc;
-  uint32_t contacts = 0, sliding = 0;
-  bool deep = false;
-  for (uint32_t k = 0, np = w.np; k < np; ++k) {
+struct PairPass {
+  R dt, cn, cs, ck, inv_cs, period, half;
+  const PairIJ* pairs;
+  R* pfs;
+  R* pdiss;
+  uint8_t* flags;
+  const Body<R>* body;
+  Vec3<R>* f;
+  R plastic;
+  uint32_t contacts, sliding;
+  bool deep;
+
+  explicit PairPass(World<R>& w)
+      : dt(w.p.dt), cn(w.p.cn), cs(w.p.cs), ck(w.p.ck), inv_cs(w.p.inv_cs), period(w.p.period),
+        half(w.p.period * Num<R>::from_ratio(1, 2)), pairs(w.pairs[w.cur]), pfs(w.pair_fs[w.cur]),
+        pdiss(w.pair_diss[w.cur]), flags(w.pair_flags[w.cur]), body(w.body), f(w.acc), plastic(R(0)),
+        contacts(0), sliding(0), deep(false) {}
+
+  __attribute__((always_inline)) inline void one(uint32_t k) {
     const uint32_t i = pairs[k].i, j = pairs[k].j;
     const Body<R>& a = body[i];
     const Body<R>& b = body[j];
@@ -130,7 +209,7 @@ void pair_pass(World<R>& w, PassCounts<R>* pc) {
       pfs[k] = R(0);
       pdiss[k] = R(0);
       flags[k] = 0;
-      continue;
+      return;
     }
     R d, nx, ny;
     if (d2 > R(0)) {
@@ -154,6 +233,14 @@ void pair_pass(World<R>& w, PassCounts<R>* pc) {
     R work = R(0);
     const R fs = tangential_force(pfs[k], vt, dt, cs, inv_cs, ck * fn, &slide, &work);
     pfs[k] = fs;
+    // Force on j: fn n - fs t; on i the opposite, -fn n + fs t.
+    const R gx = fn * nx + fs * ny;
+    const R gy = fn * ny - fs * nx;
+    scatter(k, i, j, slide, work, gx, gy, ai * fs, aj * fs);
+  }
+
+  __attribute__((always_inline)) inline void scatter(uint32_t k, uint32_t i, uint32_t j, bool slide, R work, R gx,
+                                                     R gy, R ti, R tj) {
     flags[k] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
     ++contacts;
     if (slide) {
@@ -161,20 +248,146 @@ void pair_pass(World<R>& w, PassCounts<R>* pc) {
       pdiss[k] = pdiss[k] + work;
       plastic = plastic + work;
     }
-    // Force on j: fn n - fs t; on i the opposite, -fn n + fs t.
-    const R gx = fn * nx + fs * ny;
-    const R gy = fn * ny - fs * nx;
     f[i].x -= gx;
     f[i].y -= gy;
-    f[i].z += ai * fs;
+    f[i].z += ti;
     f[j].x += gx;
     f[j].y += gy;
-    f[j].z += aj * fs;
+    f[j].z += tj;
   }
-  pc->contacts = contacts;
-  pc->sliding += sliding;
-  pc->deep |= deep;
-  pc->plastic_dd = plastic;
+
+#if DEM_PAIR_SIMD
+  v2l deepv = v2l{0, 0};  // lanes of two() that were deep; folded into deep by finish()
+  void finish() { deep |= __builtin_ia32_movmskpd((v2d)deepv) != 0; }
+
+  // Two pairs k, k + 1 at once: their geometry and contact law lane by lane (each lane
+  // the same IEEE operations on the same operands as one(), so the same bits), then the
+  // forces added scalar, pair k first. Pairs that are apart or have coincident centres
+  // go through one().
+  __attribute__((always_inline)) inline void two(uint32_t k) {
+    const uint32_t i0 = pairs[k].i, j0 = pairs[k].j, i1 = pairs[k + 1].i, j1 = pairs[k + 1].j;
+    const Body<R>& a0 = body[i0];
+    const Body<R>& b0 = body[j0];
+    const Body<R>& a1 = body[i1];
+    const Body<R>& b1 = body[j1];
+    v2d dx = v2d{b0.x, b1.x} - v2d{a0.x, a1.x};
+    if constexpr (kPeriodic) {  // wrap_dx lane by lane: dx - period, dx - (-period) = dx + period, or dx - 0 = dx
+      const v2d pv = v2d{period, period};
+      const v2l up = dx > v2d{half, half}, down = dx < v2d{-half, -half};
+      dx = dx - (v2d)((up & (v2l)pv) | (down & (v2l)(-pv)));
+    }
+    const v2d dy = v2d{b0.y, b1.y} - v2d{a0.y, a1.y};
+    const v2d ar = v2d{a0.r, a1.r}, br = v2d{b0.r, b1.r};
+    const v2d rs = ar + br;
+    const v2d d2 = dx * dx + dy * dy;
+    const v2l touch = d2 < rs * rs;
+    const int tm = __builtin_ia32_movmskpd((v2d)touch);
+    if (tm == 0) {  // both apart
+      pfs[k] = pfs[k + 1] = R(0);
+      pdiss[k] = pdiss[k + 1] = R(0);
+      flags[k] = flags[k + 1] = 0;
+      return;
+    }
+    if (__builtin_ia32_movmskpd((v2d)(touch & ~(d2 > v2d{0.0, 0.0})))) {  // coincident centres
+      one(k);
+      one(k + 1);
+      return;
+    }
+    // A lane that is apart is computed too (d2 > 0, finite or not: no trap) and ignored.
+    const v2d d = __builtin_ia32_sqrtpd(d2);
+    const v2d inv = v2d{1.0, 1.0} / d;
+    const v2d nx = dx * inv, ny = dy * inv;
+    const v2d h = rs - d;
+    deepv |= (h > __builtin_ia32_minpd(br, ar)) & touch;  // minpd(b.r, a.r) is num_min(a.r, b.r)
+    v2d fn;
+    if constexpr (kLaw == DEM_NORMAL_HERTZ) fn = v2d{cn, cn} * h * __builtin_ia32_sqrtpd(h);
+    else fn = v2d{cn, cn} * h;
+    v2d ai = ar, aj = br;
+    if constexpr (kLever == DEM_LEVER_CONTACT) {
+      const v2d hh = h * v2d{0.5, 0.5};
+      ai = ar - hh;
+      aj = br - hh;
+    }
+    const v2d dvx = v2d{a0.vx, a1.vx} - v2d{b0.vx, b1.vx}, dvy = v2d{a0.vy, a1.vy} - v2d{b0.vy, b1.vy};
+    const v2d vt = (dvy * nx - dvx * ny) + v2d{a0.w, a1.w} * ai + v2d{b0.w, b1.w} * aj;
+    // tangential_force, lane by lane.
+    const v2d cap = v2d{ck, ck} * fn;
+    const v2d dd = v2d{dt, dt} * vt;
+    const v2d trial = v2d{pfs[k], pfs[k + 1]} - v2d{cs, cs} * dd;
+    const v2l sign = v2l{(long long)0x8000000000000000ull, (long long)0x8000000000000000ull};
+    const v2d mag = (v2d)((v2l)trial & ~sign);
+    const v2l stick = mag <= cap;
+    const v2l neg = trial < v2d{0.0, 0.0};
+    const v2d capped = (v2d)((v2l)cap ^ (neg & sign));  // trial < 0 ? -cap : cap
+    const v2d fs = (v2d)((stick & (v2l)trial) | (~stick & (v2l)capped));
+    const v2d work = cap * (mag - cap) * v2d{inv_cs, inv_cs};  // used for sliding lanes only
+    const v2d gx = fn * nx + fs * ny;
+    const v2d gy = fn * ny - fs * nx;
+    const v2d ti = ai * fs, tj = aj * fs;
+    const int st = __builtin_ia32_movmskpd((v2d)stick);
+    if (tm & 1) {
+      pfs[k] = fs[0];
+      scatter(k, i0, j0, !(st & 1), work[0], gx[0], gy[0], ti[0], tj[0]);
+    } else {
+      pfs[k] = R(0);
+      pdiss[k] = R(0);
+      flags[k] = 0;
+    }
+    if (tm & 2) {
+      pfs[k + 1] = fs[1];
+      scatter(k + 1, i1, j1, !(st & 2), work[1], gx[1], gy[1], ti[1], tj[1]);
+    } else {
+      pfs[k + 1] = R(0);
+      pdiss[k + 1] = R(0);
+      flags[k + 1] = 0;
+    }
+  }
+#endif
+};
+
+// kPrefetch: in a large world the discs j of the pairs kAhead further on are fetched
+// ahead (the i come in increasing order, the j are scattered; past about 1e4 discs, 96
+// bytes each, they no longer fit in a 1 MB L2). Measured: -12% per step at 1e5 discs,
+// neutral at 1e4; in a small world it only adds instructions, so it is a separate loop.
+template <class R, bool kPeriodic, int kLaw, int kLever, bool kPrefetch>
+__attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc) {
+  PairPass<R, kPeriodic, kLaw, kLever> pp(w);
+  uint32_t k = 0;
+  const uint32_t np = w.np;
+#if DEM_PAIR_SIMD
+  if constexpr (Num<R>::kFloatingPoint) {
+    constexpr uint32_t kAhead = 16;
+    if constexpr (kPrefetch) {
+      const PairIJ* pairs = pp.pairs;
+      const Body<R>* body = pp.body;
+      const Vec3<R>* f = pp.f;
+      for (; k + kAhead + 1 < np; k += 2) {
+        const uint32_t j0 = pairs[k + kAhead].j, j1 = pairs[k + kAhead + 1].j;
+        __builtin_prefetch(&body[j0]);
+        __builtin_prefetch(&f[j0], 1);
+        __builtin_prefetch(&body[j1]);
+        __builtin_prefetch(&f[j1], 1);
+        pp.two(k);
+      }
+    }
+    for (; k + 1 < np; k += 2) pp.two(k);
+    pp.finish();
+  }
+#endif
+  for (; k < np; ++k) pp.one(k);
+  pc->contacts = pp.contacts;
+  pc->sliding += pp.sliding;
+  pc->deep |= pp.deep;
+  pc->plastic_dd = pp.plastic;
+}
+
+template <class R, bool kPeriodic, int kLaw, int kLever>
+void pair_pass(World<R>& w, PassCounts<R>* pc) {
+  constexpr uint32_t kPrefetchDiscs = 8192;
+  if (DEM_PAIR_SIMD && Num<R>::kFloatingPoint && w.n >= kPrefetchDiscs)
+    pair_loop<R, kPeriodic, kLaw, kLever, true>(w, pc);
+  else
+    pair_loop<R, kPeriodic, kLaw, kLever, false>(w, pc);
 }
 
 // One disc-wall contact. The wall's inward normal is -n; n points from the disc to the
@@ -268,6 +481,25 @@ bool finish_pass(World<R>& w) {
   for (uint32_t i = 0, n = w.n; i < n; ++i) {
     const Body<R>& b = w.body[i];
     Vec3<R>& a = w.acc[i];
+#if DEM_PAIR_SIMD
+    if constexpr (Num<R>::kFloatingPoint) {  // (x, y) in two lanes: the same operations
+      const v2d vxy = load2(&b.vx);
+      const v2d axy = (load2(&a.x) - v2d{cv, cv} * vxy) * v2d{w.inv_mass[i], w.inv_mass[i]};
+      a.z = (a.z - cvr * b.w) * w.inv_inertia[i];
+      store2(&a.x, axy);
+      const v2d dtv = v2d{dt, dt};
+      v2d m;
+      if constexpr (kEuler) m = vxy * dtv;
+      else m = (vxy + axy * dtv) * dtv;
+      const v2d pxy = v2d{w.disp_x[i], w.disp_y[i]} + m;
+      const v2d q = pxy * pxy;
+      const R p2 = q[0] + q[1];
+      ok &= (p2 < huge) & (Num<R>::abs(b.w) < huge);
+      pred = num_max(pred, p2);
+      if constexpr (kRest) speed2 = num_max(speed2, disc_speed2(b));
+      continue;
+    }
+#endif
     const R fx = a.x - cv * b.vx;
     const R fy = a.y - cv * b.vy;
     const R tq = a.z - cvr * b.w;

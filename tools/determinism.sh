@@ -14,7 +14,8 @@
 #     in its state_hash column, and with the same output, byte for byte, as the first
 #     build (time series, discs, stress and contacts files).
 # The "caps" build has other capacities and runs with another cell size and skin, the
-# "tiny" one has capacities just large enough (the hashes must not depend on them). Rows marked "must differ" are controls built with
+# "tiny" one has capacities just large enough (the hashes must not depend on them); the
+# "scalar" one turns off the SSE2 lanes of the double passes (DEM_PAIR_SIMD=0, kernel/step.cpp). Rows marked "must differ" are controls built with
 # flags the contract excludes: they pass when their double hashes do NOT match (C example
 # only) while their fixed-point hashes still do (integer arithmetic does not care).
 #
@@ -43,6 +44,7 @@ CONFIGS=(
   "gcc-O3-native|g++|gcc|-O3 -march=native|||full"
   "caps|g++|gcc|-O2|$CAPS|DEM_GOLDEN_CELL_SIZE=5.0 DEM_GOLDEN_SKIN=0.5|full"
   "tiny|clang++|clang|-O2|$TINY||full"
+  "scalar|g++|gcc|-O2|-DDEM_PAIR_SIMD=0||full"
   "gcc-fma|g++|gcc|-O2|-mfma -ffp-contract=fast||differ"
   "gcc-fast-math|g++|gcc|-O2|-ffast-math||differ"
 )
@@ -117,7 +119,14 @@ for c in "${CONFIGS[@]}"; do
     # shellcheck disable=SC2086
     if "$dir/demsim" run $keys discs="$cdir/discs.csv" stress="$cdir/stress.csv" \
       contacts="$cdir/contacts.csv" >"$cdir/series.csv" 2>>"$log"; then
-      sum=$(cd "$cdir" && cat series.csv discs.csv stress.csv contacts.csv | md5sum | cut -c1-32)
+      # And the paths the golden cases do not take (periodic x, Hertz, contact lever,
+      # polydisperse discs, the literal Euler scheme), byte for byte across the builds.
+      # shellcheck disable=SC2086
+      "$dir/demsim" run $keys periodic_x=1 normal_law=hertz lever=contact radius_dist=lognormal r_sigma=0.2 \
+        density=0.3183098861837907 U=0.5 >"$cdir/other.csv" 2>>"$log" || echo "demsim other paths: failed" >>"$cdir/other.csv"
+      # shellcheck disable=SC2086
+      "$dir/demsim" run $keys integrator=euler shear_time=0.5 >"$cdir/euler.csv" 2>>"$log" || true
+      sum=$(cd "$cdir" && cat series.csv discs.csv stress.csv contacts.csv other.csv euler.csv | md5sum | cut -c1-32)
       echo "demsim output md5 $sum" >>"$log"
       # Its state_hash column at the golden steps (the default run is the U = 5 case).
       awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "state_hash") c = i; next }

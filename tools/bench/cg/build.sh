@@ -1,0 +1,6 @@
+#!/bin/sh
+# build.sh BUILD_DIR: tools/bench/cg/cg_step against BUILD_DIR/libdem.a -> BUILD_DIR/cg_step
+set -e
+B=${1:-build}
+cd "$(dirname "$0")/../../.."
+g++ -std=c++17 -O2 -ffp-contract=off -Ikernel/include -Ikernel tools/bench/cg/cg_step.cpp tools/bench/bench_prep.cpp "$B/libdem.a" -o "$B/cg_step"
