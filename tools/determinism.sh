@@ -120,9 +120,10 @@ for c in "${CONFIGS[@]}"; do
     if "$dir/demsim" run $keys discs="$cdir/discs.csv" stress="$cdir/stress.csv" \
       contacts="$cdir/contacts.csv" >"$cdir/series.csv" 2>>"$log"; then
       # And the paths the golden cases do not take (periodic x, Hertz, contact lever,
-      # polydisperse discs, the literal Euler scheme), byte for byte across the builds.
+      # polydisperse discs, the literal Euler scheme), byte for byte across the builds (62
+      # discs with r_sigma 0.05: the "tiny" build holds 64).
       # shellcheck disable=SC2086
-      "$dir/demsim" run $keys periodic_x=1 normal_law=hertz lever=contact radius_dist=lognormal r_sigma=0.2 \
+      "$dir/demsim" run $keys periodic_x=1 normal_law=hertz lever=contact radius_dist=lognormal r_sigma=0.05 \
         density=0.3183098861837907 U=0.5 >"$cdir/other.csv" 2>>"$log" || echo "demsim other paths: failed" >>"$cdir/other.csv"
       # shellcheck disable=SC2086
       "$dir/demsim" run $keys integrator=euler shear_time=0.5 >"$cdir/euler.csv" 2>>"$log" || true
