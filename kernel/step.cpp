@@ -59,6 +59,20 @@ void integrate(World<R>& w) {
   const R x0 = w.walls[DEM_WALL_LEFT].pos, x1 = w.walls[DEM_WALL_RIGHT].pos, period = w.p.period;
   Body<R>* body = w.body;
   Vec3<R>* acc = w.acc;
+  // Every disc's move (b already moved by (mx, my)) ends here: its displacement since
+  // the last rebuild, and the periodic wrap back into [x0, x1).
+  auto end_move = [&](Body<R>& b, uint32_t i, R mx, R my) {
+    w.disp_x[i] += mx;
+    w.disp_y[i] += my;
+    if constexpr (kPeriodic) {
+      if (b.x >= x1) {
+        b.x -= period;
+      } else if (b.x < x0) {
+        b.x += period;
+        if (b.x >= x1) b.x = x0;  // -tiny + period rounds to period: same point, kept in range
+      }
+    }
+  };
   for (uint32_t i = 0, n = w.n; i < n; ++i) {
     Body<R>& b = body[i];
     const Vec3<R> a = acc[i];
@@ -89,18 +103,7 @@ void integrate(World<R>& w) {
       }
       if constexpr (kUnforced) w.unforced[i] = 0;
       store2(&b.x, load2(&b.x) + m);
-      mx = m[0];
-      my = m[1];
-      w.disp_x[i] += mx;
-      w.disp_y[i] += my;
-      if constexpr (kPeriodic) {
-        if (b.x >= x1) {
-          b.x -= period;
-        } else if (b.x < x0) {
-          b.x += period;
-          if (b.x >= x1) b.x = x0;
-        }
-      }
+      end_move(b, i, m[0], m[1]);
       continue;
     }
 #endif
@@ -126,16 +129,7 @@ void integrate(World<R>& w) {
     if constexpr (kUnforced) w.unforced[i] = 0;
     b.x += mx;
     b.y += my;
-    w.disp_x[i] += mx;
-    w.disp_y[i] += my;
-    if constexpr (kPeriodic) {
-      if (b.x >= x1) {
-        b.x -= period;
-      } else if (b.x < x0) {
-        b.x += period;
-        if (b.x >= x1) b.x = x0;  // -tiny + period rounds to period: same point, kept in range
-      }
-    }
+    end_move(b, i, mx, my);
   }
   const R half_dt = dt * Num<R>::from_ratio(1, 2);
   w.ledger.step_d_visc = (w.p.cv * lin + w.p.cv_rot * rot) * half_dt;
