@@ -46,11 +46,12 @@
 //
 // Freestanding: only <stdint.h> and the compiler's builtins. 128-bit division is never
 // used (it would call __divti3/__udivti3 in libgcc): the only divisions are inside
-// udiv128_64, the x86-64 128/64 divq instruction at run time on x86-64, elsewhere (and
+// udiv128_64: the x86-64 128/64 divq instruction at run time on x86-64, elsewhere (and
 // in constant evaluation) 64-bit hardware divisions in a two-digit long division
-// (Hacker's Delight, divlu); both give the exact quotient and remainder. Implementation-defined behaviour relied on (GCC and clang both define it so,
-// and C++20 requires it): >> of a negative integer is arithmetic, and conversion of an
-// unsigned to a signed integer is modular.
+// (Hacker's Delight, divlu); both give the exact quotient and remainder (a test checks
+// one against the other). Implementation-defined behaviour relied on (GCC and clang
+// both define it so, and C++20 requires it): >> of a negative integer is arithmetic,
+// and conversion of an unsigned to a signed integer is modular.
 #ifndef DEM_FIXED_H
 #define DEM_FIXED_H
 
