@@ -271,11 +271,11 @@ void reset_caches(World<R>& w) {
   w.epoch = 1;
   w.list_valid = 0;
   w.skin_used = w.p.skin;
-  w.rebuild_limit2 = R(0);
-  w.pred_disp2 = R(0);
+  w.rebuild_limit = R(0);
+  w.travel = R(0);
+  w.next_move = R(0);
   w.n_rebuilds = 0;
   w.max_speed2 = R(0);
-  for (uint32_t i = 0; i < w.n; ++i) w.disp_x[i] = w.disp_y[i] = R(0);
 }
 
 // One size for every number type (dem_world_size), so a caller need not know the

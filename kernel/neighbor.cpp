@@ -228,14 +228,10 @@ dem_status rebuild_pairs(World<R>& w) {
   // Success: swap the new list in and restart the displacement bookkeeping.
   w.cur = nb;
   w.np = count;
-  for (uint32_t i = 0; i < n; ++i) {
-    w.disp_x[i] = R(0);
-    w.disp_y[i] = R(0);
-  }
   w.skin_used = skin;
-  const R lim = skin * Num<R>::from_ratio(999, 2000);
-  w.rebuild_limit2 = lim * lim;
-  w.pred_disp2 = max_step2;
+  w.rebuild_limit = skin * Num<R>::from_ratio(999, 2000);
+  w.travel = R(0);
+  w.next_move = Num<R>::sqrt(max_step2);
   w.list_valid = 1;
   return DEM_OK;
 }

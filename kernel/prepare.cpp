@@ -39,8 +39,6 @@ void disc_init(World<R>& w, uint32_t i, R x, R y, R r, R m, R inertia) {
   w.inertia[i] = inertia;
   w.inv_mass[i] = Num<R>::from_int(1) / m;
   w.inv_inertia[i] = Num<R>::from_int(1) / inertia;
-  w.disp_x[i] = R(0);
-  w.disp_y[i] = R(0);
   for (int k = 0; k < kWalls; ++k) {
     w.wall_fs[i][k] = R(0);
     w.wall_diss[i][k] = R(0);
@@ -102,7 +100,7 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
     nxoff = 2;
   }
 
-  // Accepted centres go to the scratch columns disp_x/disp_y beyond n, their radii to
+  // Accepted centres go to the scratch columns rsa_x/rsa_y beyond n, their radii to
   // mass[] beyond n (not state yet).
   Rng rng = w.rng;
   uint32_t added = 0, failures = 0;
@@ -129,8 +127,8 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
           }
           for (uint32_t j = head[static_cast<uint32_t>(xx) + static_cast<uint32_t>(yy) * static_cast<uint32_t>(ncx)];
                j != kNone; j = next[j]) {
-            const R xj = j < n0 ? w.body[j].x : w.disp_x[j];
-            const R yj = j < n0 ? w.body[j].y : w.disp_y[j];
+            const R xj = j < n0 ? w.body[j].x : w.rsa_x[j];
+            const R yj = j < n0 ? w.body[j].y : w.rsa_y[j];
             const R rj = j < n0 ? w.body[j].r : w.mass[j];
             R dx = xj - x;
             if (per) dx = wrap_dx(dx, period, half);
@@ -150,8 +148,8 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
     }
     if (n0 + added >= kMaxDiscs) return DEM_ERR_CAPACITY;  // nothing committed yet
     const uint32_t id = n0 + added;
-    w.disp_x[id] = x;
-    w.disp_y[id] = y;
+    w.rsa_x[id] = x;
+    w.rsa_y[id] = y;
     w.mass[id] = r;
     insert(id, x, y);
     ++added;
@@ -169,7 +167,7 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
   uint32_t* order = w.cell_of;     // order[k]: index (offset from n0) of the k-th disc
   for (int32_t b = 0; b <= nbands; ++b) count[b] = 0;
   for (uint32_t k = 0; k < added; ++k) {
-    const int32_t b = rsa_cell(w.disp_y[n0 + k], y0, inv_band, nbands);
+    const int32_t b = rsa_cell(w.rsa_y[n0 + k], y0, inv_band, nbands);
     w.cell_disc[n0 + k] = static_cast<uint32_t>(b);
     ++count[b + 1];
   }
@@ -180,9 +178,9 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
     const uint32_t hi = count[b];
     for (uint32_t a = lo + 1; a < hi; ++a) {
       const uint32_t key = order[a];
-      const R kx = w.disp_x[n0 + key];
+      const R kx = w.rsa_x[n0 + key];
       uint32_t q = a;
-      while (q > lo && w.disp_x[n0 + order[q - 1]] > kx) {
+      while (q > lo && w.rsa_x[n0 + order[q - 1]] > kx) {
         order[q] = order[q - 1];
         --q;
       }
@@ -195,8 +193,8 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
   R r_added = R(0);
   for (uint32_t k = 0; k < added; ++k) {
     const uint32_t src = n0 + order[k];
-    w.body[n0 + k].x = w.disp_x[src];
-    w.body[n0 + k].y = w.disp_y[src];
+    w.body[n0 + k].x = w.rsa_x[src];
+    w.body[n0 + k].y = w.rsa_y[src];
     w.body[n0 + k].r = w.mass[src];
     r_added = num_max(r_added, w.mass[src]);
   }

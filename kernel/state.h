@@ -7,7 +7,7 @@
 // and every disc-disc contact with history (pairs touching at the last force pass, or
 // with a non-zero tangential force or dissipation), in (i, j) order.
 // Not in the state: the near-pair list beyond those contacts, the skin actually used,
-// displacements since the last rebuild, the cell grid (all caches: results never
+// the travel bound since the last rebuild, the cell grid (all caches: results never
 // depend on them), and the cursor epoch.
 // Per-contact dissipation counters are saved in snapshots but not hashed: a caller may
 // reset them (dem_reset_contact_dissipation) without changing the physics.

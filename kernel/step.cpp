@@ -59,11 +59,8 @@ void integrate(World<R>& w) {
   const R x0 = w.walls[DEM_WALL_LEFT].pos, x1 = w.walls[DEM_WALL_RIGHT].pos, period = w.p.period;
   Body<R>* body = w.body;
   Vec3<R>* acc = w.acc;
-  // Every disc's move (b already moved by (mx, my)) ends here: its displacement since
-  // the last rebuild, and the periodic wrap back into [x0, x1).
-  auto end_move = [&](Body<R>& b, uint32_t i, R mx, R my) {
-    w.disp_x[i] += mx;
-    w.disp_y[i] += my;
+  // Every disc's move ends here: the periodic wrap back into [x0, x1).
+  auto end_move = [&](Body<R>& b) {
     if constexpr (kPeriodic) {
       if (b.x >= x1) {
         b.x -= period;
@@ -103,7 +100,7 @@ void integrate(World<R>& w) {
       }
       if constexpr (kUnforced) w.unforced[i] = 0;
       store2(&b.x, load2(&b.x) + m);
-      end_move(b, i, m[0], m[1]);
+      end_move(b);
       continue;
     }
 #endif
@@ -129,7 +126,7 @@ void integrate(World<R>& w) {
     if constexpr (kUnforced) w.unforced[i] = 0;
     b.x += mx;
     b.y += my;
-    end_move(b, i, mx, my);
+    end_move(b);
   }
   const R half_dt = dt * Num<R>::from_ratio(1, 2);
   w.ledger.step_d_visc = (w.p.cv * lin + w.p.cv_rot * rot) * half_dt;
@@ -465,8 +462,8 @@ void wall_pass(World<R>& w, PassCounts<R>* pc) {
 }
 
 // Viscous terms (eq 10), accelerations (eqs 13-14), and what the next step needs to
-// know: the largest predicted displacement since the last rebuild, and the largest
-// speed (rest criterion). Returns false when the state is no longer finite.
+// know: the largest move of the coming step (the list's travel bound, world_step), and
+// the largest speed (rest criterion). Returns false when the state is no longer finite.
 template <class R, bool kEuler, bool kRest>
 bool finish_pass(World<R>& w) {
   const R dt = w.p.dt, cv = w.p.cv, cvr = w.p.cv_rot, huge = Num<R>::huge();
@@ -485,8 +482,7 @@ bool finish_pass(World<R>& w) {
       v2d m;
       if constexpr (kEuler) m = vxy * dtv;
       else m = (vxy + axy * dtv) * dtv;
-      const v2d pxy = v2d{w.disp_x[i], w.disp_y[i]} + m;
-      const v2d q = pxy * pxy;
+      const v2d q = m * m;
       const R p2 = q[0] + q[1];
       ok &= (p2 < huge) & (Num<R>::abs(b.w) < huge);
       pred = num_max(pred, p2);
@@ -508,14 +504,13 @@ bool finish_pass(World<R>& w) {
       mx = (b.vx + a.x * dt) * dt;
       my = (b.vy + a.y * dt) * dt;
     }
-    const R px = w.disp_x[i] + mx, py = w.disp_y[i] + my;
-    const R p2 = px * px + py * py;
+    const R p2 = mx * mx + my * my;
     // NaN and infinities fail the bounds (p2 carries v and a; a.z reaches w next step).
     ok &= (p2 < huge) & (Num<R>::abs(b.w) < huge);
     pred = num_max(pred, p2);
     if constexpr (kRest) speed2 = num_max(speed2, disc_speed2(b));
   }
-  w.pred_disp2 = pred;
+  w.next_move = Num<R>::sqrt(pred);
   if constexpr (kRest) w.max_speed2 = speed2;
   return ok;
 }
@@ -633,7 +628,10 @@ bool walls_moved(const World<R>& w) {
 template <class R>
 dem_status world_step(World<R>& w) {
   if (w.halted != DEM_OK) return w.halted;
-  if (!w.list_valid || !(w.pred_disp2 < w.rebuild_limit2) || walls_moved(w)) {
+  // The list holds every pair closer than r_i + r_j + skin at the rebuild; it stays
+  // complete while no disc has moved half the skin (travel bounds every disc's
+  // displacement: the sum of each step's largest move).
+  if (!w.list_valid || !(w.travel + w.next_move < w.rebuild_limit) || walls_moved(w)) {
     const dem_status s = rebuild_pairs(w);
     if (s != DEM_OK) return s;
     ++w.n_rebuilds;  // counted here: a reader's rebuild of a stale list is not a step's
@@ -649,6 +647,7 @@ dem_status world_step(World<R>& w) {
   } else {
     euler ? integrate<R, true, false, false>(w) : integrate<R, false, false, false>(w);
   }
+  w.travel = w.travel + w.next_move;
   move_walls(w);
   ++w.step;
   ++w.epoch;

@@ -111,8 +111,10 @@ struct World {
   uint8_t list_valid;          // 0: rebuild before the next step
   uint8_t any_unforced;        // some disc has unforced[i] = 1
   R skin_used;                 // skin of the current list (>= p.skin)
-  R rebuild_limit2;            // rebuild when predicted displacement^2 reaches this
-  R pred_disp2;                // max over discs of |displacement after next move|^2
+  R rebuild_limit;             // rebuild before travel + next_move reaches this
+  R travel;                    // >= every disc's displacement since the last rebuild: the
+                               // sum over the steps since of each step's largest move
+  R next_move;                 // largest move of any disc in the coming step
   R wall_at_build[kWalls];     // wall positions at the last rebuild
   uint32_t n_near_wall;        // discs that may touch a wall before the next rebuild:
   uint32_t near_wall[kMaxDiscs];  // their ids, increasing
@@ -132,7 +134,7 @@ struct World {
   Vec3<R> acc[kMaxDiscs];
   R theta[kMaxDiscs];
   R mass[kMaxDiscs], inertia[kMaxDiscs], inv_mass[kMaxDiscs], inv_inertia[kMaxDiscs];
-  R disp_x[kMaxDiscs], disp_y[kMaxDiscs];  // displacement since the last rebuild
+  R rsa_x[kMaxDiscs], rsa_y[kMaxDiscs];    // dem_fill_rsa's scratch (centres not yet added)
   R wall_fs[kMaxDiscs][kWalls];            // tangential history of disc-wall contacts
   R wall_diss[kMaxDiscs][kWalls];          // their plastic work (dem_contact.dissipation)
   uint8_t wall_mask[kMaxDiscs];            // bit k: touching wall k; bit 4+k: sliding on it
