@@ -244,7 +244,7 @@ void write_disc(World<R>& w, uint32_t id, const DiscIn<R>& d) {
     w.wall_mask[id] = keep_mask;
   }
   w.r_bound = num_max(w.r_bound, d.c.r);
-  w.theta[id] = d.theta;
+  w.acc[id].theta = d.theta;
   w.body[id].vx = d.vx;
   w.body[id].vy = d.vy;
   w.body[id].w = d.omega;
@@ -524,7 +524,7 @@ dem_status dem_get_disc(const dem_world* h, uint32_t id, dem_disc_state* out) {
     const auto& b = w.body[id];
     out->x = to_d(b.x);
     out->y = to_d(b.y);
-    out->theta = to_d(w.theta[id]);
+    out->theta = to_d(w.acc[id].theta);
     out->vx = to_d(b.vx);
     out->vy = to_d(b.vy);
     out->omega = to_d(b.w);

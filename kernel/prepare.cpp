@@ -33,12 +33,11 @@ void disc_init(World<R>& w, uint32_t i, R x, R y, R r, R m, R inertia) {
   b.vy = R(0);
   b.w = R(0);
   b.r = r;
-  w.acc[i] = Vec3<R>{R(0), R(0), R(0), R(0)};
-  w.theta[i] = R(0);
+  b.inv_mass = Num<R>::from_int(1) / m;
+  b.inv_inertia = Num<R>::from_int(1) / inertia;
+  w.acc[i] = Vec3<R>{R(0), R(0), R(0), R(0)};  // and theta = 0
   w.mass[i] = m;
   w.inertia[i] = inertia;
-  w.inv_mass[i] = Num<R>::from_int(1) / m;
-  w.inv_inertia[i] = Num<R>::from_int(1) / inertia;
   for (int k = 0; k < kWalls; ++k) {
     w.wall_fs[i][k] = R(0);
     w.wall_diss[i][k] = R(0);

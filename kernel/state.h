@@ -167,11 +167,11 @@ void visit_state(World<R>& w, V& v) {
     v.real(w.acc[i].x);
     v.real(w.acc[i].y);
     v.real(w.acc[i].z);
-    v.real(w.theta[i]);
+    v.real(w.acc[i].theta);
     v.real(w.mass[i]);
     v.real(w.inertia[i]);
-    v.real(w.inv_mass[i]);
-    v.real(w.inv_inertia[i]);
+    v.real(b.inv_mass);
+    v.real(b.inv_inertia);
     for (int k = 0; k < kWalls; ++k) v.real(w.wall_fs[i][k]);
     for (int k = 0; k < kWalls; ++k) v.measure(w.wall_diss[i][k]);
     v.u8(w.wall_mask[i]);

@@ -73,7 +73,7 @@ void integrate(World<R>& w) {
   for (uint32_t i = 0, n = w.n; i < n; ++i) {
     Body<R>& b = body[i];
     const Vec3<R> a = acc[i];
-    acc[i] = Vec3<R>{R(0), R(0), R(0), R(0)};  // becomes the force accumulator of step 2
+    R theta = a.theta;
     const R vx0 = b.vx, vy0 = b.vy, w0 = b.w;
     R mx, my;
 #if DEM_PAIR_SIMD
@@ -83,15 +83,16 @@ void integrate(World<R>& w) {
       v2d v, m;
       if constexpr (kEuler) {
         m = v0 * dtv;
-        w.theta[i] += b.w * dt;
+        theta += b.w * dt;
         v = v0 + axy * dtv;
         b.w += a.z * dt;
       } else {
         v = v0 + axy * dtv;
         b.w += a.z * dt;
         m = v * dtv;
-        w.theta[i] += b.w * dt;
+        theta += b.w * dt;
       }
+      acc[i] = Vec3<R>{R(0), R(0), R(0), theta};  // x, y, z: the force accumulator of step 2
       store2(&b.vx, v);
       if (!kUnforced || !w.unforced[i]) {
         const v2d t = v0 * (v0 + v);
@@ -107,7 +108,7 @@ void integrate(World<R>& w) {
     if constexpr (kEuler) {  // eq (2) as printed: positions move with the old velocity
       mx = b.vx * dt;
       my = b.vy * dt;
-      w.theta[i] += b.w * dt;
+      theta += b.w * dt;
       b.vx += a.x * dt;
       b.vy += a.y * dt;
       b.w += a.z * dt;
@@ -117,8 +118,9 @@ void integrate(World<R>& w) {
       b.w += a.z * dt;
       mx = b.vx * dt;
       my = b.vy * dt;
-      w.theta[i] += b.w * dt;
+      theta += b.w * dt;
     }
+    acc[i] = Vec3<R>{R(0), R(0), R(0), theta};  // x, y, z: the force accumulator of step 2
     if (!kUnforced || !w.unforced[i]) {  // a disc added since the last force pass had no
       lin = lin + (vx0 * (vx0 + b.vx) + vy0 * (vy0 + b.vy));  // viscous force in its a
       rot = rot + w0 * (w0 + b.w);
@@ -475,8 +477,8 @@ bool finish_pass(World<R>& w) {
 #if DEM_PAIR_SIMD
     if constexpr (Num<R>::kFloatingPoint) {  // (x, y) in two lanes: the same operations
       const v2d vxy = load2(&b.vx);
-      const v2d axy = (load2(&a.x) - v2d{cv, cv} * vxy) * v2d{w.inv_mass[i], w.inv_mass[i]};
-      a.z = (a.z - cvr * b.w) * w.inv_inertia[i];
+      const v2d axy = (load2(&a.x) - v2d{cv, cv} * vxy) * v2d{b.inv_mass, b.inv_mass};
+      a.z = (a.z - cvr * b.w) * b.inv_inertia;
       store2(&a.x, axy);
       const v2d dtv = v2d{dt, dt};
       v2d m;
@@ -493,9 +495,9 @@ bool finish_pass(World<R>& w) {
     const R fx = a.x - cv * b.vx;
     const R fy = a.y - cv * b.vy;
     const R tq = a.z - cvr * b.w;
-    a.x = fx * w.inv_mass[i];
-    a.y = fy * w.inv_mass[i];
-    a.z = tq * w.inv_inertia[i];
+    a.x = fx * b.inv_mass;
+    a.y = fy * b.inv_mass;
+    a.z = tq * b.inv_inertia;
     R mx, my;
     if constexpr (kEuler) {
       mx = b.vx * dt;

@@ -4,8 +4,10 @@
 // into itself (buffers are selected by index), so a world is plain data: it can be
 // hashed field by field, snapshotted, or copied with memcpy.
 //
-// Hot data is laid out for the pair loop: the fields a contact reads of a disc sit in
-// one 48-byte Body, and force accumulators in one Vec3 per disc.
+// Hot data is laid out for the passes of a step: what a contact reads of a disc, and
+// the inverse mass and inertia the finishing reads, in one 64-byte Body; the force
+// accumulator (then the acceleration) and the angle, which integrate updates together,
+// in one 32-byte Vec3. Each pass over the discs streams two arrays, not six.
 #ifndef DEM_WORLD_H
 #define DEM_WORLD_H
 
@@ -30,17 +32,17 @@ static_assert(kMaxPairs >= 1 && kMaxPairs < 0x7fffffffu, "DEM_MAX_PAIRS out of r
 static_assert(kMaxCells >= 1 && kMaxCells < 0x7fffffffu, "DEM_MAX_CELLS out of range");
 
 template <class R>
-struct Body {        // what the pair loop reads of a disc
+struct Body {        // 64 bytes: one cache line, and indexing by a shift
   R x, y;            // centre
   R vx, vy, w;       // velocity (half step for central difference), angular velocity
   R r;               // radius
-  R unused[2];       // to 64 bytes: one cache line, and indexing by a shift
+  R inv_mass, inv_inertia;
 };
 
 template <class R>
-struct Vec3 {        // (x, y, rotation): forces during the force pass, then accelerations
-  R x, y, z;
-  R unused;          // to 32 bytes (indexing by a shift); never read
+struct Vec3 {        // 32 bytes
+  R x, y, z;         // (x, y, rotation): forces during the force pass, then accelerations
+  R theta;           // the disc's angle
 };
 
 struct PairIJ {      // a near pair, i < j; the list is sorted by (i, j)
@@ -132,8 +134,7 @@ struct World {
   // Per disc.
   Body<R> body[kMaxDiscs];
   Vec3<R> acc[kMaxDiscs];
-  R theta[kMaxDiscs];
-  R mass[kMaxDiscs], inertia[kMaxDiscs], inv_mass[kMaxDiscs], inv_inertia[kMaxDiscs];
+  R mass[kMaxDiscs], inertia[kMaxDiscs];
   R rsa_x[kMaxDiscs], rsa_y[kMaxDiscs];    // dem_fill_rsa's scratch (centres not yet added)
   R wall_fs[kMaxDiscs][kWalls];            // tangential history of disc-wall contacts
   R wall_diss[kMaxDiscs][kWalls];          // their plastic work (dem_contact.dissipation)
