@@ -40,6 +40,21 @@ inline v2d load2(const double* p) {
   return v;
 }
 inline void store2(double* p, v2d v) { __builtin_memcpy(p, &v, sizeof v); }
+// {a[0], b[0]} and {a[1], b[1]} (unpcklpd, unpckhpd).
+inline v2d lo_lanes(v2d a, v2d b) {
+#if defined(__clang__)
+  return __builtin_shufflevector(a, b, 0, 2);
+#else
+  return __builtin_shuffle(a, b, v2l{0, 2});
+#endif
+}
+inline v2d hi_lanes(v2d a, v2d b) {
+#if defined(__clang__)
+  return __builtin_shufflevector(a, b, 1, 3);
+#else
+  return __builtin_shuffle(a, b, v2l{1, 3});
+#endif
+}
 // load2/store2 take (x, y) and (vx, vy) of a Body and (x, y) of a Vec3 as pairs.
 static_assert(offsetof(Body<double>, y) == offsetof(Body<double>, x) + sizeof(double) &&
                   offsetof(Body<double>, vy) == offsetof(Body<double>, vx) + sizeof(double) &&
@@ -250,6 +265,23 @@ struct PairPass {
   }
 
 #if DEM_PAIR_SIMD
+  // scatter() with the force as an (x, y) vector: f[i].x -= gx and f[i].y -= gy as one
+  // subpd, the same operations.
+  __attribute__((always_inline)) inline void scatter2(uint32_t k, uint32_t i, uint32_t j, bool slide, R work, v2d g,
+                                                      R ti, R tj) {
+    flags[k] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
+    ++contacts;
+    if (slide) {
+      ++sliding;
+      pdiss[k] = pdiss[k] + work;
+      plastic = plastic + work;
+    }
+    store2(&f[i].x, load2(&f[i].x) - g);
+    f[i].z += ti;
+    store2(&f[j].x, load2(&f[j].x) + g);
+    f[j].z += tj;
+  }
+
   v2l deepv = v2l{0, 0};  // lanes of two() that were deep; folded into deep by finish()
   void finish() { deep |= __builtin_ia32_movmskpd((v2d)deepv) != 0; }
 
@@ -320,7 +352,7 @@ struct PairPass {
     const int st = __builtin_ia32_movmskpd((v2d)stick);
     if (tm & 1) {
       pfs[k] = fs[0];
-      scatter(k, i0, j0, !(st & 1), work[0], gx[0], gy[0], ti[0], tj[0]);
+      scatter2(k, i0, j0, !(st & 1), work[0], lo_lanes(gx, gy), ti[0], tj[0]);
     } else {
       pfs[k] = R(0);
       pdiss[k] = R(0);
@@ -328,7 +360,7 @@ struct PairPass {
     }
     if (tm & 2) {
       pfs[k + 1] = fs[1];
-      scatter(k + 1, i1, j1, !(st & 2), work[1], gx[1], gy[1], ti[1], tj[1]);
+      scatter2(k + 1, i1, j1, !(st & 2), work[1], hi_lanes(gx, gy), ti[1], tj[1]);
     } else {
       pfs[k + 1] = R(0);
       pdiss[k + 1] = R(0);
@@ -486,7 +518,7 @@ bool finish_pass(World<R>& w) {
       else m = (vxy + axy * dtv) * dtv;
       const v2d q = m * m;
       const R p2 = q[0] + q[1];
-      ok &= (p2 < huge) & (Num<R>::abs(b.w) < huge);
+      ok &= static_cast<int>(p2 < huge) & static_cast<int>(Num<R>::abs(b.w) < huge);
       pred = num_max(pred, p2);
       if constexpr (kRest) speed2 = num_max(speed2, disc_speed2(b));
       continue;
@@ -508,7 +540,7 @@ bool finish_pass(World<R>& w) {
     }
     const R p2 = mx * mx + my * my;
     // NaN and infinities fail the bounds (p2 carries v and a; a.z reaches w next step).
-    ok &= (p2 < huge) & (Num<R>::abs(b.w) < huge);
+    ok &= static_cast<int>(p2 < huge) & static_cast<int>(Num<R>::abs(b.w) < huge);
     pred = num_max(pred, p2);
     if constexpr (kRest) speed2 = num_max(speed2, disc_speed2(b));
   }
