@@ -3,6 +3,7 @@
 // Rule: every function validates everything before it changes anything, so a call
 // that returns an error has left the world exactly as it was.
 #include "contact_law.h"
+#include "cpu.h"
 #include "dem.h"
 #include "measure.h"
 #include "neighbor.h"
@@ -276,6 +277,7 @@ void reset_caches(World<R>& w) {
   w.next_move = R(0);
   w.n_rebuilds = 0;
   w.max_speed2 = R(0);
+  w.avx2 = cpu_has_avx2() ? 1 : 0;
 }
 
 // One size for every number type (dem_world_size), so a caller need not know the

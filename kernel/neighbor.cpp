@@ -91,7 +91,8 @@ dem_status rebuild_pairs(World<R>& w) {
   const R cutoff = rmax + rmax + skin;
   const R period = w.p.period;
   const R half = period * Num<R>::from_ratio(1, 2);
-  if (w.p.periodic_x && !(cutoff + cutoff < period)) return DEM_ERR_GEOMETRY;
+  const bool per = w.p.periodic_x != 0;  // a local: the list's stores could alias the field
+  if (per && !(cutoff + cutoff < period)) return DEM_ERR_GEOMETRY;
 
   const uint8_t nb = static_cast<uint8_t>(1 - w.cur);
   PairIJ* out = w.pairs[nb];
@@ -145,13 +146,31 @@ dem_status rebuild_pairs(World<R>& w) {
       const int32_t cy = static_cast<int32_t>(w.cell_of[i] / static_cast<uint32_t>(g.ncx));
       const uint32_t row = count;
       // Candidates j > i among the discs of a range of the cell order, appended to the row.
+      // Branch-free where the whole range fits (every candidate's slot is written, the
+      // count advances only for a near pair: whether j > i and whether the pair is near
+      // are coin flips a predictor gets wrong half the time); else with the capacity
+      // checked pair by pair.
       auto scan = [&](uint32_t s0, uint32_t s1) -> bool {
+        if (s1 - s0 <= kMaxPairs - count) {
+          for (uint32_t s = s0; s < s1; ++s) {
+            const uint32_t j = w.cell_disc[s];
+            const Body<R>& bj = w.body[j];
+            R dx = bj.x - bi.x;
+            if (per) dx = wrap_dx(dx, period, half);
+            const R dy2 = bj.y - bi.y;
+            const R cut = bi.r + bj.r + skin;
+            out[count].i = i;
+            out[count].j = j;
+            count += static_cast<uint32_t>(j > i) & static_cast<uint32_t>(dx * dx + dy2 * dy2 < cut * cut);
+          }
+          return true;
+        }
         for (uint32_t s = s0; s < s1; ++s) {
           const uint32_t j = w.cell_disc[s];
           if (j <= i) continue;
           const Body<R>& bj = w.body[j];
           R dx = bj.x - bi.x;
-          if (w.p.periodic_x) dx = wrap_dx(dx, period, half);
+          if (per) dx = wrap_dx(dx, period, half);
           const R dy2 = bj.y - bi.y;
           const R cut = bi.r + bj.r + skin;
           if (dx * dx + dy2 * dy2 < cut * cut) {
@@ -176,7 +195,7 @@ dem_status rebuild_pairs(World<R>& w) {
         }
         for (int k = 0; k < nxoff; ++k) {
           int32_t xx = cx + xoff[k];
-          if (w.p.periodic_x) {
+          if (per) {
             if (xx < 0) xx += g.ncx;
             if (xx >= g.ncx) xx -= g.ncx;
           } else if (xx < 0 || xx >= g.ncx) {

@@ -8,6 +8,7 @@
 #include "step.h"
 
 #include "contact_law.h"
+#include "cpu.h"
 #include "measure.h"
 #include "neighbor.h"
 
@@ -55,6 +56,13 @@ inline v2d hi_lanes(v2d a, v2d b) {
   return __builtin_shuffle(a, b, v2l{1, 3});
 #endif
 }
+#if DEM_PAIR_AVX2
+// Four pairs per vector (PairPass::four), in functions compiled for AVX2 and called only
+// when the processor has it (World::avx2, cpu.h). No FMA: a * b + c stays two roundings.
+#define DEM_AVX2 __attribute__((target("avx2")))
+typedef double v4d __attribute__((vector_size(32)));
+typedef long long v4l __attribute__((vector_size(32)));
+#endif
 // load2/store2 take (x, y) and (vx, vy) of a Body and (x, y) of a Vec3 as pairs.
 static_assert(offsetof(Body<double>, y) == offsetof(Body<double>, x) + sizeof(double) &&
                   offsetof(Body<double>, vy) == offsetof(Body<double>, vx) + sizeof(double) &&
@@ -367,6 +375,97 @@ struct PairPass {
       flags[k + 1] = 0;
     }
   }
+
+#if DEM_PAIR_AVX2
+  // Pairs k .. k + 3 at once, as two() does for two: every lane the same IEEE operations
+  // on the same operands as one(), the forces then added pair by pair in list order.
+  // Four pairs that are all apart, or with coincident centres, go through two().
+  __attribute__((always_inline)) DEM_AVX2 inline void four(uint32_t k) {
+    const PairIJ* pk = pairs + k;
+    const Body<R>& a0 = body[pk[0].i];
+    const Body<R>& a1 = body[pk[1].i];
+    const Body<R>& a2 = body[pk[2].i];
+    const Body<R>& a3 = body[pk[3].i];
+    const Body<R>& b0 = body[pk[0].j];
+    const Body<R>& b1 = body[pk[1].j];
+    const Body<R>& b2 = body[pk[2].j];
+    const Body<R>& b3 = body[pk[3].j];
+    v4d dx = v4d{b0.x, b1.x, b2.x, b3.x} - v4d{a0.x, a1.x, a2.x, a3.x};
+    if constexpr (kPeriodic) {
+      const v4d pv = v4d{period, period, period, period};
+      const v4d hv = v4d{half, half, half, half};
+      const v4l up = dx > hv, down = dx < -hv;
+      dx = dx - (v4d)((up & (v4l)pv) | (down & (v4l)(-pv)));
+    }
+    const v4d dy = v4d{b0.y, b1.y, b2.y, b3.y} - v4d{a0.y, a1.y, a2.y, a3.y};
+    const v4d ar = v4d{a0.r, a1.r, a2.r, a3.r}, br = v4d{b0.r, b1.r, b2.r, b3.r};
+    const v4d rs = ar + br;
+    const v4d d2 = dx * dx + dy * dy;
+    const v4d zero = v4d{0.0, 0.0, 0.0, 0.0};
+    const v4l touch = d2 < rs * rs;
+    const int tm = __builtin_ia32_movmskpd256((v4d)touch);
+    if (tm == 0 || __builtin_ia32_movmskpd256((v4d)(touch & ~(d2 > zero)))) {
+      two(k);  // all apart (cheap there), or coincident centres (one() in two())
+      two(k + 2);
+      return;
+    }
+    // A lane that is apart is computed too (d2 > 0, finite or not: no trap) and ignored.
+    const v4d d = __builtin_ia32_sqrtpd256(d2);
+    const v4d one4 = v4d{1.0, 1.0, 1.0, 1.0};
+    const v4d inv = one4 / d;
+    const v4d nx = dx * inv, ny = dy * inv;
+    const v4d h = rs - d;
+    deepv4 |= (h > __builtin_ia32_minpd256(br, ar)) & touch;  // minpd(b.r, a.r) is num_min(a.r, b.r)
+    const v4d cnv = v4d{cn, cn, cn, cn};
+    v4d fn;
+    if constexpr (kLaw == DEM_NORMAL_HERTZ) fn = cnv * h * __builtin_ia32_sqrtpd256(h);
+    else fn = cnv * h;
+    v4d ai = ar, aj = br;
+    if constexpr (kLever == DEM_LEVER_CONTACT) {
+      const v4d hh = h * v4d{0.5, 0.5, 0.5, 0.5};
+      ai = ar - hh;
+      aj = br - hh;
+    }
+    const v4d dvx = v4d{a0.vx, a1.vx, a2.vx, a3.vx} - v4d{b0.vx, b1.vx, b2.vx, b3.vx};
+    const v4d dvy = v4d{a0.vy, a1.vy, a2.vy, a3.vy} - v4d{b0.vy, b1.vy, b2.vy, b3.vy};
+    const v4d vt = (dvy * nx - dvx * ny) + v4d{a0.w, a1.w, a2.w, a3.w} * ai + v4d{b0.w, b1.w, b2.w, b3.w} * aj;
+    // tangential_force, lane by lane.
+    const v4d cap = v4d{ck, ck, ck, ck} * fn;
+    const v4d dd = v4d{dt, dt, dt, dt} * vt;
+    v4d fs_old;
+    __builtin_memcpy(&fs_old, pfs + k, sizeof fs_old);
+    const v4d trial = fs_old - v4d{cs, cs, cs, cs} * dd;
+    const long long sb = (long long)0x8000000000000000ull;
+    const v4l sign = v4l{sb, sb, sb, sb};
+    const v4d mag = (v4d)((v4l)trial & ~sign);
+    const v4l stick = mag <= cap;
+    const v4l neg = trial < zero;
+    const v4d capped = (v4d)((v4l)cap ^ (neg & sign));  // trial < 0 ? -cap : cap
+    const v4d fs = (v4d)((stick & (v4l)trial) | (~stick & (v4l)capped));
+    const v4d work = cap * (mag - cap) * v4d{inv_cs, inv_cs, inv_cs, inv_cs};  // sliding lanes only
+    const v4d gx = fn * nx + fs * ny;
+    const v4d gy = fn * ny - fs * nx;
+    const v4d ti = ai * fs, tj = aj * fs;
+    const int st = __builtin_ia32_movmskpd256((v4d)stick);
+    const v4d glo = __builtin_shufflevector(gx, gy, 0, 4, 2, 6);  // (gx, gy) of lanes 0 and 2
+    const v4d ghi = __builtin_shufflevector(gx, gy, 1, 5, 3, 7);  // of lanes 1 and 3
+    const v2d g[4] = {__builtin_shufflevector(glo, glo, 0, 1), __builtin_shufflevector(ghi, ghi, 0, 1),
+                      __builtin_shufflevector(glo, glo, 2, 3), __builtin_shufflevector(ghi, ghi, 2, 3)};
+    const uint32_t ii[4] = {pk[0].i, pk[1].i, pk[2].i, pk[3].i}, jj[4] = {pk[0].j, pk[1].j, pk[2].j, pk[3].j};
+    for (int l = 0; l < 4; ++l) {
+      if (tm & (1 << l)) {
+        pfs[k + l] = fs[l];
+        scatter2(k + l, ii[l], jj[l], !(st & (1 << l)), work[l], g[l], ti[l], tj[l]);
+      } else {
+        pfs[k + l] = R(0);
+        pdiss[k + l] = R(0);
+        flags[k + l] = 0;
+      }
+    }
+  }
+  v4l deepv4 = v4l{0, 0, 0, 0};
+  DEM_AVX2 void finish4() { deep |= __builtin_ia32_movmskpd256((v4d)deepv4) != 0; }
+#endif
 #endif
 };
 
@@ -406,9 +505,49 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc) {
   pc->plastic_dd = pp.plastic;
 }
 
+#if DEM_PAIR_AVX2
+// pair_loop with four pairs per step (PairPass::four), compiled for AVX2.
+template <class R, bool kPeriodic, int kLaw, int kLever, bool kPrefetch>
+__attribute__((noinline)) DEM_AVX2 void pair_loop4(World<R>& w, PassCounts<R>* pc) {
+  PairPass<R, kPeriodic, kLaw, kLever> pp(w);
+  uint32_t k = 0;
+  const uint32_t np = w.np;
+  if constexpr (kPrefetch) {
+    constexpr uint32_t kAhead = 16;
+    const PairIJ* pairs = pp.pairs;
+    for (; k + kAhead + 3 < np; k += 4) {
+      for (uint32_t l = 0; l < 4; ++l) {
+        const uint32_t j = pairs[k + kAhead + l].j;
+        __builtin_prefetch(&pp.body[j]);
+        __builtin_prefetch(&pp.f[j], 1);
+      }
+      pp.four(k);
+    }
+  }
+  for (; k + 3 < np; k += 4) pp.four(k);
+  for (; k + 1 < np; k += 2) pp.two(k);
+  for (; k < np; ++k) pp.one(k);
+  pp.finish();
+  pp.finish4();
+  pc->contacts = pp.contacts;
+  pc->sliding += pp.sliding;
+  pc->deep |= pp.deep;
+  pc->plastic_dd = pp.plastic;
+}
+#endif
+
 template <class R, bool kPeriodic, int kLaw, int kLever>
 void pair_pass(World<R>& w, PassCounts<R>* pc) {
   constexpr uint32_t kPrefetchDiscs = 8192;
+#if DEM_PAIR_AVX2
+  if constexpr (Num<R>::kFloatingPoint) {
+    if (w.avx2) {
+      if (w.n >= kPrefetchDiscs) pair_loop4<R, kPeriodic, kLaw, kLever, true>(w, pc);
+      else pair_loop4<R, kPeriodic, kLaw, kLever, false>(w, pc);
+      return;
+    }
+  }
+#endif
   if (DEM_PAIR_SIMD && Num<R>::kFloatingPoint && w.n >= kPrefetchDiscs)
     pair_loop<R, kPeriodic, kLaw, kLever, true>(w, pc);
   else

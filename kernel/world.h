@@ -112,6 +112,7 @@ struct World {
   uint8_t cur;
   uint8_t list_valid;          // 0: rebuild before the next step
   uint8_t any_unforced;        // some disc has unforced[i] = 1
+  uint8_t avx2;                // the disc-disc pass may use AVX2 (cpu.h; a cache)
   R skin_used;                 // skin of the current list (>= p.skin)
   R rebuild_limit;             // rebuild before travel + next_move reaches this
   R travel;                    // >= every disc's displacement since the last rebuild: the

@@ -15,7 +15,9 @@
 #     build (time series, discs, stress and contacts files).
 # The "caps" build has other capacities and runs with another cell size and skin, the
 # "tiny" one has capacities just large enough (the hashes must not depend on them); the
-# "scalar" one turns off the SSE2 lanes of the double passes (DEM_PAIR_SIMD=0, kernel/step.cpp). Rows marked "must differ" are controls built with
+# "scalar" one turns off the SSE2 lanes of the double passes (DEM_PAIR_SIMD=0, kernel/step.cpp),
+# the "sse2" one the AVX2 four-pair path (DEM_PAIR_AVX2=0, kernel/cpu.h; the other builds
+# take it where the processor has AVX2). Rows marked "must differ" are controls built with
 # flags the contract excludes: they pass when their double hashes do NOT match (C example
 # only) while their fixed-point hashes still do (integer arithmetic does not care).
 #
@@ -45,6 +47,7 @@ CONFIGS=(
   "caps|g++|gcc|-O2|$CAPS|DEM_GOLDEN_CELL_SIZE=5.0 DEM_GOLDEN_SKIN=0.5|full"
   "tiny|clang++|clang|-O2|$TINY||full"
   "scalar|g++|gcc|-O2|-DDEM_PAIR_SIMD=0||full"
+  "sse2|g++|gcc|-O2|-DDEM_PAIR_AVX2=0||full"
   "gcc-fma|g++|gcc|-O2|-mfma -ffp-contract=fast||differ"
   "gcc-fast-math|g++|gcc|-O2|-ffast-math||differ"
 )
