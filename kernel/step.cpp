@@ -449,18 +449,23 @@ struct PairPass {
     const int st = __builtin_ia32_movmskpd256((v4d)stick);
     const v4d glo = __builtin_shufflevector(gx, gy, 0, 4, 2, 6);  // (gx, gy) of lanes 0 and 2
     const v4d ghi = __builtin_shufflevector(gx, gy, 1, 5, 3, 7);  // of lanes 1 and 3
-    const v2d g[4] = {__builtin_shufflevector(glo, glo, 0, 1), __builtin_shufflevector(ghi, ghi, 0, 1),
-                      __builtin_shufflevector(glo, glo, 2, 3), __builtin_shufflevector(ghi, ghi, 2, 3)};
-    const uint32_t ii[4] = {pk[0].i, pk[1].i, pk[2].i, pk[3].i}, jj[4] = {pk[0].j, pk[1].j, pk[2].j, pk[3].j};
-    for (int l = 0; l < 4; ++l) {
-      if (tm & (1 << l)) {
-        pfs[k + l] = fs[l];
-        scatter2(k + l, ii[l], jj[l], !(st & (1 << l)), work[l], g[l], ti[l], tj[l]);
-      } else {
-        pfs[k + l] = R(0);
-        pdiss[k + l] = R(0);
-        flags[k + l] = 0;
-      }
+    lane4<0>(k, tm, st, fs, work, __builtin_shufflevector(glo, glo, 0, 1), ti, tj);
+    lane4<1>(k, tm, st, fs, work, __builtin_shufflevector(ghi, ghi, 0, 1), ti, tj);
+    lane4<2>(k, tm, st, fs, work, __builtin_shufflevector(glo, glo, 2, 3), ti, tj);
+    lane4<3>(k, tm, st, fs, work, __builtin_shufflevector(ghi, ghi, 2, 3), ti, tj);
+  }
+  // The forces of lane L of four() (pair k + L), or its reset when apart. A template, so
+  // every lane index is a constant (a loop over them went through the stack).
+  template <int L>
+  __attribute__((always_inline)) DEM_AVX2 inline void lane4(uint32_t k, int tm, int st, v4d fs, v4d work, v2d g,
+                                                            v4d ti, v4d tj) {
+    if (tm & (1 << L)) {
+      pfs[k + L] = fs[L];
+      scatter2(k + L, pairs[k + L].i, pairs[k + L].j, !(st & (1 << L)), work[L], g, ti[L], tj[L]);
+    } else {
+      pfs[k + L] = R(0);
+      pdiss[k + L] = R(0);
+      flags[k + L] = 0;
     }
   }
   v4l deepv4 = v4l{0, 0, 0, 0};
