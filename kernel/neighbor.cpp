@@ -67,6 +67,144 @@ bool make_grid(const World<R>& w, R cutoff, Grid<R>* g) {
   return true;
 }
 
+// The near pairs of a grid whose neighbour cells are all distinct (any non-periodic
+// grid; periodic ones at least 3 cells wide), each pair found once: disc a of cell
+// (cx, cy) meets the discs after it in its own cell and those of the forward half of the
+// stencil, (cx + 1, cy) and (cx - 1 .. cx + 1, cy + 1). The pairs (i < j) are collected
+// unsorted in `tmp` (the new buffer's force column, free until the history is carried),
+// then counting-sorted by i into `out` (the counts in cell_of, free once the cells are
+// sorted) and each row by j: the same list as the full stencil's, with half the
+// distance tests and none of its j > i tests. Returns false when kMaxPairs is exceeded.
+template <class R>
+bool half_stencil_pairs(World<R>& w, const Grid<R>& g, R skin, R period, R half, PairIJ* out, R* tmp_storage,
+                        uint32_t* out_count) {
+  static_assert(sizeof(R) == sizeof(PairIJ), "a pair fits in a force slot");
+  const uint32_t n = w.n;
+  const bool per = w.p.periodic_x != 0;
+  const uint32_t* start = w.cell_start;
+  const uint32_t* cell_disc = w.cell_disc;
+  const Body<R>* body = w.body;
+  unsigned char* tmp = reinterpret_cast<unsigned char*>(tmp_storage);  // bytes may alias
+  const int32_t ncx = g.ncx, ncy = g.ncy;
+  uint32_t count = 0;
+  for (int32_t cy = 0; cy < ncy; ++cy) {
+    for (int32_t cx = 0; cx < ncx; ++cx) {
+      const uint32_t c = static_cast<uint32_t>(cx) + static_cast<uint32_t>(cy) * static_cast<uint32_t>(ncx);
+      // The forward cells as at most four ranges of the cell order.
+      uint32_t r0[4], r1[4];
+      int nr = 0;
+      const bool right_in = cx + 1 < ncx;
+      const uint32_t right = right_in ? c + 1 : c + 1 - static_cast<uint32_t>(ncx);  // wrapped when per
+      const bool has_right = right_in || per;
+      if (cy + 1 < ncy) {
+        const uint32_t up = c + static_cast<uint32_t>(ncx);
+        if (cx > 0 && right_in) {
+          r0[nr] = start[up - 1];
+          r1[nr++] = start[up + 2];
+        } else {
+          if (cx > 0) {
+            r0[nr] = start[up - 1];
+            r1[nr++] = start[up + 1];
+          } else {
+            if (per) {  // (ncx - 1, cy + 1)
+              r0[nr] = start[up + static_cast<uint32_t>(ncx) - 1];
+              r1[nr++] = start[up + static_cast<uint32_t>(ncx)];
+            }
+            r0[nr] = start[up];
+            r1[nr++] = start[up + 1];
+          }
+          if (right_in) {
+            r0[nr] = start[up + 1];
+            r1[nr++] = start[up + 2];
+          } else if (per) {  // (0, cy + 1)
+            r0[nr] = start[up + 1 - static_cast<uint32_t>(ncx)];
+            r1[nr++] = start[up + 2 - static_cast<uint32_t>(ncx)];
+          }
+        }
+      }
+      for (uint32_t s = start[c]; s < start[c + 1]; ++s) {
+        const uint32_t a = cell_disc[s];
+        const Body<R>& ba = body[a];
+        auto scan = [&](uint32_t s0, uint32_t s1) -> bool {
+          if (s1 - s0 > kMaxPairs - count) {  // the capacity checked pair by pair
+            for (uint32_t t = s0; t < s1; ++t) {
+              const uint32_t b = cell_disc[t];
+              const Body<R>& bb = body[b];
+              R dx = bb.x - ba.x;
+              if (per) dx = wrap_dx(dx, period, half);
+              const R dy = bb.y - ba.y;
+              const R cut = ba.r + bb.r + skin;
+              if (dx * dx + dy * dy < cut * cut) {
+                if (count >= kMaxPairs) return false;
+                const PairIJ pr{a < b ? a : b, a < b ? b : a};
+                __builtin_memcpy(tmp + sizeof(PairIJ) * count++, &pr, sizeof pr);
+              }
+            }
+            return true;
+          }
+          for (uint32_t t = s0; t < s1; ++t) {  // branch-free: every slot written
+            const uint32_t b = cell_disc[t];
+            const Body<R>& bb = body[b];
+            R dx = bb.x - ba.x;
+            if (per) dx = wrap_dx(dx, period, half);
+            const R dy = bb.y - ba.y;
+            const R cut = ba.r + bb.r + skin;
+            const PairIJ pr{a < b ? a : b, a < b ? b : a};
+            __builtin_memcpy(tmp + sizeof(PairIJ) * count, &pr, sizeof pr);
+            count += static_cast<uint32_t>(dx * dx + dy * dy < cut * cut);
+          }
+          return true;
+        };
+        // Its own cell after it, and the right neighbour: one range unless wrapped.
+        if (right_in) {
+          if (!scan(s + 1, start[c + 2])) return false;
+        } else {
+          if (!scan(s + 1, start[c + 1])) return false;
+          if (has_right && !scan(start[right], start[right + 1])) return false;
+        }
+        for (int k = 0; k < nr; ++k)
+          if (!scan(r0[k], r1[k])) return false;
+      }
+    }
+  }
+  // Counting sort by i (stable), then each row by j.
+  uint32_t* pos = w.cell_of;
+  for (uint32_t i = 0; i < n; ++i) pos[i] = 0;
+  for (uint32_t q = 0; q < count; ++q) {
+    PairIJ pr;
+    __builtin_memcpy(&pr, tmp + sizeof(PairIJ) * q, sizeof pr);
+    ++pos[pr.i];
+  }
+  uint32_t acc = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint32_t c = pos[i];
+    pos[i] = acc;
+    acc += c;
+  }
+  for (uint32_t q = 0; q < count; ++q) {
+    PairIJ pr;
+    __builtin_memcpy(&pr, tmp + sizeof(PairIJ) * q, sizeof pr);
+    out[pos[pr.i]++] = pr;
+  }
+  // pos[i] is now the end of row i.
+  uint32_t lo = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint32_t hi = pos[i];
+    for (uint32_t a = lo + 1; a < hi; ++a) {
+      const PairIJ key = out[a];
+      uint32_t b = a;
+      while (b > lo && out[b - 1].j > key.j) {
+        out[b] = out[b - 1];
+        --b;
+      }
+      out[b] = key;
+    }
+    lo = hi;
+  }
+  *out_count = count;
+  return true;
+}
+
 }  // namespace
 
 template <class R>
@@ -120,109 +258,130 @@ dem_status rebuild_pairs(World<R>& w) {
     for (uint32_t c = ncells; c > 0; --c) start[c] = start[c - 1];
     start[0] = 0;
 
-    // x offsets of the 3x3 stencil; in a periodic grid narrower than 3 cells the
-    // wrapped offsets would visit a cell twice, so they are reduced.
-    int32_t xoff[3] = {-1, 0, 1};
-    int nxoff = 3;
-    if (w.p.periodic_x && g.ncx == 1) {
-      xoff[0] = 0;
-      nxoff = 1;
-    } else if (w.p.periodic_x && g.ncx == 2) {
-      xoff[0] = 0;
-      xoff[1] = 1;
-      nxoff = 2;
-    }
-
-    const PairIJ* old = w.pairs[w.cur];
-    const R* old_fs = w.pair_fs[w.cur];
-    const R* old_diss = w.pair_diss[w.cur];
-    const uint8_t* old_flags = w.pair_flags[w.cur];
-    const uint32_t old_n = w.np;
-    uint32_t oc = 0;
-
-    for (uint32_t i = 0; i < n; ++i) {
-      const Body<R>& bi = w.body[i];
-      const int32_t cx = static_cast<int32_t>(w.cell_of[i] % static_cast<uint32_t>(g.ncx));
-      const int32_t cy = static_cast<int32_t>(w.cell_of[i] / static_cast<uint32_t>(g.ncx));
-      const uint32_t row = count;
-      // Candidates j > i among the discs of a range of the cell order, appended to the row.
-      // Branch-free where the whole range fits (every candidate's slot is written, the
-      // count advances only for a near pair: whether j > i and whether the pair is near
-      // are coin flips a predictor gets wrong half the time); else with the capacity
-      // checked pair by pair.
-      auto scan = [&](uint32_t s0, uint32_t s1) -> bool {
-        if (s1 - s0 <= kMaxPairs - count) {
-          for (uint32_t s = s0; s < s1; ++s) {
-            const uint32_t j = w.cell_disc[s];
-            const Body<R>& bj = w.body[j];
-            R dx = bj.x - bi.x;
-            if (per) dx = wrap_dx(dx, period, half);
-            const R dy2 = bj.y - bi.y;
-            const R cut = bi.r + bj.r + skin;
-            out[count].i = i;
-            out[count].j = j;
-            count += static_cast<uint32_t>(j > i) & static_cast<uint32_t>(dx * dx + dy2 * dy2 < cut * cut);
-          }
-          return true;
-        }
-        for (uint32_t s = s0; s < s1; ++s) {
-          const uint32_t j = w.cell_disc[s];
-          if (j <= i) continue;
-          const Body<R>& bj = w.body[j];
-          R dx = bj.x - bi.x;
-          if (per) dx = wrap_dx(dx, period, half);
-          const R dy2 = bj.y - bi.y;
-          const R cut = bi.r + bj.r + skin;
-          if (dx * dx + dy2 * dy2 < cut * cut) {
-            if (count >= kMaxPairs) return false;
-            out[count].i = i;
-            out[count].j = j;
-            ++count;
-          }
-        }
-        return true;
-      };
-      for (int32_t dy = -1; dy <= 1; ++dy) {
-        const int32_t yy = cy + dy;
-        if (yy < 0 || yy >= g.ncy) continue;
-        const uint32_t rc = static_cast<uint32_t>(yy) * static_cast<uint32_t>(g.ncx);
-        if (nxoff == 3 && cx > 0 && cx + 1 < g.ncx) {
-          // Cells cx - 1, cx, cx + 1 of a grid row are consecutive in the cell order: their
-          // discs are one range (the set of candidates is the same; the row is sorted).
-          const uint32_t c = rc + static_cast<uint32_t>(cx);
-          if (!scan(start[c - 1], start[c + 2])) return DEM_ERR_CAPACITY;
-          continue;
-        }
-        for (int k = 0; k < nxoff; ++k) {
-          int32_t xx = cx + xoff[k];
-          if (per) {
-            if (xx < 0) xx += g.ncx;
-            if (xx >= g.ncx) xx -= g.ncx;
-          } else if (xx < 0 || xx >= g.ncx) {
-            continue;
-          }
-          const uint32_t c = static_cast<uint32_t>(xx) + rc;
-          if (!scan(start[c], start[c + 1])) return DEM_ERR_CAPACITY;
-        }
-      }
-      // Sort the row by j (rows are short: the discs of nine cells).
-      for (uint32_t a = row + 1; a < count; ++a) {
-        const PairIJ key = out[a];
-        uint32_t b = a;
-        while (b > row && out[b - 1].j > key.j) {
-          out[b] = out[b - 1];
-          --b;
-        }
-        out[b] = key;
-      }
-      // Carry the tangential history of pairs that were already in the list.
-      for (uint32_t a = row; a < count; ++a) {
-        const uint32_t j = out[a].j;
+    if (!per || g.ncx >= 3) {
+      if (!half_stencil_pairs(w, g, skin, period, half, out, out_fs, &count)) return DEM_ERR_CAPACITY;
+      // Carry the tangential history of pairs that were already in the list (both
+      // lists sorted by (i, j)).
+      const PairIJ* old = w.pairs[w.cur];
+      const R* old_fs = w.pair_fs[w.cur];
+      const R* old_diss = w.pair_diss[w.cur];
+      const uint8_t* old_flags = w.pair_flags[w.cur];
+      const uint32_t old_n = w.np;
+      uint32_t oc = 0;
+      for (uint32_t a = 0; a < count; ++a) {
+        const uint32_t i = out[a].i, j = out[a].j;
         while (oc < old_n && (old[oc].i < i || (old[oc].i == i && old[oc].j < j))) ++oc;
         const bool kept = oc < old_n && old[oc].i == i && old[oc].j == j;
         out_fs[a] = kept ? old_fs[oc] : R(0);
         out_diss[a] = kept ? old_diss[oc] : R(0);
         out_flags[a] = kept ? old_flags[oc] : uint8_t(0);  // a reader's rebuild keeps them
+      }
+    } else {
+      // A periodic grid 1 or 2 cells wide: each disc scans its whole 3x3 stencil for
+      // j > i, its row built in place. The x offsets are reduced where the wrapped ones
+      // would visit a cell twice.
+      int32_t xoff[3] = {-1, 0, 1};
+      int nxoff = 3;
+      if (w.p.periodic_x && g.ncx == 1) {
+        xoff[0] = 0;
+        nxoff = 1;
+      } else if (w.p.periodic_x && g.ncx == 2) {
+        xoff[0] = 0;
+        xoff[1] = 1;
+        nxoff = 2;
+      }
+
+      const PairIJ* old = w.pairs[w.cur];
+      const R* old_fs = w.pair_fs[w.cur];
+      const R* old_diss = w.pair_diss[w.cur];
+      const uint8_t* old_flags = w.pair_flags[w.cur];
+      const uint32_t old_n = w.np;
+      uint32_t oc = 0;
+
+      for (uint32_t i = 0; i < n; ++i) {
+        const Body<R>& bi = w.body[i];
+        const int32_t cx = static_cast<int32_t>(w.cell_of[i] % static_cast<uint32_t>(g.ncx));
+        const int32_t cy = static_cast<int32_t>(w.cell_of[i] / static_cast<uint32_t>(g.ncx));
+        const uint32_t row = count;
+        // Candidates j > i among the discs of a range of the cell order, appended to the row.
+        // Branch-free where the whole range fits (every candidate's slot is written, the
+        // count advances only for a near pair: whether j > i and whether the pair is near
+        // are coin flips a predictor gets wrong half the time); else with the capacity
+        // checked pair by pair.
+        auto scan = [&](uint32_t s0, uint32_t s1) -> bool {
+          if (s1 - s0 <= kMaxPairs - count) {
+            for (uint32_t s = s0; s < s1; ++s) {
+              const uint32_t j = w.cell_disc[s];
+              const Body<R>& bj = w.body[j];
+              R dx = bj.x - bi.x;
+              if (per) dx = wrap_dx(dx, period, half);
+              const R dy2 = bj.y - bi.y;
+              const R cut = bi.r + bj.r + skin;
+              out[count].i = i;
+              out[count].j = j;
+              count += static_cast<uint32_t>(j > i) & static_cast<uint32_t>(dx * dx + dy2 * dy2 < cut * cut);
+            }
+            return true;
+          }
+          for (uint32_t s = s0; s < s1; ++s) {
+            const uint32_t j = w.cell_disc[s];
+            if (j <= i) continue;
+            const Body<R>& bj = w.body[j];
+            R dx = bj.x - bi.x;
+            if (per) dx = wrap_dx(dx, period, half);
+            const R dy2 = bj.y - bi.y;
+            const R cut = bi.r + bj.r + skin;
+            if (dx * dx + dy2 * dy2 < cut * cut) {
+              if (count >= kMaxPairs) return false;
+              out[count].i = i;
+              out[count].j = j;
+              ++count;
+            }
+          }
+          return true;
+        };
+        for (int32_t dy = -1; dy <= 1; ++dy) {
+          const int32_t yy = cy + dy;
+          if (yy < 0 || yy >= g.ncy) continue;
+          const uint32_t rc = static_cast<uint32_t>(yy) * static_cast<uint32_t>(g.ncx);
+          if (nxoff == 3 && cx > 0 && cx + 1 < g.ncx) {
+            // Cells cx - 1, cx, cx + 1 of a grid row are consecutive in the cell order: their
+            // discs are one range (the set of candidates is the same; the row is sorted).
+            const uint32_t c = rc + static_cast<uint32_t>(cx);
+            if (!scan(start[c - 1], start[c + 2])) return DEM_ERR_CAPACITY;
+            continue;
+          }
+          for (int k = 0; k < nxoff; ++k) {
+            int32_t xx = cx + xoff[k];
+            if (per) {
+              if (xx < 0) xx += g.ncx;
+              if (xx >= g.ncx) xx -= g.ncx;
+            } else if (xx < 0 || xx >= g.ncx) {
+              continue;
+            }
+            const uint32_t c = static_cast<uint32_t>(xx) + rc;
+            if (!scan(start[c], start[c + 1])) return DEM_ERR_CAPACITY;
+          }
+        }
+        // Sort the row by j (rows are short: the discs of nine cells).
+        for (uint32_t a = row + 1; a < count; ++a) {
+          const PairIJ key = out[a];
+          uint32_t b = a;
+          while (b > row && out[b - 1].j > key.j) {
+            out[b] = out[b - 1];
+            --b;
+          }
+          out[b] = key;
+        }
+        // Carry the tangential history of pairs that were already in the list.
+        for (uint32_t a = row; a < count; ++a) {
+          const uint32_t j = out[a].j;
+          while (oc < old_n && (old[oc].i < i || (old[oc].i == i && old[oc].j < j))) ++oc;
+          const bool kept = oc < old_n && old[oc].i == i && old[oc].j == j;
+          out_fs[a] = kept ? old_fs[oc] : R(0);
+          out_diss[a] = kept ? old_diss[oc] : R(0);
+          out_flags[a] = kept ? old_flags[oc] : uint8_t(0);  // a reader's rebuild keeps them
+        }
       }
     }
   }
