@@ -141,7 +141,7 @@ compare-lammps: $(DEMSIM)
 
 # The determinism matrix (README "Determinism"): g++ and clang++ at several -O levels and
 # a build with other capacities, each in build-det/<config>/, must reproduce the golden
-# hashes of host_tests/golden/. About 7 minutes on 2 cores (JOBS=2, the default).
+# hashes of host_tests/golden/. About 8.5 minutes on 2 cores (JOBS=2, the default).
 .PHONY: determinism
 determinism:
 	bash tools/determinism.sh
