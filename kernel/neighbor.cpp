@@ -67,6 +67,43 @@ bool make_grid(const World<R>& w, R cutoff, Grid<R>* g) {
   return true;
 }
 
+// Sort out[lo, hi) by j (rows are short: insertion sort).
+inline void sort_row(PairIJ* out, uint32_t lo, uint32_t hi) {
+  for (uint32_t a = lo + 1; a < hi; ++a) {
+    const PairIJ key = out[a];
+    uint32_t b = a;
+    while (b > lo && out[b - 1].j > key.j) {
+      out[b] = out[b - 1];
+      --b;
+    }
+    out[b] = key;
+  }
+}
+
+// Carry the tangential history of the pairs of the current list into the new list
+// (buffer nb, count pairs), both sorted by (i, j); new pairs start from zero.
+template <class R>
+void carry_history(World<R>& w, uint8_t nb, uint32_t count) {
+  const PairIJ* out = w.pairs[nb];
+  R* out_fs = w.pair_fs[nb];
+  R* out_diss = w.pair_diss[nb];
+  uint8_t* out_flags = w.pair_flags[nb];
+  const PairIJ* old = w.pairs[w.cur];
+  const R* old_fs = w.pair_fs[w.cur];
+  const R* old_diss = w.pair_diss[w.cur];
+  const uint8_t* old_flags = w.pair_flags[w.cur];
+  const uint32_t old_n = w.np;
+  uint32_t oc = 0;
+  for (uint32_t a = 0; a < count; ++a) {
+    const uint32_t i = out[a].i, j = out[a].j;
+    while (oc < old_n && (old[oc].i < i || (old[oc].i == i && old[oc].j < j))) ++oc;
+    const bool kept = oc < old_n && old[oc].i == i && old[oc].j == j;
+    out_fs[a] = kept ? old_fs[oc] : R(0);
+    out_diss[a] = kept ? old_diss[oc] : R(0);
+    out_flags[a] = kept ? old_flags[oc] : uint8_t(0);  // a reader's rebuild keeps them
+  }
+}
+
 // The near pairs of a grid whose neighbour cells are all distinct (any non-periodic
 // grid; periodic ones at least 3 cells wide), each pair found once: disc a of cell
 // (cx, cy) meets the discs after it in its own cell and those of the forward half of the
@@ -125,16 +162,19 @@ bool half_stencil_pairs(World<R>& w, const Grid<R>& g, R skin, R period, R half,
       for (uint32_t s = start[c]; s < start[c + 1]; ++s) {
         const uint32_t a = cell_disc[s];
         const Body<R>& ba = body[a];
+        auto near = [&](uint32_t b) {
+          const Body<R>& bb = body[b];
+          R dx = bb.x - ba.x;
+          if (per) dx = wrap_dx(dx, period, half);
+          const R dy = bb.y - ba.y;
+          const R cut = ba.r + bb.r + skin;
+          return dx * dx + dy * dy < cut * cut;
+        };
         auto scan = [&](uint32_t s0, uint32_t s1) -> bool {
           if (s1 - s0 > kMaxPairs - count) {  // the capacity checked pair by pair
             for (uint32_t t = s0; t < s1; ++t) {
               const uint32_t b = cell_disc[t];
-              const Body<R>& bb = body[b];
-              R dx = bb.x - ba.x;
-              if (per) dx = wrap_dx(dx, period, half);
-              const R dy = bb.y - ba.y;
-              const R cut = ba.r + bb.r + skin;
-              if (dx * dx + dy * dy < cut * cut) {
+              if (near(b)) {
                 if (count >= kMaxPairs) return false;
                 const PairIJ pr{a < b ? a : b, a < b ? b : a};
                 __builtin_memcpy(tmp + sizeof(PairIJ) * count++, &pr, sizeof pr);
@@ -144,14 +184,9 @@ bool half_stencil_pairs(World<R>& w, const Grid<R>& g, R skin, R period, R half,
           }
           for (uint32_t t = s0; t < s1; ++t) {  // branch-free: every slot written
             const uint32_t b = cell_disc[t];
-            const Body<R>& bb = body[b];
-            R dx = bb.x - ba.x;
-            if (per) dx = wrap_dx(dx, period, half);
-            const R dy = bb.y - ba.y;
-            const R cut = ba.r + bb.r + skin;
             const PairIJ pr{a < b ? a : b, a < b ? b : a};
             __builtin_memcpy(tmp + sizeof(PairIJ) * count, &pr, sizeof pr);
-            count += static_cast<uint32_t>(dx * dx + dy * dy < cut * cut);
+            count += static_cast<uint32_t>(near(b));
           }
           return true;
         };
@@ -187,20 +222,7 @@ bool half_stencil_pairs(World<R>& w, const Grid<R>& g, R skin, R period, R half,
     out[pos[pr.i]++] = pr;
   }
   // pos[i] is now the end of row i.
-  uint32_t lo = 0;
-  for (uint32_t i = 0; i < n; ++i) {
-    const uint32_t hi = pos[i];
-    for (uint32_t a = lo + 1; a < hi; ++a) {
-      const PairIJ key = out[a];
-      uint32_t b = a;
-      while (b > lo && out[b - 1].j > key.j) {
-        out[b] = out[b - 1];
-        --b;
-      }
-      out[b] = key;
-    }
-    lo = hi;
-  }
+  for (uint32_t i = 0, lo = 0; i < n; lo = pos[i++]) sort_row(out, lo, pos[i]);
   *out_count = count;
   return true;
 }
@@ -234,9 +256,6 @@ dem_status rebuild_pairs(World<R>& w) {
 
   const uint8_t nb = static_cast<uint8_t>(1 - w.cur);
   PairIJ* out = w.pairs[nb];
-  R* out_fs = w.pair_fs[nb];
-  R* out_diss = w.pair_diss[nb];
-  uint8_t* out_flags = w.pair_flags[nb];
   uint32_t count = 0;
 
   if (n > 0) {
@@ -259,23 +278,7 @@ dem_status rebuild_pairs(World<R>& w) {
     start[0] = 0;
 
     if (!per || g.ncx >= 3) {
-      if (!half_stencil_pairs(w, g, skin, period, half, out, out_fs, &count)) return DEM_ERR_CAPACITY;
-      // Carry the tangential history of pairs that were already in the list (both
-      // lists sorted by (i, j)).
-      const PairIJ* old = w.pairs[w.cur];
-      const R* old_fs = w.pair_fs[w.cur];
-      const R* old_diss = w.pair_diss[w.cur];
-      const uint8_t* old_flags = w.pair_flags[w.cur];
-      const uint32_t old_n = w.np;
-      uint32_t oc = 0;
-      for (uint32_t a = 0; a < count; ++a) {
-        const uint32_t i = out[a].i, j = out[a].j;
-        while (oc < old_n && (old[oc].i < i || (old[oc].i == i && old[oc].j < j))) ++oc;
-        const bool kept = oc < old_n && old[oc].i == i && old[oc].j == j;
-        out_fs[a] = kept ? old_fs[oc] : R(0);
-        out_diss[a] = kept ? old_diss[oc] : R(0);
-        out_flags[a] = kept ? old_flags[oc] : uint8_t(0);  // a reader's rebuild keeps them
-      }
+      if (!half_stencil_pairs(w, g, skin, period, half, out, w.pair_fs[nb], &count)) return DEM_ERR_CAPACITY;
     } else {
       // A periodic grid 1 or 2 cells wide: each disc scans its whole 3x3 stencil for
       // j > i, its row built in place. The x offsets are reduced where the wrapped ones
@@ -290,13 +293,6 @@ dem_status rebuild_pairs(World<R>& w) {
         xoff[1] = 1;
         nxoff = 2;
       }
-
-      const PairIJ* old = w.pairs[w.cur];
-      const R* old_fs = w.pair_fs[w.cur];
-      const R* old_diss = w.pair_diss[w.cur];
-      const uint8_t* old_flags = w.pair_flags[w.cur];
-      const uint32_t old_n = w.np;
-      uint32_t oc = 0;
 
       for (uint32_t i = 0; i < n; ++i) {
         const Body<R>& bi = w.body[i];
@@ -363,27 +359,10 @@ dem_status rebuild_pairs(World<R>& w) {
             if (!scan(start[c], start[c + 1])) return DEM_ERR_CAPACITY;
           }
         }
-        // Sort the row by j (rows are short: the discs of nine cells).
-        for (uint32_t a = row + 1; a < count; ++a) {
-          const PairIJ key = out[a];
-          uint32_t b = a;
-          while (b > row && out[b - 1].j > key.j) {
-            out[b] = out[b - 1];
-            --b;
-          }
-          out[b] = key;
-        }
-        // Carry the tangential history of pairs that were already in the list.
-        for (uint32_t a = row; a < count; ++a) {
-          const uint32_t j = out[a].j;
-          while (oc < old_n && (old[oc].i < i || (old[oc].i == i && old[oc].j < j))) ++oc;
-          const bool kept = oc < old_n && old[oc].i == i && old[oc].j == j;
-          out_fs[a] = kept ? old_fs[oc] : R(0);
-          out_diss[a] = kept ? old_diss[oc] : R(0);
-          out_flags[a] = kept ? old_flags[oc] : uint8_t(0);  // a reader's rebuild keeps them
-        }
+        sort_row(out, row, count);  // the discs of nine cells
       }
     }
+    carry_history(w, nb, count);
   }
 
   // Discs that may touch a wall before the next rebuild: a disc moves less than half the

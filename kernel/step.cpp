@@ -42,20 +42,8 @@ inline v2d load2(const double* p) {
 }
 inline void store2(double* p, v2d v) { __builtin_memcpy(p, &v, sizeof v); }
 // {a[0], b[0]} and {a[1], b[1]} (unpcklpd, unpckhpd).
-inline v2d lo_lanes(v2d a, v2d b) {
-#if defined(__clang__)
-  return __builtin_shufflevector(a, b, 0, 2);
-#else
-  return __builtin_shuffle(a, b, v2l{0, 2});
-#endif
-}
-inline v2d hi_lanes(v2d a, v2d b) {
-#if defined(__clang__)
-  return __builtin_shufflevector(a, b, 1, 3);
-#else
-  return __builtin_shuffle(a, b, v2l{1, 3});
-#endif
-}
+inline v2d lo_lanes(v2d a, v2d b) { return __builtin_shufflevector(a, b, 0, 2); }
+inline v2d hi_lanes(v2d a, v2d b) { return __builtin_shufflevector(a, b, 1, 3); }
 #if DEM_PAIR_AVX2
 // Four pairs per vector (PairPass::four), in functions compiled for AVX2 and called only
 // when the processor has it (World::avx2, cpu.h). No FMA: a * b + c stays two roundings.
@@ -255,8 +243,8 @@ struct PairPass {
     scatter(k, i, j, slide, work, gx, gy, ai * fs, aj * fs);
   }
 
-  __attribute__((always_inline)) inline void scatter(uint32_t k, uint32_t i, uint32_t j, bool slide, R work, R gx,
-                                                     R gy, R ti, R tj) {
+  // Flags, counts and plastic work of touching pair k.
+  __attribute__((always_inline)) inline void book(uint32_t k, bool slide, R work) {
     flags[k] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
     ++contacts;
     if (slide) {
@@ -264,6 +252,11 @@ struct PairPass {
       pdiss[k] = pdiss[k] + work;
       plastic = plastic + work;
     }
+  }
+
+  __attribute__((always_inline)) inline void scatter(uint32_t k, uint32_t i, uint32_t j, bool slide, R work, R gx,
+                                                     R gy, R ti, R tj) {
+    book(k, slide, work);
     f[i].x -= gx;
     f[i].y -= gy;
     f[i].z += ti;
@@ -277,13 +270,7 @@ struct PairPass {
   // subpd, the same operations.
   __attribute__((always_inline)) inline void scatter2(uint32_t k, uint32_t i, uint32_t j, bool slide, R work, v2d g,
                                                       R ti, R tj) {
-    flags[k] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
-    ++contacts;
-    if (slide) {
-      ++sliding;
-      pdiss[k] = pdiss[k] + work;
-      plastic = plastic + work;
-    }
+    book(k, slide, work);
     store2(&f[i].x, load2(&f[i].x) - g);
     f[i].z += ti;
     store2(&f[j].x, load2(&f[j].x) + g);
