@@ -1,6 +1,6 @@
 // contact_law.h - the contact law of MODEL.md, eqs (4)-(9), for one contact.
 //
-// Used by the force pass (step.cpp) for disc-disc and disc-wall contacts and by the
+// Used by the force pass (pair_pass.h, wall_pass.h) for disc-disc and disc-wall contacts and by the
 // contact iterator (api.cpp), so both compute exactly the same numbers.
 //
 //   normal      Fn = cn h            (linear, the paper's)  or cn h^1.5 (Hertz)

@@ -7,7 +7,7 @@
 #include <stdint.h>
 
 // The disc-disc pass computes four pairs per AVX2 vector where the processor and the
-// operating system support it (step.cpp). Off with -DDEM_PAIR_AVX2=0, or without SSE2
+// operating system support it (pair_pass.h). Off with -DDEM_PAIR_AVX2=0, or without SSE2
 // lanes (DEM_PAIR_SIMD=0), or off x86-64.
 #ifndef DEM_PAIR_AVX2
 #if defined(__x86_64__) && defined(__GNUC__) && (!defined(DEM_PAIR_SIMD) || DEM_PAIR_SIMD)

@@ -15,7 +15,7 @@
 #     build (time series, discs, stress and contacts files).
 # The "caps" build has other capacities and runs with another cell size and skin, the
 # "tiny" one has capacities just large enough (the hashes must not depend on them); the
-# "scalar" one turns off the SSE2 lanes of the double passes (DEM_PAIR_SIMD=0, kernel/step.cpp),
+# "scalar" one turns off the SSE2 lanes of the double passes (DEM_PAIR_SIMD=0, kernel/simd.h),
 # the "sse2" one the AVX2 four-pair path (DEM_PAIR_AVX2=0, kernel/cpu.h; the other builds
 # take it where the processor has AVX2). Rows marked "must differ" are controls built with
 # flags the contract excludes: they pass when their double hashes do NOT match (C example

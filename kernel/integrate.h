@@ -1,0 +1,178 @@
+// integrate.h - the integrator: the kick and drift of step 1 (eqs 1-2, central
+// difference or the paper's literal forward Euler), the walls' move (eq 3), and the end
+// of step 2 where the summed forces become accelerations (viscous terms eq 10,
+// eqs 13-14). Private to step.cpp.
+#ifndef DEM_INTEGRATE_H
+#define DEM_INTEGRATE_H
+
+#include "simd.h"
+#include "world.h"
+
+namespace dem {
+
+namespace {
+
+// ---- Step 1: move discs and walls ---------------------------------------------------
+
+// Also books the viscous dissipation: the viscous force of the last force pass,
+// -cv v_old, works over this kick on (v_old + v_new)/2 (the kinetic-energy identity of
+// the scheme: K(new) - K(old) = dt sum F . (v_old + v_new)/2 exactly).
+template <class R, bool kEuler, bool kPeriodic, bool kUnforced>
+void integrate(World<R>& w) {
+  const R dt = w.p.dt;
+  R lin = R(0), rot = R(0);  // sum v_old.(v_old + v_new), sum omega_old (omega_old + omega_new)
+  const R x0 = w.walls[DEM_WALL_LEFT].pos, x1 = w.walls[DEM_WALL_RIGHT].pos, period = w.p.period;
+  Body<R>* body = w.body;
+  Vec3<R>* acc = w.acc;
+  // Every disc's move ends here: the periodic wrap back into [x0, x1).
+  auto end_move = [&](Body<R>& b) {
+    if constexpr (kPeriodic) {
+      if (b.x >= x1) {
+        b.x -= period;
+      } else if (b.x < x0) {
+        b.x += period;
+        if (b.x >= x1) b.x = x0;  // -tiny + period rounds to period: same point, kept in range
+      }
+    }
+  };
+  for (uint32_t i = 0, n = w.n; i < n; ++i) {
+    Body<R>& b = body[i];
+    const Vec3<R> a = acc[i];
+    R theta = a.theta;
+    const R vx0 = b.vx, vy0 = b.vy, w0 = b.w;
+    R mx, my;
+#if DEM_PAIR_SIMD
+    if constexpr (Num<R>::kFloatingPoint) {  // (x, y) in two lanes: the same operations
+      const v2d dtv = v2d{dt, dt};
+      const v2d v0 = load2(&b.vx), axy = load2(&a.x);
+      v2d v, m;
+      if constexpr (kEuler) {
+        m = v0 * dtv;
+        theta += b.w * dt;
+        v = v0 + axy * dtv;
+        b.w += a.z * dt;
+      } else {
+        v = v0 + axy * dtv;
+        b.w += a.z * dt;
+        m = v * dtv;
+        theta += b.w * dt;
+      }
+      acc[i] = Vec3<R>{R(0), R(0), R(0), theta};  // x, y, z: the force accumulator of step 2
+      store2(&b.vx, v);
+      if (!kUnforced || !w.unforced[i]) {
+        const v2d t = v0 * (v0 + v);
+        lin = lin + (t[0] + t[1]);
+        rot = rot + w0 * (w0 + b.w);
+      }
+      if constexpr (kUnforced) w.unforced[i] = 0;
+      store2(&b.x, load2(&b.x) + m);
+      end_move(b);
+      continue;
+    }
+#endif
+    if constexpr (kEuler) {  // eq (2) as printed: positions move with the old velocity
+      mx = b.vx * dt;
+      my = b.vy * dt;
+      theta += b.w * dt;
+      b.vx += a.x * dt;
+      b.vy += a.y * dt;
+      b.w += a.z * dt;
+    } else {                 // central difference: v at half steps, x moves with the new v
+      b.vx += a.x * dt;
+      b.vy += a.y * dt;
+      b.w += a.z * dt;
+      mx = b.vx * dt;
+      my = b.vy * dt;
+      theta += b.w * dt;
+    }
+    acc[i] = Vec3<R>{R(0), R(0), R(0), theta};  // x, y, z: the force accumulator of step 2
+    if (!kUnforced || !w.unforced[i]) {  // a disc added since the last force pass had no
+      lin = lin + (vx0 * (vx0 + b.vx) + vy0 * (vy0 + b.vy));  // viscous force in its a
+      rot = rot + w0 * (w0 + b.w);
+    }
+    if constexpr (kUnforced) w.unforced[i] = 0;
+    b.x += mx;
+    b.y += my;
+    end_move(b);
+  }
+  const R half_dt = dt * Num<R>::from_ratio(1, 2);
+  w.ledger.step_d_visc = (w.p.cv * lin + w.p.cv_rot * rot) * half_dt;
+  w.ledger.d_visc = w.ledger.d_visc + w.ledger.step_d_visc;
+}
+
+// Eq (3): the normal velocity moves a wall line; a compaction target stops it exactly.
+template <class R>
+void move_walls(World<R>& w) {
+  for (int k = 0; k < kWalls; ++k) {
+    Wall<R>& wall = w.walls[k];
+    if (!wall.present) continue;
+    const R u = (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT) ? wall.ux : wall.uy;
+    R pos = wall.pos + u * w.p.dt;
+    if (wall.has_target) {
+      if ((u > R(0) && pos > wall.target) || (u < R(0) && pos < wall.target)) pos = wall.target;
+    }
+    wall.moved = pos - wall.pos;  // the ledger books the normal work over the actual move
+    wall.pos = pos;
+  }
+}
+
+// ---- End of step 2: accelerations ---------------------------------------------------
+
+// Viscous terms (eq 10), accelerations (eqs 13-14), and what the next step needs to
+// know: the largest move of the coming step (the list's travel bound, world_step), and
+// the largest speed (rest criterion). Returns false when the state is no longer finite.
+template <class R, bool kEuler, bool kRest>
+bool finish_pass(World<R>& w) {
+  const R dt = w.p.dt, cv = w.p.cv, cvr = w.p.cv_rot, huge = Num<R>::huge();
+  R pred = R(0), speed2 = R(0);
+  bool ok = true;
+  for (uint32_t i = 0, n = w.n; i < n; ++i) {
+    const Body<R>& b = w.body[i];
+    Vec3<R>& a = w.acc[i];
+#if DEM_PAIR_SIMD
+    if constexpr (Num<R>::kFloatingPoint) {  // (x, y) in two lanes: the same operations
+      const v2d vxy = load2(&b.vx);
+      const v2d axy = (load2(&a.x) - v2d{cv, cv} * vxy) * v2d{b.inv_mass, b.inv_mass};
+      a.z = (a.z - cvr * b.w) * b.inv_inertia;
+      store2(&a.x, axy);
+      const v2d dtv = v2d{dt, dt};
+      v2d m;
+      if constexpr (kEuler) m = vxy * dtv;
+      else m = (vxy + axy * dtv) * dtv;
+      const v2d q = m * m;
+      const R p2 = q[0] + q[1];
+      ok &= static_cast<int>(p2 < huge) & static_cast<int>(Num<R>::abs(b.w) < huge);
+      pred = num_max(pred, p2);
+      if constexpr (kRest) speed2 = num_max(speed2, disc_speed2(b));
+      continue;
+    }
+#endif
+    const R fx = a.x - cv * b.vx;
+    const R fy = a.y - cv * b.vy;
+    const R tq = a.z - cvr * b.w;
+    a.x = fx * b.inv_mass;
+    a.y = fy * b.inv_mass;
+    a.z = tq * b.inv_inertia;
+    R mx, my;
+    if constexpr (kEuler) {
+      mx = b.vx * dt;
+      my = b.vy * dt;
+    } else {
+      mx = (b.vx + a.x * dt) * dt;
+      my = (b.vy + a.y * dt) * dt;
+    }
+    const R p2 = mx * mx + my * my;
+    // NaN and infinities fail the bounds (p2 carries v and a; a.z reaches w next step).
+    ok &= static_cast<int>(p2 < huge) & static_cast<int>(Num<R>::abs(b.w) < huge);
+    pred = num_max(pred, p2);
+    if constexpr (kRest) speed2 = num_max(speed2, disc_speed2(b));
+  }
+  w.next_move = Num<R>::sqrt(pred);
+  if constexpr (kRest) w.max_speed2 = speed2;
+  return ok;
+}
+
+}  // namespace
+
+}  // namespace dem
+#endif
