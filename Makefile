@@ -50,6 +50,7 @@ help:
 	@echo "make            build everything into $(BUILD)/"
 	@echo "make run        build and run the paper's default case (CSV on stdout)"
 	@echo "make test       build and run every test and check"
+	@echo "make sanitize   the tests of make test under ASan and UBSan, built into build-san/"
 	@echo "make bench      Google Benchmark: time per step for 60 .. 1e5 discs"
 	@echo "make deps       install the optional tools (Debian: lammps, gnuplot-nox) with apt-get"
 	@echo "make figures    run the paper's experiments and the polydisperse example, draw the figures into $(BUILD)/figures/ (gnuplot)"
@@ -113,12 +114,29 @@ c-example: $(CEXAMPLE)
 
 test: $(LIB) $(TESTS) $(CEXAMPLE) $(DEMSIM)
 	$(MAKE) --no-print-directory check-freestanding
+	$(MAKE) --no-print-directory test-suites
+
+# Every test of make test but the symbol check (make sanitize runs these too).
+test-suites: $(TESTS) $(CEXAMPLE) $(DEMSIM)
 	./$(CEXAMPLE) host_tests/golden/paper_u5.txt 5
 	./$(CEXAMPLE) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
 	./$(TESTS) --gtest_brief=1
 	bash host_tests/cli_test.sh ./$(DEMSIM)
 	bash host_tests/cli_exp_test.sh ./$(DEMSIM)
 	bash host_tests/cli_lyapunov_test.sh ./$(DEMSIM)
+
+# AddressSanitizer and UndefinedBehaviorSanitizer over the tests of make test: the kernel
+# (instrumented too), demsim, the C example and the tests built into build-san/, any
+# report fatal. Not check-freestanding: the sanitizer runtimes are outside the kernel.
+# Distinct exit codes, so a report cannot pass for a test's expected exit 1 or 2;
+# verify_asan_link_order=0 for the test that preloads a library setting FTZ/DAZ.
+# About 6 minutes to build and 2 to run on 2 cores.
+SAN_OPT := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+.PHONY: sanitize test-suites
+sanitize:
+	ASAN_OPTIONS=exitcode=86:verify_asan_link_order=0:detect_leaks=1 \
+	UBSAN_OPTIONS=exitcode=87:print_stacktrace=1 \
+	$(MAKE) --no-print-directory BUILD=build-san OPT="$(SAN_OPT)" test-suites
 
 bench: $(BENCH)
 	./$(BENCH) --benchmark_counters_tabular=true
@@ -141,7 +159,7 @@ compare-lammps: $(DEMSIM)
 
 # The determinism matrix (README "Determinism"): g++ and clang++ at several -O levels and
 # a build with other capacities, each in build-det/<config>/, must reproduce the golden
-# hashes of host_tests/golden/. About 8.5 minutes on 2 cores (JOBS=2, the default).
+# hashes of host_tests/golden/. 8.5 to 17 minutes on 2 cores (JOBS=2, the default).
 .PHONY: determinism
 determinism:
 	bash tools/determinism.sh
