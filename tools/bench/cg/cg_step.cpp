@@ -62,13 +62,15 @@ int main(int argc, char** argv) {
       if (!p.error().empty()) { std::fprintf(stderr, "%s: %s\n", c.name.c_str(), p.error().c_str()); return 1; }
       dem_world* w = p.copy_to(&g_mem);
       size_t sz = 0, wr = 0;
-      dem_snapshot_size(w, &sz);
+      dem_status st = dem_snapshot_size(w, &sz);
       std::vector<char> buf(sz);
-      dem_snapshot_save(w, buf.data(), sz, &wr);
+      if (st == DEM_OK) st = dem_snapshot_save(w, buf.data(), sz, &wr);
+      if (st != DEM_OK) { std::fprintf(stderr, "%s: snapshot: %s\n", c.name.c_str(), dem_status_str(st)); return 1; }
       std::string path = std::string(argv[2]) + "/" + c.name + ".snap";
       FILE* f = std::fopen(path.c_str(), "wb");
-      std::fwrite(buf.data(), 1, wr, f);
-      std::fclose(f);
+      if (!f) { std::perror(path.c_str()); return 1; }  // e.g. DIR does not exist
+      const bool ok = std::fwrite(buf.data(), 1, wr, f) == wr;
+      if (std::fclose(f) != 0 || !ok) { std::fprintf(stderr, "%s: write failed\n", path.c_str()); return 1; }
       std::fprintf(stderr, "%s: %u discs -> %s\n", c.name.c_str(), p.info().n_discs, path.c_str());
     }
     return 0;
