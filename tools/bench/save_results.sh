@@ -14,16 +14,19 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 
 machine_name() {
-  local model family vendor slug
+  local model family vendor cpumodel slug
   model=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -n1)
   family=$(lscpu | sed -n 's/^CPU family:[[:space:]]*//p' | head -n1)
   vendor=$(lscpu | sed -n 's/^Vendor ID:[[:space:]]*//p' | head -n1)
+  cpumodel=$(lscpu | sed -n 's/^Model:[[:space:]]*//p' | head -n1)
+  case "$cpumodel" in ''|*[!0-9]*) cpumodel=0 ;; esac
   slug=$(printf '%s' "$model" | sed -E 's/\((R|TM|r|tm)\)//g; s/ CPU @.*//; s/ @.*//;
            s/[0-9]+-Core Processor//; s/ Processor//' |
          tr 'A-Z' 'a-z' | sed -E 's/[^a-z0-9]+/-/g; s/^-+//; s/-+$//')
   if [ "$vendor" = "AuthenticAMD" ] && ! printf '%s' "$model" | grep -q '[0-9]'; then
     case "$family" in
-      23) slug="$slug-zen2" ;;   # 0x17: Zen, Zen+, Zen 2
+      23) if [ "$cpumodel" -ge 48 ]; then slug="$slug-zen2"  # 0x17, models 0x30 on: Zen 2
+          else slug="$slug-zen1"; fi ;;                       # 0x17, models below: Zen, Zen+
       25) slug="$slug-zen3-4" ;; # 0x19: Zen 3, Zen 4
       26) slug="$slug-zen5" ;;   # 0x1a: Zen 5
     esac
