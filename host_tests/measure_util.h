@@ -84,8 +84,8 @@ inline double lever(const dem_params& p, double r, double h) {
 // fs^2/(2 cs).
 inline double contact_energy(const dem_params& p, const dem_contact& c) {
   const double h = c.overlap;
-  double e = p.normal_law == DEM_NORMAL_HERTZ ? 0.4 * p.cn * h * h * std::sqrt(h) : 0.5 * p.cn * h * h;
-  if (p.cs > 0) e += c.fs * c.fs / (2 * p.cs);
+  double e = p.normal_law == DEM_NORMAL_HERTZ ? 0.4 * p.disc.cn * h * h * std::sqrt(h) : 0.5 * p.disc.cn * h * h;
+  if (p.disc.cs > 0) e += c.fs * c.fs / (2 * p.disc.cs);
   return e;
 }
 

@@ -12,9 +12,9 @@ using namespace demtest;
 TEST(Abi, DefaultsAreThePapersSet) {
   dem_params p = dem_default_params();
   EXPECT_EQ(p.dt, 1e-3);
-  EXPECT_EQ(p.cn, 1e4);
-  EXPECT_EQ(p.cs, 1e4);
-  EXPECT_EQ(p.ck, 0.5);
+  EXPECT_EQ(p.disc.cn, 1e4);
+  EXPECT_EQ(p.disc.cs, 1e4);
+  EXPECT_EQ(p.disc.ck, 0.5);
   EXPECT_EQ(p.cv, 10.0);
   EXPECT_EQ(p.cv_rot, 10.0);
   EXPECT_EQ(p.integrator, DEM_INTEGRATOR_CENTRAL);
@@ -70,7 +70,7 @@ TEST(Abi, InitInTheStaticStorageTypeAndReadParamsBack) {
   std::unique_ptr<dem_world_storage> mem(new dem_world_storage);  // uninitialised
   dem_params p = dem_default_params();
   p.dt = 5e-4;
-  p.ck = 0.3;
+  p.disc.ck = 0.3;
   p.cv_rot = 2.5;
   p.lever = DEM_LEVER_CONTACT;
   p.normal_law = DEM_NORMAL_HERTZ;
@@ -234,12 +234,12 @@ std::vector<BadParams> bad_params() {
       {"dt < 0", [](dem_params& p) { p.dt = -1e-3; }, R},
       {"dt NaN", [](dem_params& p) { p.dt = kNaN; }, F},
       {"dt inf", [](dem_params& p) { p.dt = kInf; }, F},
-      {"cn < 0", [](dem_params& p) { p.cn = -1; }, R},
-      {"cn NaN", [](dem_params& p) { p.cn = kNaN; }, F},
-      {"cs < 0", [](dem_params& p) { p.cs = -1; }, R},
-      {"cs inf", [](dem_params& p) { p.cs = kInf; }, F},
-      {"ck < 0", [](dem_params& p) { p.ck = -0.5; }, R},
-      {"ck NaN", [](dem_params& p) { p.ck = kNaN; }, F},
+      {"cn < 0", [](dem_params& p) { p.disc.cn = -1; }, R},
+      {"cn NaN", [](dem_params& p) { p.disc.cn = kNaN; }, F},
+      {"cs < 0", [](dem_params& p) { p.disc.cs = -1; }, R},
+      {"cs inf", [](dem_params& p) { p.disc.cs = kInf; }, F},
+      {"ck < 0", [](dem_params& p) { p.disc.ck = -0.5; }, R},
+      {"ck NaN", [](dem_params& p) { p.disc.ck = kNaN; }, F},
       {"cv < 0", [](dem_params& p) { p.cv = -10; }, R},
       {"cv_rot < 0", [](dem_params& p) { p.cv_rot = -1; }, R},
       {"cv_rot -inf", [](dem_params& p) { p.cv_rot = -kInf; }, F},
@@ -252,11 +252,11 @@ std::vector<BadParams> bad_params() {
       // Fixed point (Q32.32): values must fit +-2^31, positive ones must not round to 0.
       {"fixed: box_right 3e9", [](dem_params& p) { set_enum(&p.number, DEM_NUMBER_FIXED); p.box_right = 3e9; }, R},
       {"fixed: box_left -2^31", [](dem_params& p) { set_enum(&p.number, DEM_NUMBER_FIXED); p.box_left = -2147483648.0; }, R},
-      {"fixed: cn 2^31", [](dem_params& p) { set_enum(&p.number, DEM_NUMBER_FIXED); p.cn = 2147483648.0; }, R},
+      {"fixed: cn 2^31", [](dem_params& p) { set_enum(&p.number, DEM_NUMBER_FIXED); p.disc.cn = 2147483648.0; }, R},
       {"fixed: dt 1e-11 rounds to 0", [](dem_params& p) { set_enum(&p.number, DEM_NUMBER_FIXED); p.dt = 1e-11; }, R},
-      {"fixed: cs 1e-11 rounds to 0", [](dem_params& p) { set_enum(&p.number, DEM_NUMBER_FIXED); p.cs = 1e-11; }, R},
-      {"fixed: ck 1e-12 rounds to 0", [](dem_params& p) { set_enum(&p.number, DEM_NUMBER_FIXED); p.ck = 1e-12; }, R},
-      {"fixed: cs 3e-10 (1 ulp), 1/cs = 2^32", [](dem_params& p) { set_enum(&p.number, DEM_NUMBER_FIXED); p.cs = 3e-10; }, R},
+      {"fixed: cs 1e-11 rounds to 0", [](dem_params& p) { set_enum(&p.number, DEM_NUMBER_FIXED); p.disc.cs = 1e-11; }, R},
+      {"fixed: ck 1e-12 rounds to 0", [](dem_params& p) { set_enum(&p.number, DEM_NUMBER_FIXED); p.disc.ck = 1e-12; }, R},
+      {"fixed: cs 3e-10 (1 ulp), 1/cs = 2^32", [](dem_params& p) { set_enum(&p.number, DEM_NUMBER_FIXED); p.disc.cs = 3e-10; }, R},
       {"fixed: period 2^31 - 1 - (-2)", [](dem_params& p) { set_enum(&p.number, DEM_NUMBER_FIXED); p.box_left = -2; p.box_right = 2147483647.0; }, R},
       {"periodic_x 2", [](dem_params& p) { p.periodic_x = 2; }, R},
       {"periodic_x -1", [](dem_params& p) { p.periodic_x = -1; }, R},
@@ -264,7 +264,7 @@ std::vector<BadParams> bad_params() {
       {"box_top inf", [](dem_params& p) { p.box_top = kInf; }, F},
       {"box_right < box_left", [](dem_params& p) { p.box_right = -5; }, R},
       {"box_top == box_bottom", [](dem_params& p) { p.box_top = p.box_bottom; }, R},
-      {"cn 0", [](dem_params& p) { p.cn = 0; }, R},
+      {"cn 0", [](dem_params& p) { p.disc.cn = 0; }, R},
       {"skin < 0", [](dem_params& p) { p.skin = -0.1; }, R},
       {"skin NaN", [](dem_params& p) { p.skin = kNaN; }, F},
       {"cell_size < 0", [](dem_params& p) { p.cell_size = -1; }, R},
@@ -584,7 +584,7 @@ TEST(Abi, CapacityOfDiscs) {
 TEST(Abi, NonFiniteRunHalts) {
   TestWorld& tw = shared_world();
   dem_params p = undamped_params();
-  p.cn = 1e300;
+  p.disc.cn = 1e300;
   ASSERT_EQ(tw.init(p), DEM_OK);
   add(tw, disc_def(10, 10));
   add(tw, disc_def(11, 10));

@@ -45,7 +45,7 @@ void check_pair_normal_force(const dem_params& p, const PairCase& c) {
   const double dx = s1.x - s0.x, dy = s1.y - s0.y, d = std::sqrt(dx * dx + dy * dy);
   const double h = c.r0 + c.r1 - d, nx = dx / d, ny = dy / d;
   const double kH = 8 * kEps * (c.r0 + c.r1);
-  const double fn_expected = p.normal_law == DEM_NORMAL_HERTZ ? p.cn * h * std::sqrt(h) : p.cn * h;
+  const double fn_expected = p.normal_law == DEM_NORMAL_HERTZ ? p.disc.cn * h * std::sqrt(h) : p.disc.cn * h;
   // Relative error of fn from h's error: kH / h (linear), 1.5 kH / h (Hertz), + rounding.
   const double fn_rel = 1.5 * kH / h + 8 * kEps;
 
@@ -60,8 +60,8 @@ void check_pair_normal_force(const dem_params& p, const PairCase& c) {
   EXPECT_NEAR(k.ny, ny, 4 * kEps);
   EXPECT_NEAR(k.fn, fn_expected, fn_rel * fn_expected);
   // The law applied to the kernel's own overlap: only the final rounding(s) differ.
-  const double fn_own = p.normal_law == DEM_NORMAL_HERTZ ? p.cn * k.overlap * std::sqrt(k.overlap)
-                                                         : p.cn * k.overlap;
+  const double fn_own = p.normal_law == DEM_NORMAL_HERTZ ? p.disc.cn * k.overlap * std::sqrt(k.overlap)
+                                                         : p.disc.cn * k.overlap;
   EXPECT_NEAR(k.fn, fn_own, 4 * kEps * fn_own);
   // No tangential motion at all: the slip increment is exactly 0, so is Fs.
   EXPECT_EQ(k.fs, 0.0);
@@ -145,7 +145,7 @@ TEST(ContactLaw, WallNormalForceAndWallReading) {
     EXPECT_EQ(cs[0].ny, ny);
     EXPECT_NEAR(cs[0].overlap, hh, 8 * kEps * 20);
     EXPECT_NEAR(cs[0].overlap, h, 8 * kEps * 20);
-    EXPECT_NEAR(cs[0].fn, p.cn * cs[0].overlap, 4 * kEps * cs[0].fn);
+    EXPECT_NEAR(cs[0].fn, p.disc.cn * cs[0].overlap, 4 * kEps * cs[0].fn);
     EXPECT_EQ(cs[0].fs, 0.0);
     // Contact point at the wall line for the radius lever: x + r n.
     EXPECT_NEAR(cs[0].cx, s.x + r * nx, 8 * kEps * 20);
@@ -187,7 +187,7 @@ TEST(ContactLaw, WallIsAHalfPlane) {
   EXPECT_GT(h, 1.0);
   EXPECT_NEAR(cs[0].overlap, h, 8 * kEps * 20);
   EXPECT_GT(s.ax, 0.0) << "a disc beyond the wall line must be pushed back inward";
-  EXPECT_NEAR(s.ax * s.m, p.cn * cs[0].overlap, 8 * kEps * p.cn * h);
+  EXPECT_NEAR(s.ax * s.m, p.disc.cn * cs[0].overlap, 8 * kEps * p.disc.cn * h);
   dem_stats st = stats(tw);
   EXPECT_TRUE(st.warnings & DEM_WARN_DEEP_OVERLAP);
   EXPECT_EQ(st.first_warning_step, st.step);
@@ -263,13 +263,13 @@ int check_belt_step(TestWorld& tw, const dem_params& p, const BeltRig& b, double
   EXPECT_EQ(c.j, uint32_t(b.k));
   EXPECT_EQ(c.nx, b.nx);
   EXPECT_EQ(c.ny, b.ny);
-  EXPECT_NEAR(c.fn, p.cn * c.overlap, 4 * kEps * c.fn);
+  EXPECT_NEAR(c.fn, p.disc.cn * c.overlap, 4 * kEps * c.fn);
   const double rel = (s.vx - b.ux) * b.tx + (s.vy - b.uy) * b.ty;
   const double dd = p.dt * (rel + s.omega * s.r);
-  const double trial = *fs_old - p.cs * dd;
-  const double limit = p.ck * c.fn;
+  const double trial = *fs_old - p.disc.cs * dd;
+  const double limit = p.disc.ck * c.fn;
   // Round-off of the trial: its terms rounded a few times each.
-  const double tol_trial = 8 * kEps * (std::fabs(*fs_old) + p.cs * p.dt *
+  const double tol_trial = 8 * kEps * (std::fabs(*fs_old) + p.disc.cs * p.dt *
       (std::fabs(s.vx) + std::fabs(b.ux) + std::fabs(s.vy) + std::fabs(b.uy) +
        std::fabs(s.omega * s.r)));
   int branch = 0;
@@ -302,7 +302,7 @@ int check_belt_step(TestWorld& tw, const dem_params& p, const BeltRig& b, double
 
 TEST(Coulomb, StickingContactAccumulatesTheSpring) {
   dem_params p = undamped_params();
-  p.ck = 0.5;  // limit 500; 20 steps of 0.1 each stay far below
+  p.disc.ck = 0.5;  // limit 500; 20 steps of 0.1 each stay far below
   const double U = 0.01;
   for (int k = 0; k < DEM_WALL_COUNT; ++k) {
     SCOPED_TRACE("wall " + std::to_string(k));
@@ -315,10 +315,10 @@ TEST(Coulomb, StickingContactAccumulatesTheSpring) {
       // contact-point speed, driven by Fs: w_k ~ (1/m + r^2/I) cs U dt^2 k^2 / 2 with
       // 1/m + r^2/I = 3/m. Summed, Fs_n = n cs U dt (1 - c), c ~ cs dt^2 n^2 / (2 m)
       // (2e-6 at n = 20); bound c by twice its leading term.
-      const double c = p.cs * p.dt * p.dt * n * n / disc(tw, 0).m;
-      EXPECT_NEAR(fs, n * p.cs * U * p.dt, c * n * p.cs * U * p.dt);
+      const double c = p.disc.cs * p.dt * p.dt * n * n / disc(tw, 0).m;
+      EXPECT_NEAR(fs, n * p.disc.cs * U * p.dt, c * n * p.disc.cs * U * p.dt);
       if (n > 1) {  // at n = 1 the disc has not moved yet: w = 0
-        EXPECT_LT(fs, n * p.cs * U * p.dt);
+        EXPECT_LT(fs, n * p.disc.cs * U * p.dt);
       }
     }
     // Dragged along the belt, and turned counter-clockwise (torque r Fs > 0).
@@ -330,7 +330,7 @@ TEST(Coulomb, StickingContactAccumulatesTheSpring) {
 
 TEST(Coulomb, SlidingContactIsAtTheCoulombLimit) {
   dem_params p = undamped_params();
-  p.ck = 1e-3;  // limit ck fn = 1; the first trial is cs U dt = 10
+  p.disc.ck = 1e-3;  // limit ck fn = 1; the first trial is cs U dt = 10
   const double U = 1.0;
   for (int k = 0; k < DEM_WALL_COUNT; ++k) {
     SCOPED_TRACE("wall " + std::to_string(k));
@@ -348,7 +348,7 @@ TEST(Coulomb, SlidingContactIsAtTheCoulombLimit) {
 // contact sticks again (trial back inside the cone) and finally slides the other way.
 TEST(Coulomb, StickThenSlipThenReverse) {
   dem_params p = undamped_params();
-  p.ck = 0.01;  // limit 10: reached after ~100 steps at 0.1 per step
+  p.disc.ck = 0.01;  // limit 10: reached after ~100 steps at 0.1 per step
   TestWorld& tw = shared_world();
   BeltRig b = make_belt(tw, p, DEM_WALL_BOTTOM, 0.01);
   double fs = 0;
@@ -407,13 +407,13 @@ void check_disc_disc_tangential(dem_lever lever, double phi, double v0x, double 
   std::vector<dem_contact> cs = contacts(tw);
   ASSERT_EQ(cs.size(), 1u);
   const dem_contact& k = cs[0];
-  ASSERT_LT(p.cs * std::fabs(dd), 0.5 * p.ck * k.fn) << "test setup: must stick";
+  ASSERT_LT(p.disc.cs * std::fabs(dd), 0.5 * p.disc.ck * k.fn) << "test setup: must stick";
   // Round-off: dd's terms (each ~|v| or |omega| l, 1e-16 relative; the normal's error
   // ~4 eps moves (v).t by 4 eps |v|) and h's error in the lever.
   const double mag = std::fabs(s0.vx) + std::fabs(s1.vx) + std::fabs(s0.vy) + std::fabs(s1.vy) +
                      std::fabs(s0.omega) * r0 + std::fabs(s1.omega) * r1;
-  const double tol = 16 * kEps * p.cs * p.dt * mag;
-  EXPECT_NEAR(k.fs, -p.cs * dd, tol);
+  const double tol = 16 * kEps * p.disc.cs * p.dt * mag;
+  EXPECT_NEAR(k.fs, -p.disc.cs * dd, tol);
   EXPECT_EQ(k.sliding, 0);
   EXPECT_NEAR(k.cx, s0.x + l0 * nx, 16 * kEps * 20);
   EXPECT_NEAR(k.cy, s0.y + l0 * ny, 16 * kEps * 20);
@@ -456,7 +456,7 @@ TEST(Coulomb, SpinningDiscDrivesItsNeighbourLikeAGear) {
   EXPECT_LT(s0.alpha, 0.0);
   EXPECT_LT(s1.alpha, 0.0);
   // First step: dd = dt omega r = 1e-3, fs = -cs dd = -10 (radius lever).
-  EXPECT_NEAR(cs[0].fs, -p.cs * p.dt * 1.0 * 1.0, 8 * kEps * 10);
+  EXPECT_NEAR(cs[0].fs, -p.disc.cs * p.dt * 1.0 * 1.0, 8 * kEps * 10);
 }
 
 // ---- Rotation sign (MODEL.md) ------------------------------------------------------------------
@@ -501,7 +501,7 @@ TEST(Rotation, SqueezedDiscTurnsCounterClockwiseAtUOverR) {
 // cs = 0 is documented as frictionless: no tangential force whatever the slip.
 TEST(Coulomb, ZeroTangentialStiffnessIsFrictionless) {
   dem_params p = undamped_params();
-  p.cs = 0.0;
+  p.disc.cs = 0.0;
   TestWorld& tw = shared_world();
   BeltRig b = make_belt(tw, p, DEM_WALL_BOTTOM, 3.0, 1.0);
   dem_disc_def d = disc_def(5.0, 5.0);
@@ -546,7 +546,7 @@ TEST(Coulomb, SetDiscKeepsContactHistoryUntilTheContactOpens) {
     const dem_contact c = only();
     const double tx = -c.ny, ty = c.nx;
     const double dd = p.dt * ((s0.vx - s1.vx) * tx + (s0.vy - s1.vy) * ty + s0.omega * s0.r + s1.omega * s1.r);
-    return fs_old - p.cs * dd;
+    return fs_old - p.disc.cs * dd;
   };
   const double fs20 = only().fs;
   ASSERT_LT(fs20, -50.0) << "test setup: a loaded spring";

@@ -60,11 +60,11 @@ int check_contacts(const dem_world* w) {
     EXPECT_GT(c.overlap, 0.0);
     EXPECT_NEAR(std::hypot(c.nx, c.ny), 1.0, 4 * kEps);
     // The law: fn = cn h (4 ulp: the product and the association), |fs| <= ck fn.
-    EXPECT_NEAR(c.fn, p.cn * c.overlap, 4 * kEps * c.fn);
-    EXPECT_LE(std::fabs(c.fs), p.ck * c.fn * (1 + 4 * kEps));
+    EXPECT_NEAR(c.fn, p.disc.cn * c.overlap, 4 * kEps * c.fn);
+    EXPECT_LE(std::fabs(c.fs), p.disc.ck * c.fn * (1 + 4 * kEps));
     if (c.sliding) {
       ++nslide;
-      EXPECT_NEAR(std::fabs(c.fs), p.ck * c.fn, 4 * kEps * p.ck * c.fn);
+      EXPECT_NEAR(std::fabs(c.fs), p.disc.ck * c.fn, 4 * kEps * p.disc.ck * c.fn);
     }
     if (c.kind == DEM_CONTACT_DISC) {
       ++ndisc;

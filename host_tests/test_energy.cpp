@@ -63,7 +63,7 @@ TEST(EnergyFriction, BeltDraggedDiscDissipatesTheCoulombForceTimesTheSlip) {
     const dem_contact c = contacts(tw)[0];
     ASSERT_EQ(c.sliding, 1) << "the contact must end sliding";
     EXPECT_GT(sliding_steps, N / 2);
-    EXPECT_NEAR(F0, p.cn * 0.1, 1e-9 * p.cn * 0.1);
+    EXPECT_NEAR(F0, p.disc.cn * 0.1, 1e-9 * p.disc.cn * 0.1);
     const double a = lever(p, s1.r, h_last);
     const double belt = U * N * p.dt;
     const double surface = (s1.x - s0.x) + a * (s1.theta - s0.theta);
@@ -71,18 +71,18 @@ TEST(EnergyFriction, BeltDraggedDiscDissipatesTheCoulombForceTimesTheSlip) {
     // The disc's own surface motion matters: a kernel ignoring it (or its rotation) fails.
     EXPECT_GT(surface, 0.1 * belt);
     EXPECT_LT(surface, 0.9 * belt);
-    const double plastic_slip = slip - fs_last / p.cs;
-    const double expected = p.ck * F0 * plastic_slip;
+    const double plastic_slip = slip - fs_last / p.disc.cs;
+    const double expected = p.disc.ck * F0 * plastic_slip;
     const dem_ledger l = ledger_of(tw);
     // Tolerance: the Fn bound above; the contact lever's a = r - h/2 varies by at most
     // e_max/(2 cn) over the run, moving s by that times |theta_N - theta_0|; round-off:
     // N steps each rounding the positions (|x| ~ 10, the slip and the work once or twice):
     // 16 N eps (|x| + a |theta| + U N dt) ck F0.
-    const double tol = p.ck * e_max * plastic_slip +
-                       p.ck * F0 * (lev == DEM_LEVER_CONTACT ? e_max / (2 * p.cn) : 0.0) * std::fabs(s1.theta - s0.theta) +
-                       16 * N * kEps * (std::fabs(s1.x) + a * std::fabs(s1.theta) + belt) * p.ck * F0;
+    const double tol = p.disc.ck * e_max * plastic_slip +
+                       p.disc.ck * F0 * (lev == DEM_LEVER_CONTACT ? e_max / (2 * p.disc.cn) : 0.0) * std::fabs(s1.theta - s0.theta) +
+                       16 * N * kEps * (std::fabs(s1.x) + a * std::fabs(s1.theta) + belt) * p.disc.ck * F0;
     EXPECT_NEAR(l.d_friction_dw, expected, tol)
-        << "belt " << belt << " surface " << surface << " elastic part " << fs_last / p.cs;
+        << "belt " << belt << " surface " << surface << " elastic part " << fs_last / p.disc.cs;
     EXPECT_EQ(l.d_friction_dd, 0.0);
     std::cout << "[ measured ] belt drag (" << (lev == DEM_LEVER_RADIUS ? "radius" : "contact")
               << " lever): d_friction_dw " << l.d_friction_dw << ", ck Fn x slip " << expected << ", |diff| "
@@ -149,7 +149,7 @@ void check_elastic_energy(dem_normal_law law, int steps) {
     const std::vector<dem_contact> cs = contacts(tw);
     for (const dem_contact& c : cs) {
       e += contact_energy(p, c);
-      et += c.fs * c.fs / (2 * p.cs);
+      et += c.fs * c.fs / (2 * p.disc.cs);
     }
     const double got = ledger_of(tw).e_elastic;
     ASSERT_GT(cs.size(), 50u);

@@ -569,11 +569,21 @@ TEST(FixedKernel, ContactLawAgreesWithDouble) {
     const double hz_d = dem::normal_force<double, DEM_NORMAL_HERTZ>(cn, h);
     const Fixed hz_f = dem::normal_force<Fixed, DEM_NORMAL_HERTZ>(F(cn), F(h));
     ASSERT_NEAR(N::to_double(hz_f), hz_d, 1e-5);
-    bool sd = false, sf = false;
-    double wd = 0.0;
-    Fixed wf(0);
-    const double fs_d = dem::tangential_force(fs_old, vt, dt, cs, 1.0 / cs, ck * fn_d, &sd, &wd);
-    const Fixed fs_f = dem::tangential_force(F(fs_old), F(vt), F(dt), F(cs), N::from_ratio(1, 10000), F(ck) * fn_f, &sf, &wf);
+    // The law of contact_law.h with a coulomb material, no rotation (vt is the slip rate).
+    dem::Material<double> md{cn, cs, ck, 0.3, 1.0, 1.0 / cs, ck * cs, 1.0, DEM_FRICTION_COULOMB};
+    dem::Material<Fixed> mf{F(cn), F(cs), F(ck), F(0.3), N::from_int(1), N::from_ratio(1, 10000), F(ck * cs),
+                            N::from_int(1), DEM_FRICTION_COULOMB};
+    const auto cd = dem::law_const<double>(md, dt);
+    const auto cf = dem::law_const<Fixed>(mf, F(dt));
+    const auto od = dem::contact_law<double, DEM_NORMAL_LINEAR, DEM_LEVER_RADIUS, dem::kCoulomb, false>(
+        cd, h, vt, 0.0, 1.0, 0.0, 0.0, fs_old, false, 0.0, 0.0, 0.0);
+    const auto of = dem::contact_law<Fixed, DEM_NORMAL_LINEAR, DEM_LEVER_RADIUS, dem::kCoulomb, false>(
+        cf, F(h), F(vt), Fixed(0), N::from_int(1), Fixed(0), Fixed(0), F(fs_old), false, Fixed(0), Fixed(0), Fixed(0));
+    const double fs_d = od.fs;
+    const Fixed fs_f = of.fs;
+    const bool sd = od.slide, sf = of.slide;
+    const double wd = sd ? dem::plastic_work<double, dem::kCoulomb>(cd, od) : 0.0;
+    const Fixed wf = sf ? dem::plastic_work<Fixed, dem::kCoulomb>(cf, of) : Fixed(0);
     // dt = 1e-3 is not a Fixed (relative error 7e-8): cs dt vt differs by up to 1.4e-5.
     ASSERT_NEAR(N::to_double(fs_f), fs_d, 1e-4);
     // Plastic work cap (|Fs*| - cap) / cs: |Fs*| carries that 1.4e-5, cap = ck cn h the

@@ -229,7 +229,7 @@ Osc measure(TestWorld& tw, const dem_params& p) {
     a2 += s.m * (s.ax * s.ax + s.ay * s.ay);
   }
   std::vector<dem_contact> cs = contacts(tw);
-  for (const dem_contact& c : cs) u += 0.5 * p.cn * c.overlap * c.overlap;
+  for (const dem_contact& c : cs) u += 0.5 * p.disc.cn * c.overlap * c.overlap;
   o.E_half = kh + u;
   o.E_on = kon + u;
   o.H = o.E_on - p.dt * p.dt / 8 * a2;
@@ -243,8 +243,8 @@ TEST(Integrator, CentralDifferenceKeepsOscillatorEnergyBounded) {
   build_oscillator(tw, DEM_INTEGRATOR_CENTRAL);
   dem_params p;
   ASSERT_EQ(dem_world_get_params(tw, &p), DEM_OK);
-  const double E_eq = 3 * 0.5 * p.cn * kOscHeq * kOscHeq;
-  const double E_osc0 = p.cn * kOscDelta * kOscDelta;  // = 4
+  const double E_eq = 3 * 0.5 * p.disc.cn * kOscHeq * kOscHeq;
+  const double E_osc0 = p.disc.cn * kOscDelta * kOscDelta;  // = 4
   step(tw, 1);  // the first step only evaluates the forces (fresh discs: a = 0, v = 0)
   Osc o0 = measure(tw, p);
   ASSERT_EQ(o0.ncontacts, 3u);
@@ -259,7 +259,7 @@ TEST(Integrator, CentralDifferenceKeepsOscillatorEnergyBounded) {
   //    same at step 0 and the drift of E_on: |E_half - E_half(0)| <=
   //    ((w dt/2 + q)/(1-q) + q/(1-q) + q) Eo = 11% of Eo.
   // With w = w2 (the fastest mode) the bounds hold for the sum over the two modes.
-  const double w2 = std::sqrt(3 * p.cn / 1.0);
+  const double w2 = std::sqrt(3 * p.disc.cn / 1.0);
   const double q = w2 * p.dt * w2 * p.dt / 4;  // 0.0075
   const double Eo = o0.E_on - E_eq;            // E_osc0 plus the on-step kinetic (a dt/2)^2/2
   const double tol_on = q / (1 - q) * Eo;      // 0.76% of Eo
@@ -297,9 +297,9 @@ TEST(Integrator, EulerOptionGainsEnergy) {
   dem_params p;
   ASSERT_EQ(dem_world_get_params(tw, &p), DEM_OK);
   ASSERT_EQ(p.integrator, DEM_INTEGRATOR_EULER);
-  const double E_eq = 3 * 0.5 * p.cn * kOscHeq * kOscHeq;
-  const double E_osc0 = p.cn * kOscDelta * kOscDelta;
-  const double q1 = p.cn * p.dt * p.dt, q2 = 3 * p.cn * p.dt * p.dt;
+  const double E_eq = 3 * 0.5 * p.disc.cn * kOscHeq * kOscHeq;
+  const double E_osc0 = p.disc.cn * kOscDelta * kOscDelta;
+  const double q1 = p.disc.cn * p.dt * p.dt, q2 = 3 * p.disc.cn * p.dt * p.dt;
   double prev = 0;
   int linear_steps = 0;
   bool linear = true;  // until a contact first opens

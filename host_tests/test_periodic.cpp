@@ -121,7 +121,7 @@ TEST(Periodic, ContactAcrossTheSeam) {
     EXPECT_NEAR(c.nx, dx / d, 8 * kEps * 14);
     EXPECT_NEAR(c.ny, ddy / d, 8 * kEps * 14);
     EXPECT_LT(c.nx, 0.0);
-    EXPECT_NEAR(c.fn, p.cn * c.overlap, 4 * kEps * c.fn);
+    EXPECT_NEAR(c.fn, p.disc.cn * c.overlap, 4 * kEps * c.fn);
     EXPECT_GT(s0.ax, 0.0);
     EXPECT_LT(s1.ax, 0.0);
     const double tolf = 16 * kEps * c.fn;

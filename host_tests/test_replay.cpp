@@ -578,7 +578,7 @@ void refusals_into(TestWorld& target, const std::vector<unsigned char>& snap, co
                      "byte " + std::to_string(pos) + " ^ " + std::to_string(mask) + " of " + std::to_string(len));
     }
   // Another format version or number type, the rest intact.
-  for (uint32_t version : {0u, 2u, 0xFFFFFFFFu}) {
+  for (uint32_t version : {0u, 1u, 3u, 0xFFFFFFFFu}) {
     std::vector<unsigned char> bad = snap;
     for (int k = 0; k < 4; ++k) bad[8 + k] = static_cast<unsigned char>(version >> (8 * k));
     expect_refused(target, before, bad.data(), bad.size(), DEM_ERR_VERSION, "version " + std::to_string(version));
@@ -760,47 +760,95 @@ TEST(Hash, ChangesWithAnySingleDiscVariable) {
   }
 }
 
-// Every definition and protocol number is in the hash (except skin and cell size).
+// Every definition and protocol number that can change the results is in the hash, and
+// the caches (skin, cell size, vector level) are not: driven by the parameter table, so
+// a new parameter is covered the day it is added.
 TEST(Hash, ChangesWithTheDefinitionAndProtocol) {
   TestWorld& tw = shared_world(0);
   const dem_params p0 = dem_default_params();
   ASSERT_EQ(tw.init(p0), DEM_OK);
-  const uint64_t h0 = hash_of(tw);
-  std::set<uint64_t> seen = {h0};
-  struct Field {
-    const char* name;
-    double dem_params::*f;
-  };
-  for (const Field f : {Field{"dt", &dem_params::dt}, Field{"cn", &dem_params::cn}, Field{"cs", &dem_params::cs},
-                        Field{"ck", &dem_params::ck}, Field{"cv", &dem_params::cv}, Field{"cv_rot", &dem_params::cv_rot},
-                        Field{"box_left", &dem_params::box_left}, Field{"box_right", &dem_params::box_right},
-                        Field{"box_bottom", &dem_params::box_bottom}, Field{"box_top", &dem_params::box_top}}) {
+  std::set<uint64_t> seen = {hash_of(tw)};
+  // A definition in which field f is used: walls of their own material for wall.*, the
+  // law that reads ck_kinetic or v0 for those.
+  auto base_for = [&](const std::string& field) {
     dem_params p = p0;
-    p.*f.f = std::nextafter(p.*f.f, kInf);
-    ASSERT_EQ(tw.init(p), DEM_OK) << f.name;
-    EXPECT_TRUE(seen.insert(hash_of(tw)).second) << f.name << " + 1 ulp";
+    if (field.rfind("wall.", 0) == 0) {
+      p.wall_follows_disc = 0;
+      p.wall = p.disc;
+    }
+    dem_material& m = field.rfind("wall.", 0) == 0 ? p.wall : p.disc;
+    if (field.find("ck_kinetic") != std::string::npos) m.friction_law = DEM_FRICTION_STATIC_KINETIC;
+    if (field.find("v0") != std::string::npos) m.friction_law = DEM_FRICTION_RATE_CAPPED;
+    return p;
+  };
+  uint32_t reals = 0, enums = 0, caches = 0;
+  for (uint32_t k = 0; k < dem_param_count(); ++k) {
+    const dem_param_info& f = *dem_param_get(k);
+    if (f.group != 0) continue;
+    const std::string field = f.field;
+    dem_params p = base_for(field);
+    ASSERT_EQ(tw.init(p), DEM_OK) << field;
+    const uint64_t before = hash_of(tw);
+    seen.insert(before);
+    unsigned char* at = reinterpret_cast<unsigned char*>(&p) + f.offset;
+    if (f.type == DEM_PARAM_REAL) {
+      double v;
+      std::memcpy(&v, at, sizeof v);
+      v = v == 0.0 ? 0.25 : std::nextafter(v, kInf);
+      if (field == "disc.ck_kinetic" || field == "wall.ck_kinetic") v = std::nextafter(0.3, 0.0);  // stays <= ck
+      std::memcpy(at, &v, sizeof v);
+      ++reals;
+    } else if (f.type == DEM_PARAM_ENUM || f.type == DEM_PARAM_INT) {
+      int v;
+      std::memcpy(&v, at, sizeof v);
+      v = v + 1 <= f.max ? v + 1 : v - 1;
+      if (field == "number" || field == "wall_follows_disc") continue;  // hashes differ by design elsewhere
+      if (field == "simd") v = DEM_SIMD_SCALAR;
+      if (field == "periodic_x") p.box_right = 30.0;  // wide enough to be periodic
+      std::memcpy(at, &v, sizeof v);
+      ++enums;
+    } else {
+      p.seed = 2;
+    }
+    ASSERT_EQ(tw.init(p), DEM_OK) << field;
+    const uint64_t after = hash_of(tw);
+    if (!f.affects_results) {
+      EXPECT_EQ(after, before) << field << " is a cache: the hash must not depend on it";
+      ++caches;
+    } else if (field != "periodic_x") {
+      EXPECT_TRUE(seen.insert(after).second) << field << " changed: the hash must change";
+    }
   }
-  dem_params p = p0;
-  p.seed = 2;
-  ASSERT_EQ(tw.init(p), DEM_OK);
-  EXPECT_TRUE(seen.insert(hash_of(tw)).second) << "seed";
-  p = p0;
-  p.lever = DEM_LEVER_CONTACT;
-  ASSERT_EQ(tw.init(p), DEM_OK);
-  EXPECT_TRUE(seen.insert(hash_of(tw)).second) << "lever";
-  p = p0;
-  p.normal_law = DEM_NORMAL_HERTZ;
-  ASSERT_EQ(tw.init(p), DEM_OK);
-  EXPECT_TRUE(seen.insert(hash_of(tw)).second) << "normal_law";
-  p = p0;
-  p.integrator = DEM_INTEGRATOR_EULER;
-  ASSERT_EQ(tw.init(p), DEM_OK);
-  EXPECT_TRUE(seen.insert(hash_of(tw)).second) << "integrator";
+  EXPECT_GE(reals, 19u);
+  EXPECT_GE(enums, 6u);
+  EXPECT_EQ(caches, 3u);  // skin, cell_size, simd
   // Protocol: shear speed one ulp apart.
   start_paper(tw, 5.0);
   const uint64_t u5 = hash_of(tw);
   start_paper(tw, std::nextafter(5.0, kInf));
   EXPECT_NE(hash_of(tw), u5) << "shear_speed + 1 ulp";
+}
+
+// Walls of their own material equal to the discs' hash as walls that follow the discs;
+// a world of the paper's model hashes the same with or without the extension block's
+// unused fields set.
+TEST(Hash, WallMaterialEqualToTheDiscsHashesAsFollowing) {
+  TestWorld& tw = shared_world(0);
+  dem_params p = dem_default_params();
+  ASSERT_EQ(tw.init(p), DEM_OK);
+  const uint64_t h0 = hash_of(tw);
+  p.wall_follows_disc = 0;
+  p.wall = p.disc;
+  ASSERT_EQ(tw.init(p), DEM_OK);
+  EXPECT_EQ(hash_of(tw), h0);
+  p.wall.ck = 0.6;
+  ASSERT_EQ(tw.init(p), DEM_OK);
+  EXPECT_NE(hash_of(tw), h0);
+  p = dem_default_params();
+  p.disc.v0 = 3.0;  // unused by the coulomb law
+  p.disc.ck_kinetic = 0.1;
+  ASSERT_EQ(tw.init(p), DEM_OK);
+  EXPECT_EQ(hash_of(tw), h0);
 }
 
 // Reading calls and dem_reset_contact_dissipation leave the hash (and the run) alone;

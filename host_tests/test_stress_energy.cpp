@@ -303,7 +303,7 @@ TEST(Ledger, ViscousDecayIsAccountedExactly) {
 // contact's own dissipation counter accumulates the same, and resets on request.
 TEST(Ledger, SlidingFrictionWorkIsThePlasticWork) {
   dem_params p = undamped_params();
-  p.ck = 1e-3;
+  p.disc.ck = 1e-3;
   const double U = 1.0;
   TestWorld& tw = shared_world();
   ASSERT_EQ(tw.init(p), DEM_OK);
@@ -317,11 +317,11 @@ TEST(Ledger, SlidingFrictionWorkIsThePlasticWork) {
     ASSERT_EQ(cs.size(), 1u);
     const dem_contact& c = cs[0];
     ASSERT_EQ(c.sliding, 1);
-    const double trial = fs_old - p.cs * p.dt * ((s.vx - U) + s.omega * s.r);
-    const double cap = p.ck * c.fn;
-    const double work = cap * (std::fabs(trial) - cap) / p.cs;
+    const double trial = fs_old - p.disc.cs * p.dt * ((s.vx - U) + s.omega * s.r);
+    const double cap = p.disc.ck * c.fn;
+    const double work = cap * (std::fabs(trial) - cap) / p.disc.cs;
     // Round-off: |trial| - cap cancels little (trial ~ 10 cap); a few ulp of |trial|.
-    const double tol = 16 * kEps * cap * std::fabs(trial) / p.cs;
+    const double tol = 16 * kEps * cap * std::fabs(trial) / p.disc.cs;
     const dem_ledger l = ledger(tw);
     EXPECT_NEAR(l.step_d_friction_dw, work, tol) << "step " << n;
     EXPECT_NEAR(l.d_friction_dw - dw_prev, l.step_d_friction_dw, 4 * kEps * l.d_friction_dw);
@@ -355,8 +355,8 @@ TEST(Ledger, UndampedOscillatorResidualIsTheLeapfrogOscillation) {
   ASSERT_EQ(tw.init(p), DEM_OK);
   add(tw, disc_def(1.0 - heq + delta, 10.0));
   add(tw, disc_def(L - 1.0 + heq, 10.0));
-  const double E_osc0 = p.cn * delta * delta;
-  const double w2 = std::sqrt(3 * p.cn), q = w2 * p.dt * w2 * p.dt / 4;
+  const double E_osc0 = p.disc.cn * delta * delta;
+  const double w2 = std::sqrt(3 * p.disc.cn), q = w2 * p.dt * w2 * p.dt / 4;
   // Eo = E_osc0 + the on-step kinetic energy at step 0, (a dt / 2)^2 m/2 with
   // |a| <= 2 cn delta for each disc: <= 2 (cn delta dt)^2 = 0.08 here, i.e. 2% of E_osc0.
   const double Eo = E_osc0 * 1.02;
@@ -367,7 +367,7 @@ TEST(Ledger, UndampedOscillatorResidualIsTheLeapfrogOscillation) {
     if (n % 10) continue;
     const dem_ledger l = ledger(tw);
     double el = 0;
-    for (const dem_contact& c : contacts(tw)) el += 0.5 * p.cn * c.overlap * c.overlap + c.fs * c.fs / (2 * p.cs);
+    for (const dem_contact& c : contacts(tw)) el += 0.5 * p.disc.cn * c.overlap * c.overlap + c.fs * c.fs / (2 * p.disc.cs);
     const double K = kinetic(tw);
     ASSERT_NEAR(l.e_kinetic, K, 8 * kEps * (K + el));
     ASSERT_NEAR(l.e_elastic, el, 8 * kEps * (K + el));

@@ -1,72 +1,121 @@
-// test_vector_paths.cpp - the disc-disc pass's AVX2 path (four pairs per vector) and its
-// SSE2 path (two pairs) give the same bits. The kernel picks AVX2 at init when the
-// processor has it (World::avx2, kernel/cpu.h); these tests turn the flag off in a twin
-// world (an internal field: this file includes kernel/world.h) and compare the state
-// hashes of the two runs step block by step block. The scalar path is compared with
-// both by `make determinism` (its -DDEM_PAIR_SIMD=0 and -DDEM_PAIR_AVX2=0 builds).
+// test_vector_paths.cpp - the vector levels of the disc-disc pass (dem_params.simd:
+// scalar, two pairs per SSE2 vector, four per AVX2 vector) give the same bits on every
+// path the kernel has: the paper's case, periodic x, Hertz contacts, the contact lever,
+// polydisperse discs, the literal Euler scheme, every friction law, walls of their own
+// material. Each case runs on every level this processor has and the state hashes are
+// compared block by block with the scalar run's.
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "dem.h"
 #include "test_world.h"
-#include "world.h"
 
 namespace {
 
 using demtest::shared_world;
-
-dem::World<double>& internal(dem_world* w) { return *reinterpret_cast<dem::World<double>*>(w); }
 
 struct Case {
   const char* name;
   dem_params params;
   dem_rsa_def rsa;
   dem_protocol_def proto;
+  uint32_t blocks = 40, steps_per_block = 250;
 };
 
-// Steps both worlds in blocks and fails at the first block whose hashes differ.
-void expect_same_runs(const Case& c, uint32_t blocks, uint32_t steps_per_block) {
-  dem_world* w[2];
-  for (int k = 0; k < 2; ++k) {
-    ASSERT_EQ(shared_world(k).init(c.params), DEM_OK) << c.name;
-    w[k] = shared_world(k).get();
-    uint32_t added = 0;
-    ASSERT_EQ(dem_fill_rsa(w[k], &c.rsa, &added), DEM_OK) << c.name;
-    ASSERT_GT(added, 10u) << c.name;
-    ASSERT_EQ(dem_protocol_start(w[k], &c.proto), DEM_OK) << c.name;
+// The levels this processor offers a double world (scalar first: the reference).
+std::vector<dem_simd> levels() {
+  std::vector<dem_simd> out;
+  for (dem_simd s : {DEM_SIMD_SCALAR, DEM_SIMD_SSE2, DEM_SIMD_AVX2}) {
+    dem_params p = dem_default_params();
+    p.simd = s;
+    if (dem_params_check(&p, nullptr) == DEM_OK) out.push_back(s);
   }
-  if (!internal(w[0]).avx2) GTEST_SKIP() << "this processor has no AVX2: one path only";
-  internal(w[1]).avx2 = 0;
-  uint64_t contacts = 0;
-  for (uint32_t b = 0; b < blocks; ++b) {
-    uint64_t h[2];
-    for (int k = 0; k < 2; ++k) {
-      uint32_t done = 0;
-      ASSERT_EQ(dem_step(w[k], steps_per_block, &done), DEM_OK) << c.name << " block " << b;
-      ASSERT_EQ(dem_state_hash(w[k], &h[k]), DEM_OK);
-    }
-    ASSERT_EQ(h[0], h[1]) << c.name << ": AVX2 and SSE2 runs differ after " << (b + 1) * steps_per_block
-                          << " steps";
-    contacts += demtest::stats(w[0]).n_contacts;
-  }
-  // The comparison means something only if the pairs were in contact.
-  EXPECT_GT(contacts, blocks * 10ull) << c.name;
-  EXPECT_EQ(dem_world_phase(w[0]), DEM_PHASE_SHEAR) << c.name << ": the run should reach the shear";
+  return out;
 }
 
-TEST(VectorPaths, PaperCaseSameBitsWithAndWithoutAvx2) {
-  Case c{"paper", dem_default_params(), dem_default_rsa_def(), dem_default_protocol_def()};
+const char* level_name(dem_simd s) { return s == DEM_SIMD_SCALAR ? "scalar" : s == DEM_SIMD_SSE2 ? "sse2" : "avx2"; }
+
+// The hash after every block of the case on level s; the contacts seen, summed.
+std::vector<uint64_t> run(const Case& c, dem_simd s, uint64_t* contacts, uint64_t* sliding) {
+  std::vector<uint64_t> out;
+  dem_params p = c.params;
+  p.simd = s;
+  EXPECT_EQ(shared_world(0).init(p), DEM_OK) << c.name;
+  dem_world* w = shared_world(0).get();
+  if (!w) return out;
+  uint32_t added = 0;
+  EXPECT_EQ(dem_fill_rsa(w, &c.rsa, &added), DEM_OK) << c.name;
+  EXPECT_GT(added, 10u) << c.name;
+  EXPECT_EQ(dem_protocol_start(w, &c.proto), DEM_OK) << c.name;
+  *contacts = *sliding = 0;
+  for (uint32_t b = 0; b < c.blocks; ++b) {
+    uint32_t done = 0;
+    const dem_status st = dem_step(w, c.steps_per_block, &done);
+    EXPECT_EQ(st, DEM_OK) << c.name << " on " << level_name(s) << ", block " << b;
+    if (st != DEM_OK) break;
+    uint64_t h = 0;
+    EXPECT_EQ(dem_state_hash(w, &h), DEM_OK);
+    out.push_back(h);
+    *contacts += demtest::stats(w).n_contacts;
+    *sliding += demtest::stats(w).n_sliding;
+  }
+  EXPECT_EQ(dem_world_phase(w), DEM_PHASE_SHEAR) << c.name << ": the run should reach the shear";
+  return out;
+}
+
+void expect_same_on_every_level(const Case& c) {
+  const std::vector<dem_simd> ls = levels();
+  ASSERT_FALSE(ls.empty());
+  uint64_t contacts = 0, sliding = 0;
+  const std::vector<uint64_t> ref = run(c, ls[0], &contacts, &sliding);
+  ASSERT_EQ(ref.size(), c.blocks) << c.name;
+  // The comparison means something only if the pairs touched and slid.
+  EXPECT_GT(contacts, c.blocks * 10ull) << c.name;
+  EXPECT_GT(sliding, 0ull) << c.name;
+  if (ls.size() == 1) GTEST_SKIP() << "this processor has the scalar level only";
+  for (size_t k = 1; k < ls.size(); ++k) {
+    uint64_t c2 = 0, s2 = 0;
+    const std::vector<uint64_t> got = run(c, ls[k], &c2, &s2);
+    ASSERT_EQ(got.size(), ref.size()) << c.name << " on " << level_name(ls[k]);
+    for (size_t b = 0; b < ref.size(); ++b) {
+      ASSERT_EQ(got[b], ref[b]) << c.name << ": " << level_name(ls[k]) << " and scalar differ after "
+                                << (b + 1) * c.steps_per_block << " steps";
+    }
+  }
+}
+
+Case paper_case(const char* name) {
+  Case c{name, dem_default_params(), dem_default_rsa_def(), dem_default_protocol_def()};
   c.proto.compact_speed = 5.0;  // reach the shear within the test's steps
   c.proto.rest_max_time = 1.0;
-  expect_same_runs(c, 40, 250);
+  return c;
 }
 
+TEST(VectorLevels, LevelsThisProcessorHas) {
+  const std::vector<dem_simd> ls = levels();
+  ASSERT_FALSE(ls.empty());
+  EXPECT_EQ(ls[0], DEM_SIMD_SCALAR);  // every target has it
+  // Fixed point has the scalar level only; asking for a vector one names the field.
+  dem_params p = dem_default_params();
+  p.number = DEM_NUMBER_FIXED;
+  p.simd = DEM_SIMD_SSE2;
+  dem_refusal why;
+  EXPECT_EQ(dem_params_check(&p, &why), DEM_ERR_RANGE);
+  EXPECT_STREQ(why.field, "simd");
+  p.simd = DEM_SIMD_AUTO;
+  EXPECT_EQ(dem_params_check(&p, &why), DEM_OK);
+  EXPECT_STREQ(why.field, "");
+}
+
+TEST(VectorLevels, PaperCase) { expect_same_on_every_level(paper_case("paper")); }
+
 // Periodic x (the seam's minimum image in the lanes), Hertz contacts, the contact lever
-// and a table of radii: every branch of the four-pair lanes.
-TEST(VectorPaths, PeriodicHertzContactLeverPolydisperseSameBits) {
-  Case c{"periodic-hertz-lever-poly", dem_default_params(), dem_default_rsa_def(), dem_default_protocol_def()};
+// and a table of radii: every branch of the geometry in the lanes.
+TEST(VectorLevels, PeriodicHertzContactLeverPolydisperse) {
+  Case c = paper_case("periodic-hertz-lever-poly");
   c.params.periodic_x = 1;
   c.params.normal_law = DEM_NORMAL_HERTZ;
   c.params.lever = DEM_LEVER_CONTACT;
@@ -77,9 +126,56 @@ TEST(VectorPaths, PeriodicHertzContactLeverPolydisperseSameBits) {
   c.rsa.density = 1.0;  // mass pi r^2 (rsa.m is then ignored)
   c.proto.target_width = 30.0;
   c.proto.target_height = 15.0;
-  c.proto.compact_speed = 5.0;
-  c.proto.rest_max_time = 1.0;
-  expect_same_runs(c, 40, 250);
+  expect_same_on_every_level(c);
+}
+
+TEST(VectorLevels, EulerScheme) {
+  Case c = paper_case("euler");
+  c.params.integrator = DEM_INTEGRATOR_EULER;
+  c.params.cv = c.params.cv_rot = 30.0;  // the literal scheme gains energy: damp it harder
+  c.blocks = 20;
+  expect_same_on_every_level(c);
+}
+
+// The friction laws on disc-disc contacts (their lanes), walls of their own material with
+// another law (the wall pass), in four walls and periodic x.
+TEST(VectorLevels, RateCappedDiscsStaticKineticWalls) {
+  Case c = paper_case("rate_capped/static_kinetic walls");
+  c.params.disc.friction_law = DEM_FRICTION_RATE_CAPPED;
+  c.params.disc.v0 = 0.5;
+  c.params.wall_follows_disc = 0;
+  c.params.wall = c.params.disc;
+  c.params.wall.friction_law = DEM_FRICTION_STATIC_KINETIC;
+  c.params.wall.ck = 0.8;
+  c.params.wall.ck_kinetic = 0.4;
+  c.params.wall.cn = 2e4;
+  c.proto.shear_speed = 0.5;
+  expect_same_on_every_level(c);
+}
+
+TEST(VectorLevels, StaticKineticPeriodicHertz) {
+  Case c = paper_case("static_kinetic periodic hertz");
+  c.params.disc.friction_law = DEM_FRICTION_STATIC_KINETIC;
+  c.params.periodic_x = 1;
+  c.params.normal_law = DEM_NORMAL_HERTZ;
+  c.params.box_right = 30.0;
+  c.proto.target_width = 30.0;
+  c.proto.target_height = 10.0;  // 88 unit discs: area fraction 0.92
+  c.proto.shear_speed = 0.5;
+  expect_same_on_every_level(c);
+}
+
+TEST(VectorLevels, RateLawAtAStableStep) {
+  Case c = paper_case("rate");
+  c.params.disc.friction_law = DEM_FRICTION_RATE;
+  c.params.dt = 1e-4;  // stable for overlaps up to 0.67 (DEM_ERR_TIMESTEP beyond)
+  c.params.lever = DEM_LEVER_CONTACT;
+  c.proto.compact_speed = 10.0;
+  c.proto.rest_max_time = 0.2;
+  c.proto.shear_speed = 0.5;
+  c.blocks = 30;
+  c.steps_per_block = 1000;
+  expect_same_on_every_level(c);
 }
 
 }  // namespace

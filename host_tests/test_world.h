@@ -239,9 +239,9 @@ inline std::string diff(const Snapshot& a, const Snapshot& b, bool pair_bookkeep
   if (pair_bookkeeping) {
     const dem_params &p = a.params, &q = b.params;
     D.d("dt", p.dt, q.dt);
-    D.d("cn", p.cn, q.cn);
-    D.d("cs", p.cs, q.cs);
-    D.d("ck", p.ck, q.ck);
+    D.d("cn", p.disc.cn, q.disc.cn);
+    D.d("cs", p.disc.cs, q.disc.cs);
+    D.d("ck", p.disc.ck, q.disc.ck);
     D.d("cv", p.cv, q.cv);
     D.d("cv_rot", p.cv_rot, q.cv_rot);
     D.i("integrator", int(p.integrator), int(q.integrator));

@@ -7,6 +7,7 @@
 #include "dem.h"
 #include "measure.h"
 #include "neighbor.h"
+#include "params.h"
 #include "prepare.h"
 #include "snapshot.h"
 #include "step.h"
@@ -100,56 +101,19 @@ inline int enum_int(const E& e) {
   return v;
 }
 
-// Checks that do not depend on the number type.
-dem_status check_params(const dem_params* p) {
-  if (!p) return DEM_ERR_NULL;
-  const double v[] = {p->dt, p->cn, p->cs, p->ck, p->cv, p->cv_rot, p->box_left, p->box_right,
-                      p->box_bottom, p->box_top, p->skin, p->cell_size};
-  for (double x : v)
-    if (!fin(x)) return DEM_ERR_NOT_FINITE;
-  if (!(p->dt > 0.0) || !(p->cn > 0.0) || p->cs < 0.0 || p->ck < 0.0 || p->cv < 0.0 || p->cv_rot < 0.0)
-    return DEM_ERR_RANGE;
-  if (!(p->box_right > p->box_left) || !(p->box_top > p->box_bottom)) return DEM_ERR_RANGE;
-  if (p->skin < 0.0 || p->cell_size < 0.0) return DEM_ERR_RANGE;
-  const int integ = enum_int(p->integrator), law = enum_int(p->normal_law), lever = enum_int(p->lever);
-  if (integ != DEM_INTEGRATOR_CENTRAL && integ != DEM_INTEGRATOR_EULER) return DEM_ERR_RANGE;
-  if (law != DEM_NORMAL_LINEAR && law != DEM_NORMAL_HERTZ) return DEM_ERR_RANGE;
-  if (lever != DEM_LEVER_RADIUS && lever != DEM_LEVER_CONTACT) return DEM_ERR_RANGE;
-  if (p->periodic_x != 0 && p->periodic_x != 1) return DEM_ERR_RANGE;
-  const int number = enum_int(p->number);
-  if (number != DEM_NUMBER_DOUBLE && number != DEM_NUMBER_FIXED) return DEM_ERR_RANGE;
-  return DEM_OK;
-}
-
-// The computing parameters in R from a checked definition (init and snapshot load);
-// DEM_ERR_RANGE when a value does not fit R (nothing written then).
-template <class R>
-dem_status params_in(const dem_params& d, Params<R>* out) {
-  Inputs<R> in;
-  Params<R> p;
-  p.dt = in.get(d.dt, true);
-  p.cn = in.get(d.cn, true);
-  p.cs = in.get(d.cs, d.cs > 0.0);  // a positive constant must not round to 0
-  p.ck = in.get(d.ck, d.ck > 0.0);
-  p.cv = in.get(d.cv, d.cv > 0.0);
-  p.cv_rot = in.get(d.cv_rot, d.cv_rot > 0.0);
-  p.skin = in.get(d.skin, d.skin > 0.0);
-  p.cell_size = in.get(d.cell_size, d.cell_size > 0.0);
-  const R left = in.get(d.box_left), right = in.get(d.box_right);
-  in.get(d.box_bottom);
-  in.get(d.box_top);
-  if (in.status != DEM_OK) return in.status;
-  p.period = right - left;
-  p.inv_cs = p.cs > R(0) ? Num<R>::from_int(1) / p.cs : R(0);
-  if (!is_finite(p.period) || !is_finite(p.inv_cs)) return DEM_ERR_RANGE;
-  p.integrator = enum_int(d.integrator);
-  p.normal_law = enum_int(d.normal_law);
-  p.lever = enum_int(d.lever);
-  p.periodic_x = d.periodic_x;
-  p.number = enum_int(d.number);
-  p.seed = d.seed;
-  *out = p;
-  return DEM_OK;
+// The vector level a world of this definition runs on (kSimd*), or 0 when the processor
+// (or the number type) lacks the level asked for. Results are the same on every level.
+inline uint8_t simd_level(const dem_params& d) {
+  const bool floating = enum_int(d.number) == DEM_NUMBER_DOUBLE;
+  uint8_t best = kSimdScalar;
+  if (floating && DEM_PAIR_SIMD) best = kSimdSse2;
+  if (floating && DEM_PAIR_AVX2 && cpu_has_avx2()) best = kSimdAvx2;
+  switch (enum_int(d.simd)) {
+    case DEM_SIMD_SCALAR: return kSimdScalar;
+    case DEM_SIMD_SSE2: return best >= kSimdSse2 ? kSimdSse2 : 0;
+    case DEM_SIMD_AVX2: return best >= kSimdAvx2 ? kSimdAvx2 : 0;
+    default: return best;
+  }
 }
 
 // The minimum image is unique for pairs of discs up to radius rmax.
@@ -277,7 +241,16 @@ void reset_caches(World<R>& w) {
   w.next_move = R(0);
   w.n_rebuilds = 0;
   w.max_speed2 = R(0);
-  w.avx2 = cpu_has_avx2() ? 1 : 0;
+  // The level asked for, or (a snapshot from a processor with more) the best this one
+  // has: the results are the same on every level.
+  const uint8_t level = simd_level(w.def);
+  if (level) {
+    w.simd = level;
+  } else {
+    dem_params best = w.def;
+    best.simd = DEM_SIMD_AUTO;
+    w.simd = simd_level(best);
+  }
 }
 
 // One size for every number type (dem_world_size), so a caller need not know the
@@ -332,6 +305,8 @@ void world_init(World<R>& w, const dem_params& def, const Params<R>& p) {
   w.first_warning_step = 0;
   w.warning_step[0] = w.warning_step[1] = 0;
   w.halted = DEM_OK;
+  w.halt = Halt<R>{0, 0, 0, 0, R(0), R(0), R(0), R(0)};
+  w.refusal = no_refusal();
   using Acc = typename Num<R>::Acc;
   w.ledger = Ledger<R>{0, 0, R(0), Acc(0), Acc(0), Acc(0), Acc(0), R(0), R(0), R(0), R(0)};
   // Raised at step 0; not for a fixed-point world, which computes in integers only.
@@ -340,12 +315,19 @@ void world_init(World<R>& w, const dem_params& def, const Params<R>& p) {
 }
 
 template <class R>
-dem_status init_as(void* mem, size_t bytes, const dem_params& def, dem_world** out) {
+dem_status init_as(void* mem, size_t bytes, const dem_params& def, dem_world** out, dem_refusal* why) {
   if (!memory_fits(mem, bytes)) return DEM_ERR_BUFFER;
   Params<R> p;
-  const dem_status s = params_in(def, &p);
+  const dem_status s = params_convert(def, &p, why);
   if (s != DEM_OK) return s;
-  if (def.periodic_x && !(Num<R>::from_int(2) * p.skin < p.period)) return DEM_ERR_GEOMETRY;
+  if (def.periodic_x && !(Num<R>::from_int(2) * p.skin < p.period)) {
+    refuse(why, "box_right", "periodic: the period must exceed 2 skin");
+    return DEM_ERR_GEOMETRY;
+  }
+  if (!simd_level(def)) {
+    refuse(why, "simd", "this processor lacks that vector level");
+    return DEM_ERR_RANGE;
+  }
   World<R>& w = *static_cast<World<R>*>(mem);
   world_init(w, def, p);
   *out = reinterpret_cast<dem_world*>(&w);
@@ -355,7 +337,7 @@ dem_status init_as(void* mem, size_t bytes, const dem_params& def, dem_world** o
 template <class R>
 dem_status load_as(void* mem, const uint8_t* in, size_t len, const dem_params& def, dem_world** out) {
   Params<R> p;
-  if (params_in(def, &p) != DEM_OK) return DEM_ERR_CORRUPT;  // checksummed, but not a definition of R
+  if (params_convert(def, &p, nullptr) != DEM_OK) return DEM_ERR_CORRUPT;  // checksummed, but not a definition of R
   World<R>& w = *static_cast<World<R>*>(mem);
   dem_status s = snapshot_read(w, in, len, false);  // checks everything, writes nothing
   if (s != DEM_OK) return s;
@@ -366,6 +348,7 @@ dem_status load_as(void* mem, const uint8_t* in, size_t len, const dem_params& d
   w.p = p;
   w.cur = 0;
   reset_caches(w);
+  w.refusal = no_refusal();
   w.magic = kWorldMagic;
   *out = reinterpret_cast<dem_world*>(&w);
   return DEM_OK;
@@ -391,6 +374,8 @@ const char* dem_status_str(dem_status s) {
     case DEM_ERR_UNSTABLE: return "the state became non-finite (unstable run): the world is halted";
     case DEM_ERR_CORRUPT: return "the snapshot is truncated, padded or fails its checksum";
     case DEM_ERR_VERSION: return "the snapshot has another format version or number type";
+    case DEM_ERR_TIMESTEP:
+      return "dt is beyond a contact's stability limit (friction_law rate): the world is halted (dem_get_halt)";
     case DEM_STATUS_COUNT: break;
   }
   return "unknown status";
@@ -406,27 +391,35 @@ const char* dem_phase_str(dem_phase ph) {
   return "unknown";
 }
 
-dem_params dem_default_params(void) {
-  dem_params p;
-  p.dt = 1e-3;
-  p.cn = 1e4;
-  p.cs = 1e4;
-  p.ck = 0.5;
-  p.cv = 10.0;
-  p.cv_rot = 10.0;
-  p.integrator = DEM_INTEGRATOR_CENTRAL;
-  p.normal_law = DEM_NORMAL_LINEAR;
-  p.lever = DEM_LEVER_RADIUS;
-  p.periodic_x = 0;
-  p.box_left = 0.0;
-  p.box_right = 20.0;
-  p.box_bottom = 0.0;
-  p.box_top = 20.0;
-  p.skin = 0.2;
-  p.cell_size = 0.0;
-  p.seed = 1;
-  p.number = DEM_NUMBER_DOUBLE;
-  return p;
+dem_params dem_default_params(void) { return params_default(); }
+
+dem_status dem_params_check(const dem_params* params, dem_refusal* out) {
+  dem_refusal why = no_refusal();
+  dem_status s = params_check(params, &why);
+  if (s == DEM_OK) {
+    const bool fixed = enum_int(params->number) == DEM_NUMBER_FIXED;
+    uint8_t scratch[sizeof(Params<double>) > sizeof(Params<Fixed>) ? sizeof(Params<double>) : sizeof(Params<Fixed>)];
+    s = fixed ? params_convert(*params, reinterpret_cast<Params<Fixed>*>(scratch), &why)
+              : params_convert(*params, reinterpret_cast<Params<double>*>(scratch), &why);
+    if (s == DEM_OK && !simd_level(*params)) {
+      refuse(&why, "simd", "this processor lacks that vector level");
+      s = DEM_ERR_RANGE;
+    }
+  }
+  if (out) *out = why;
+  return s;
+}
+
+uint32_t dem_param_count(void) {
+  uint32_t n = 0;
+  param_rows(&n);
+  return n;
+}
+
+const dem_param_info* dem_param_get(uint32_t k) {
+  uint32_t n = 0;
+  const ParamRow* rows = param_rows(&n);
+  return k < n ? &rows[k].info : nullptr;
 }
 
 size_t dem_world_size(void) { return kWorldBytes; }
@@ -434,10 +427,10 @@ size_t dem_world_align(void) { return alignof(WorldD); }  // the same for every 
 
 dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem_world** out) {
   if (!mem || !out) return DEM_ERR_NULL;
-  const dem_status s = check_params(params);
+  const dem_status s = params_check(params, nullptr);
   if (s != DEM_OK) return s;
-  if (enum_int(params->number) == DEM_NUMBER_FIXED) return init_as<Fixed>(mem, bytes, *params, out);
-  return init_as<double>(mem, bytes, *params, out);
+  if (enum_int(params->number) == DEM_NUMBER_FIXED) return init_as<Fixed>(mem, bytes, *params, out, nullptr);
+  return init_as<double>(mem, bytes, *params, out, nullptr);
 }
 
 dem_status dem_world_get_params(const dem_world* h, dem_params* out) {
@@ -686,7 +679,8 @@ dem_status dem_step(dem_world* h, uint32_t n, uint32_t* out_done) {
     dem_status s = DEM_OK;
     while (done < n) {
       s = world_step(w);
-      if (s == DEM_ERR_UNSTABLE) ++done;  // the step was taken; its result is not finite
+      // The step was taken; its result is not finite, or beyond a stability limit.
+      if (s == DEM_ERR_UNSTABLE || s == DEM_ERR_TIMESTEP) ++done;
       if (s != DEM_OK) break;
       ++done;
     }
@@ -862,12 +856,40 @@ dem_status dem_snapshot_load(void* mem, size_t bytes, const void* snap, size_t l
   dem_params def;
   s = snapshot_params(in, len, &def);
   if (s != DEM_OK) return s;
-  s = check_params(&def);
+  s = params_check(&def, nullptr);
   if (s != DEM_OK) return DEM_ERR_CORRUPT;  // a checksummed snapshot with a bad definition
   const int number = enum_int(def.number);
   if (static_cast<uint32_t>(number) != snapshot_number(in)) return DEM_ERR_CORRUPT;  // header and payload disagree
   if (number == DEM_NUMBER_FIXED) return load_as<Fixed>(mem, in, len, def, out);
   return load_as<double>(mem, in, len, def, out);
+}
+
+dem_status dem_get_halt(const dem_world* h, dem_halt* out) {
+  return with_world(h, [&](const auto& w) {
+    if (!out) return DEM_ERR_NULL;
+    __builtin_memset(out, 0, sizeof *out);
+    out->status = w.halted;
+    if (w.halted == DEM_OK) return DEM_OK;
+    out->step = w.halt.step;
+    if (w.halted == DEM_ERR_TIMESTEP) {
+      out->kind = w.halt.wall ? DEM_CONTACT_WALL : DEM_CONTACT_DISC;
+      out->i = w.halt.i;
+      out->j = w.halt.j;
+      out->overlap = to_d(w.halt.overlap);
+      out->ratio = to_d(w.halt.ratio);
+      out->dt_max = to_d(w.halt.dt_max);
+      out->dt_max_radius = to_d(w.halt.dt_max_radius);
+    }
+    return DEM_OK;
+  });
+}
+
+dem_status dem_last_refusal(const dem_world* h, dem_refusal* out) {
+  return with_world(h, [&](const auto& w) {
+    if (!out) return DEM_ERR_NULL;
+    *out = w.refusal;
+    return DEM_OK;
+  });
 }
 
 int dem_fp_env_ok(void) { return fp_env_standard() ? 1 : 0; }

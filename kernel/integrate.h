@@ -17,7 +17,8 @@ namespace {
 // Also books the viscous dissipation: the viscous force of the last force pass,
 // -cv v_old, works over this kick on (v_old + v_new)/2 (the kinetic-energy identity of
 // the scheme: K(new) - K(old) = dt sum F . (v_old + v_new)/2 exactly).
-template <class R, bool kEuler, bool kPeriodic, bool kUnforced>
+// kLanes: x and y in SSE2 lanes (the same operations; the vector levels), else scalar.
+template <class R, bool kEuler, bool kPeriodic, bool kUnforced, bool kLanes>
 void integrate(World<R>& w) {
   const R dt = w.p.dt;
   R lin = R(0), rot = R(0);  // sum v_old.(v_old + v_new), sum omega_old (omega_old + omega_new)
@@ -42,7 +43,7 @@ void integrate(World<R>& w) {
     const R vx0 = b.vx, vy0 = b.vy, w0 = b.w;
     R mx, my;
 #if DEM_PAIR_SIMD
-    if constexpr (Num<R>::kFloatingPoint) {  // (x, y) in two lanes: the same operations
+    if constexpr (Num<R>::kFloatingPoint && kLanes) {  // (x, y) in two lanes: the same operations
       const v2d dtv = v2d{dt, dt};
       const v2d v0 = load2(&b.vx), axy = load2(&a.x);
       v2d v, m;
@@ -121,7 +122,7 @@ void move_walls(World<R>& w) {
 // Viscous terms (eq 10), accelerations (eqs 13-14), and what the next step needs to
 // know: the largest move of the coming step (the list's travel bound, world_step), and
 // the largest speed (rest criterion). Returns false when the state is no longer finite.
-template <class R, bool kEuler, bool kRest>
+template <class R, bool kEuler, bool kRest, bool kLanes>
 bool finish_pass(World<R>& w) {
   const R dt = w.p.dt, cv = w.p.cv, cvr = w.p.cv_rot, huge = Num<R>::huge();
   R pred = R(0), speed2 = R(0);
@@ -130,7 +131,7 @@ bool finish_pass(World<R>& w) {
     const Body<R>& b = w.body[i];
     Vec3<R>& a = w.acc[i];
 #if DEM_PAIR_SIMD
-    if constexpr (Num<R>::kFloatingPoint) {  // (x, y) in two lanes: the same operations
+    if constexpr (Num<R>::kFloatingPoint && kLanes) {  // (x, y) in two lanes: the same operations
       const v2d vxy = load2(&b.vx);
       const v2d axy = (load2(&a.x) - v2d{cv, cv} * vxy) * v2d{b.inv_mass, b.inv_mass};
       a.z = (a.z - cvr * b.w) * b.inv_inertia;

@@ -9,14 +9,16 @@ namespace dem {
 namespace {
 
 template <class R>
-inline R normal_force_of(const World<R>& w, R h) {
-  return w.p.normal_law == DEM_NORMAL_HERTZ ? normal_force<R, DEM_NORMAL_HERTZ>(w.p.cn, h)
-                                            : normal_force<R, DEM_NORMAL_LINEAR>(w.p.cn, h);
+inline R normal_force_of(const World<R>& w, const Material<R>& m, R h) {
+  return w.p.normal_law == DEM_NORMAL_HERTZ ? normal_force<R, DEM_NORMAL_HERTZ>(m.cn, h)
+                                            : normal_force<R, DEM_NORMAL_LINEAR>(m.cn, h);
 }
 
 template <class R>
 inline R lever_of(const World<R>& w, R r, R h) {
-  return w.p.lever == DEM_LEVER_CONTACT ? lever_arm<R, DEM_LEVER_CONTACT>(r, h) : lever_arm<R, DEM_LEVER_RADIUS>(r, h);
+  const R half = Num<R>::from_ratio(1, 2);
+  return w.p.lever == DEM_LEVER_CONTACT ? lever_arm<R, DEM_LEVER_CONTACT>(r, h, half)
+                                        : lever_arm<R, DEM_LEVER_RADIUS>(r, h, half);
 }
 
 // The 2x2 tensor sum F (x) (a n) for a force F = -fn n + fs t on a disc, t = (-ny, nx).
@@ -43,19 +45,10 @@ bool pair_contact(const World<R>& w, uint32_t k, ContactGeom<R>* g, R* aj) {
   const R dy = b.y - a.y;
   const R d2 = dx * dx + dy * dy, rs = a.r + b.r;
   if (!(d2 < rs * rs)) return false;
-  R d = R(0);
-  g->nx = Num<R>::from_int(1);
-  g->ny = R(0);
-  if (d2 > R(0)) {  // as in the force pass
-    d = Num<R>::sqrt(d2);
-    const R inv = Num<R>::from_int(1) / d;
-    g->nx = dx * inv;
-    g->ny = dy * inv;
-  }
-  g->h = rs - d;
+  pair_normal(dx, dy, d2, rs, Num<R>::from_int(1), &g->nx, &g->ny, &g->h);  // as in the force pass
   g->a = lever_of(w, a.r, g->h);
   *aj = lever_of(w, b.r, g->h);
-  g->fn = normal_force_of(w, g->h);
+  g->fn = normal_force_of(w, w.p.disc, g->h);
   g->fs = w.pair_fs[w.cur][k];
   return true;
 }
@@ -64,19 +57,19 @@ template <class R>
 bool wall_contact_geom(const World<R>& w, uint32_t i, int k, ContactGeom<R>* g) {
   if (w.p.periodic_x && (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT)) return false;
   const Body<R>& b = w.body[i];
-  const R pos = w.walls[k].pos;
   const R one = Num<R>::from_int(1);
   g->nx = R(0);
   g->ny = R(0);
   switch (k) {
-    case DEM_WALL_LEFT: g->h = b.r - (b.x - pos); g->nx = -one; break;
-    case DEM_WALL_RIGHT: g->h = b.r - (pos - b.x); g->nx = one; break;
-    case DEM_WALL_BOTTOM: g->h = b.r - (b.y - pos); g->ny = -one; break;
-    default: g->h = b.r - (pos - b.y); g->ny = one; break;
+    case DEM_WALL_LEFT: g->nx = -one; break;
+    case DEM_WALL_RIGHT: g->nx = one; break;
+    case DEM_WALL_BOTTOM: g->ny = -one; break;
+    default: g->ny = one; break;
   }
+  g->h = wall_overlap(b, k, w.walls[k].pos);
   if (!(g->h > R(0))) return false;
   g->a = lever_of(w, b.r, g->h);
-  g->fn = normal_force_of(w, g->h);
+  g->fn = normal_force_of(w, w.p.wall, g->h);
   g->fs = w.wall_fs[i][k];
   return true;
 }
@@ -98,10 +91,10 @@ R elastic_energy(const World<R>& w) {
   ContactGeom<R> g;
   R aj;
   for (uint32_t k = 0; k < w.np; ++k)
-    if (pair_contact(w, k, &g, &aj)) e = e + contact_energy(w.p.normal_law, w.p.cn, w.p.cs, g.h, g.fs);
+    if (pair_contact(w, k, &g, &aj)) e = e + contact_energy(w.p.normal_law, w.p.disc.cn, w.p.disc.cs, g.h, g.fs);
   for (uint32_t i = 0; i < w.n; ++i) {
     for (int k = 0; k < kWalls; ++k)
-      if (wall_contact_geom(w, i, k, &g)) e = e + contact_energy(w.p.normal_law, w.p.cn, w.p.cs, g.h, g.fs);
+      if (wall_contact_geom(w, i, k, &g)) e = e + contact_energy(w.p.normal_law, w.p.wall.cn, w.p.wall.cs, g.h, g.fs);
   }
   return e;
 }

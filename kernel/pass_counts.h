@@ -1,5 +1,9 @@
 // pass_counts.h - what one force pass counts (contacts, sliding, friction work) on its
-// way through the disc-disc and the wall contacts. Private to step.cpp.
+// way through the disc-disc and the wall contacts. Private to the force pass.
+//
+// A plain aggregate with no member functions, not even an implicit constructor with
+// initialisers: pair_pass_avx2.cpp, compiled for AVX2, shares it with the baseline
+// translation units, and must emit no function the linker could pick for them.
 #ifndef DEM_PASS_COUNTS_H
 #define DEM_PASS_COUNTS_H
 
@@ -7,16 +11,20 @@
 
 namespace dem {
 
-namespace {
-
 template <class R>
 struct PassCounts {
-  uint32_t contacts = 0, wall_contacts = 0, sliding = 0;
-  bool deep = false;
-  R plastic_dd = R(0), plastic_dw = R(0);  // friction dissipation of this step
+  uint32_t contacts, wall_contacts, sliding;
+  bool deep;   // an overlap beyond a disc radius
+  bool stiff;  // a rate-law contact beyond its stability limit (DEM_ERR_TIMESTEP)
+  R plastic_dd, plastic_dw;  // friction dissipation of this step
 };
 
-}  // namespace
+template <class R>
+inline void pass_counts_zero(PassCounts<R>* pc) {
+  pc->contacts = pc->wall_contacts = pc->sliding = 0;
+  pc->deep = pc->stiff = false;
+  pc->plastic_dd = pc->plastic_dw = R(0);
+}
 
 }  // namespace dem
 #endif

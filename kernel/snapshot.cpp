@@ -23,7 +23,8 @@ namespace dem {
 namespace {
 
 constexpr uint8_t kMagic[8] = {'D', 'E', 'M', 'S', 'N', 'A', 'P', '1'};
-constexpr uint32_t kVersion = 1;
+// 2: the extension block of the definition (friction laws, wall material, vector level).
+constexpr uint32_t kVersion = 2;
 constexpr uint64_t kHeader = 24, kTrailer = 8;
 
 inline uint64_t rotl(uint64_t v, int k) { return (v << k) | (v >> (64 - k)); }
@@ -55,6 +56,7 @@ inline uint64_t f64_bits(double v) { return real_bits(v); }
 template <class R>
 struct HashVisitor {
   static constexpr bool kLoads = false;
+  static constexpr bool kHashOnly = true;
   bool store() const { return false; }
   bool ok() const { return true; }
   Hash64 h;
@@ -66,6 +68,7 @@ struct HashVisitor {
   void real(R& v) { h.word(real_bits(v)); }
   void measure(R&) {}
   void cache_param(double&) {}
+  void cache_i32(int32_t&) {}
   void count(uint32_t& n, uint32_t) { h.word(n); }
   void contact(uint32_t& i, uint32_t& j, uint32_t) {
     h.word(i);
@@ -76,6 +79,7 @@ struct HashVisitor {
 template <class R>
 struct SizeVisitor {
   static constexpr bool kLoads = false;
+  static constexpr bool kHashOnly = false;
   bool store() const { return false; }
   bool ok() const { return true; }
   uint64_t bytes = 0;
@@ -87,6 +91,7 @@ struct SizeVisitor {
   void real(R&) { bytes += 8; }
   void measure(R&) { bytes += 8; }
   void cache_param(double&) { bytes += 8; }
+  void cache_i32(int32_t&) { bytes += 4; }
   void count(uint32_t&, uint32_t) { bytes += 4; }
   void contact(uint32_t&, uint32_t&, uint32_t) { bytes += 8; }
 };
@@ -103,6 +108,7 @@ inline uint64_t get_le(const uint8_t* p, int nbytes) {
 template <class R>
 struct WriteVisitor {
   static constexpr bool kLoads = false;
+  static constexpr bool kHashOnly = false;
   bool store() const { return false; }
   bool ok() const { return true; }
   uint8_t* p;
@@ -118,6 +124,7 @@ struct WriteVisitor {
   void real(R& v) { put(real_bits(v), 8); }
   void measure(R& v) { put(real_bits(v), 8); }
   void cache_param(double& v) { put(f64_bits(v), 8); }
+  void cache_i32(int32_t& v) { put(static_cast<uint32_t>(v), 4); }
   void count(uint32_t& n, uint32_t) { put(n, 4); }
   void contact(uint32_t& i, uint32_t& j, uint32_t) {
     put(i, 4);
@@ -129,6 +136,7 @@ struct WriteVisitor {
 template <class R>
 struct ReadVisitor {
   static constexpr bool kLoads = true;
+  static constexpr bool kHashOnly = false;
   const uint8_t* p;
   const uint8_t* end;
   bool storing;
@@ -174,6 +182,7 @@ struct ReadVisitor {
   void real(R& v) { set(v, real_of(get(8))); }
   void measure(R& v) { set(v, real_of(get(8))); }
   void cache_param(double& v) { f64(v); }
+  void cache_i32(int32_t& v) { i32(v); }
   void count(uint32_t& n, uint32_t max) {  // n is the caller's local
     n = static_cast<uint32_t>(get(4));
     if (n > max) fail(DEM_ERR_CAPACITY);

@@ -14,12 +14,16 @@
 #ifndef DEM_STATE_H
 #define DEM_STATE_H
 
+#include "param_table.h"
+#include "params.h"
 #include "world.h"
 
 namespace dem {
 
 // A visitor V provides:
 //   static constexpr bool kLoads;       // true: values flow from V (a snapshot reader)
+//   static constexpr bool kHashOnly;    // true: the state hash (leaves unused
+//                                       // extension blocks out)
 //   bool store() const;                 // true: write them into the world (a loader's
 //                                       // first pass only validates, writing nothing)
 //   void u64(uint64_t&), u32(uint32_t&), u8(uint8_t&), i32(int32_t&), f64(double&);
@@ -27,6 +31,7 @@ namespace dem {
 //                                       // (ledger sums: visit_acc)
 //   void measure(R&);                   // a measurement counter (not hashed)
 //   void cache_param(double&);          // a setting of the caches only (not hashed)
+//   void cache_i32(int32_t&);           // the same, an enum
 //   void count(uint32_t& n, uint32_t max);  // loaders check n <= max
 //   void contact(uint32_t& i, uint32_t& j, uint32_t n);  // loaders check i < j < n, order
 //   bool ok() const;                    // false once the input was found invalid
@@ -89,27 +94,46 @@ inline bool pair_has_state(const World<R>& w, uint32_t k) {
   return w.pair_flags[w.cur][k] != 0 || !(w.pair_fs[w.cur][k] == R(0)) || !(w.pair_diss[w.cur][k] == R(0));
 }
 
-// The definition, first in the payload (a loader reads it alone to check it first).
+// The definition, first in the payload (a loader reads it alone to check it first), row
+// by row of param_table.h. The rows flagged kExt (the friction laws, the wall material,
+// the vector level) are the extension block: saved always, hashed only when the
+// definition uses them (params_legacy false), so a world of the paper's model hashes as
+// it did before they existed.
+#define DEM_VISIT_REAL(fld, flags)             \
+  if constexpr (((flags) & kCache) != 0) {     \
+    v.cache_param(d.fld);                      \
+  } else {                                     \
+    v.f64(d.fld);                              \
+  }
+#define DEM_VISIT_ENUM(fld, flags)             \
+  if constexpr (((flags) & kCache) != 0) {     \
+    visit_cache_enum(v, d.fld);                \
+  } else {                                     \
+    visit_enum(v, d.fld);                      \
+  }
+#define DEM_VISIT_INT(fld, flags) visit_int(v, d.fld);
+#define DEM_VISIT_U64(fld, flags) v.u64(d.fld);
+#define DEM_VISIT_ROW(kind, fld, key, def, mn, mo, mx, flags, ch, fol, help) \
+  if constexpr (((flags) & kExt) == 0) {                                      \
+    if (!ext) { DEM_VISIT_##kind(fld, flags) }                                \
+  } else {                                                                    \
+    if (ext) { DEM_VISIT_##kind(fld, flags) }                                 \
+  }
+
+template <class V, class E>
+inline void visit_cache_enum(V& v, E& e) {
+  int32_t x = V::kLoads ? 0 : enum_bits(e);
+  v.cache_i32(x);
+  if (v.store()) __builtin_memcpy(&e, &x, sizeof x);
+}
+
 template <class V>
 void visit_params(dem_params& d, V& v) {
-  v.f64(d.dt);
-  v.f64(d.cn);
-  v.f64(d.cs);
-  v.f64(d.ck);
-  v.f64(d.cv);
-  v.f64(d.cv_rot);
-  visit_enum(v, d.integrator);
-  visit_enum(v, d.normal_law);
-  visit_enum(v, d.lever);
-  visit_int(v, d.periodic_x);
-  v.f64(d.box_left);
-  v.f64(d.box_right);
-  v.f64(d.box_bottom);
-  v.f64(d.box_top);
-  v.cache_param(d.skin);       // saved, not hashed: results do not depend on them
-  v.cache_param(d.cell_size);
-  v.u64(d.seed);
-  visit_enum(v, d.number);
+  bool ext = false;
+  DEM_PARAMS_TABLE(DEM_VISIT_ROW)
+  if (V::kHashOnly && params_legacy(d)) return;
+  ext = true;
+  DEM_PARAMS_TABLE(DEM_VISIT_ROW)
 }
 
 template <class R, class V>
@@ -138,6 +162,19 @@ void visit_state(World<R>& w, V& v) {
   v.u64(w.warning_step[0]);
   v.u64(w.warning_step[1]);
   visit_enum(v, w.halted);
+  // Where it halted: saved always, hashed for DEM_ERR_TIMESTEP (the paper's goldens
+  // predate it and never halt so).
+  if (!V::kHashOnly || w.halted == DEM_ERR_TIMESTEP) {
+    Halt<R>& hl = w.halt;
+    v.u64(hl.step);
+    v.u8(hl.wall);
+    v.u32(hl.i);
+    v.u32(hl.j);
+    v.real(hl.overlap);
+    v.real(hl.ratio);
+    v.real(hl.dt_max);
+    v.real(hl.dt_max_radius);
+  }
   v.u32(w.n_contacts);
   v.u32(w.n_wall_contacts);
   v.u32(w.n_sliding);

@@ -12,12 +12,27 @@
 #include "measure.h"
 #include "neighbor.h"
 #include "pair_pass.h"
+#include "pair_pass_avx2.h"
 #include "pass_counts.h"
 #include "wall_pass.h"
 
 namespace dem {
 
 namespace {
+
+// ---- Step 1: the integrator on the world's level (SSE2 lanes or scalar) ----------------
+template <class R, bool kLanes>
+void integrate_dispatch(World<R>& w) {
+  const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
+  if (w.any_unforced) {  // first step after discs were added or changed
+    if (w.p.periodic_x) euler ? integrate<R, true, true, true, kLanes>(w) : integrate<R, false, true, true, kLanes>(w);
+    else euler ? integrate<R, true, false, true, kLanes>(w) : integrate<R, false, false, true, kLanes>(w);
+  } else if (w.p.periodic_x) {
+    euler ? integrate<R, true, true, false, kLanes>(w) : integrate<R, false, true, false, kLanes>(w);
+  } else {
+    euler ? integrate<R, true, false, false, kLanes>(w) : integrate<R, false, false, false, kLanes>(w);
+  }
+}
 
 // ---- Step 2: forces -------------------------------------------------------------------
 
@@ -29,15 +44,87 @@ void raise_warning(World<R>& w, uint32_t bit) {
   w.warnings |= bit;
 }
 
-// The accumulators w.acc were zeroed by integrate().
-template <class R, bool kPeriodic, int kLaw, int kLever>
-bool force_pass_t(World<R>& w) {
+// The disc-disc pass on the world's vector level (pair_pass.h).
+template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction>
+void pair_pass(World<R>& w, PassCounts<R>* pc) {
+  constexpr uint32_t kPrefetchDiscs = 8192;
+  if constexpr (Num<R>::kFloatingPoint) {
+#if DEM_PAIR_AVX2
+    if (w.simd == kSimdAvx2) {
+      pair_pass_avx2<kPeriodic, kLaw, kLever, kFriction>(w, pc);
+      return;
+    }
+#endif
+#if DEM_PAIR_SIMD
+    if (w.simd == kSimdSse2) {
+      if (w.n >= kPrefetchDiscs) pair_loop<v2d, R, kPeriodic, kLaw, kLever, kFriction, true>(w, pc);
+      else pair_loop<v2d, R, kPeriodic, kLaw, kLever, kFriction, false>(w, pc);
+      return;
+    }
+#endif
+  }
+  pair_loop<R, R, kPeriodic, kLaw, kLever, kFriction, false>(w, pc);
+}
+
+// The first contact whose rate-law dashpot is beyond its stability limit (the pass found
+// one): disc pairs in (i, j) order, then walls; recorded in w.halt.
+template <class R>
+void find_stiff_contact(World<R>& w) {
+  Halt<R>& hl = w.halt;
+  hl.step = w.step;
+  const R two = Num<R>::from_int(2);
+  auto record = [&](bool wall, uint32_t i, uint32_t j, const Material<R>& m, R h, R inv_meff, R r_small,
+                    R inv_meff_radius) {
+    const R damp = m.rate_c * h;
+    hl.wall = wall ? 1 : 0;
+    hl.i = i;
+    hl.j = j;
+    hl.overlap = h;
+    hl.ratio = damp * w.p.dt * inv_meff;
+    hl.dt_max = two / (damp * inv_meff);
+    hl.dt_max_radius = two / (m.rate_c * r_small * inv_meff_radius);
+  };
+  ContactGeom<R> g;
+  R aj;
+  if (w.p.disc.friction == DEM_FRICTION_RATE) {
+    for (uint32_t k = 0; k < w.np; ++k) {
+      if (!pair_contact(w, k, &g, &aj)) continue;
+      const PairIJ pr = w.pairs[w.cur][k];
+      const Body<R>& a = w.body[pr.i];
+      const Body<R>& b = w.body[pr.j];
+      const R inv_m = a.inv_mass + b.inv_mass;
+      const R inv_meff = inv_m + g.a * g.a * a.inv_inertia + aj * aj * b.inv_inertia;
+      if (!(w.p.disc.rate_c * g.h * w.p.dt * inv_meff > two)) continue;
+      const R inv_radius = inv_m + a.r * a.r * a.inv_inertia + b.r * b.r * b.inv_inertia;
+      record(false, pr.i, pr.j, w.p.disc, g.h, inv_meff, num_min(a.r, b.r), inv_radius);
+      return;
+    }
+  }
+  if (w.p.wall.friction == DEM_FRICTION_RATE) {
+    for (uint32_t i = 0; i < w.n; ++i) {
+      for (int k = 0; k < kWalls; ++k) {
+        if (!wall_contact_geom(w, i, k, &g)) continue;
+        const Body<R>& b = w.body[i];
+        const R inv_meff = b.inv_mass + g.a * g.a * b.inv_inertia;
+        if (!(w.p.wall.rate_c * g.h * w.p.dt * inv_meff > two)) continue;
+        record(true, i, static_cast<uint32_t>(k), w.p.wall, g.h, inv_meff, b.r, b.inv_mass + b.r * b.r * b.inv_inertia);
+        return;
+      }
+    }
+  }
+}
+
+// The accumulators w.acc were zeroed by integrate(). Returns DEM_OK, DEM_ERR_UNSTABLE or
+// DEM_ERR_TIMESTEP.
+template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction>
+dem_status force_pass_t(World<R>& w) {
   for (int k = 0; k < kWalls; ++k) {
     w.walls[k].fx = R(0);
     w.walls[k].fy = R(0);
   }
   PassCounts<R> pc;
-  pair_pass<R, kPeriodic, kLaw, kLever>(w, &pc);
+  pass_counts_zero(&pc);
+  pair_pass<R, kPeriodic, kLaw, kLever, kFriction>(w, &pc);
   wall_pass<R, kPeriodic, kLaw, kLever>(w, &pc);
   w.n_contacts = pc.contacts;
   w.n_wall_contacts = pc.wall_contacts;
@@ -64,25 +151,42 @@ bool force_pass_t(World<R>& w) {
   L.d_dd = L.d_dd + L.step_d_dd;
   L.d_dw = L.d_dw + L.step_d_dw;
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
+  const bool lanes = w.simd >= kSimdSse2;
   bool ok;
-  if (w.phase == DEM_PHASE_REST) ok = euler ? finish_pass<R, true, true>(w) : finish_pass<R, false, true>(w);
-  else ok = euler ? finish_pass<R, true, false>(w) : finish_pass<R, false, false>(w);
+  if (w.phase == DEM_PHASE_REST) {
+    if (lanes) ok = euler ? finish_pass<R, true, true, true>(w) : finish_pass<R, false, true, true>(w);
+    else ok = euler ? finish_pass<R, true, true, false>(w) : finish_pass<R, false, true, false>(w);
+  } else {
+    if (lanes) ok = euler ? finish_pass<R, true, false, true>(w) : finish_pass<R, false, false, true>(w);
+    else ok = euler ? finish_pass<R, true, false, false>(w) : finish_pass<R, false, false, false>(w);
+  }
   // The wall forces reach no disc check (a fixed-point overflow in their sums would
   // otherwise show only as NaN in the ledger and the readers).
-  return ok && is_finite(ww);
+  if (!(ok && is_finite(ww))) return DEM_ERR_UNSTABLE;
+  if (pc.stiff) {
+    find_stiff_contact(w);
+    return DEM_ERR_TIMESTEP;
+  }
+  return DEM_OK;
+}
+
+template <class R, bool kPeriodic, int kLaw, int kLever>
+dem_status force_pass_f(World<R>& w) {
+  if (w.p.disc.friction == DEM_FRICTION_COULOMB) return force_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb>(w);
+  return force_pass_t<R, kPeriodic, kLaw, kLever, kAnyLaw>(w);
 }
 
 template <class R>
-bool force_pass(World<R>& w) {
+dem_status force_pass(World<R>& w) {
   const bool per = w.p.periodic_x != 0;
   const bool hertz = w.p.normal_law == DEM_NORMAL_HERTZ;
   const bool contact = w.p.lever == DEM_LEVER_CONTACT;
   if (per) {
-    if (hertz) return contact ? force_pass_t<R, true, 1, 1>(w) : force_pass_t<R, true, 1, 0>(w);
-    return contact ? force_pass_t<R, true, 0, 1>(w) : force_pass_t<R, true, 0, 0>(w);
+    if (hertz) return contact ? force_pass_f<R, true, 1, 1>(w) : force_pass_f<R, true, 1, 0>(w);
+    return contact ? force_pass_f<R, true, 0, 1>(w) : force_pass_f<R, true, 0, 0>(w);
   }
-  if (hertz) return contact ? force_pass_t<R, false, 1, 1>(w) : force_pass_t<R, false, 1, 0>(w);
-  return contact ? force_pass_t<R, false, 0, 1>(w) : force_pass_t<R, false, 0, 0>(w);
+  if (hertz) return contact ? force_pass_f<R, false, 1, 1>(w) : force_pass_f<R, false, 1, 0>(w);
+  return contact ? force_pass_f<R, false, 0, 1>(w) : force_pass_f<R, false, 0, 0>(w);
 }
 
 // Phase transitions, checked after the forces of a step.
@@ -151,22 +255,17 @@ dem_status world_step(World<R>& w) {
     ++w.n_rebuilds;  // counted here: a reader's rebuild of a stale list is not a step's
   }
   if (!w.ledger.started) ledger_start(w);  // after the rebuild: every contact is listed
-  const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
-  if (w.any_unforced) {  // first step after discs were added or changed
-    if (w.p.periodic_x) euler ? integrate<R, true, true, true>(w) : integrate<R, false, true, true>(w);
-    else euler ? integrate<R, true, false, true>(w) : integrate<R, false, false, true>(w);
-    w.any_unforced = 0;
-  } else if (w.p.periodic_x) {
-    euler ? integrate<R, true, true, false>(w) : integrate<R, false, true, false>(w);
-  } else {
-    euler ? integrate<R, true, false, false>(w) : integrate<R, false, false, false>(w);
-  }
+  if (w.simd >= kSimdSse2) integrate_dispatch<R, true>(w);
+  else integrate_dispatch<R, false>(w);
+  w.any_unforced = 0;
   w.travel = w.travel + w.next_move;
   move_walls(w);
   ++w.step;
   ++w.epoch;
-  if (!force_pass(w)) {
-    w.halted = DEM_ERR_UNSTABLE;
+  const dem_status fs = force_pass(w);
+  if (fs != DEM_OK) {
+    w.halted = fs;
+    if (fs != DEM_ERR_TIMESTEP) w.halt.step = w.step;
     return w.halted;
   }
   protocol_update(w);

@@ -1,6 +1,6 @@
 // wall_pass.h - the disc-wall contacts of a force pass: the four walls as half-planes
-// with a belt speed, the same contact law and constants as disc-disc contacts, a history
-// per disc and wall. Private to step.cpp.
+// with a belt speed, the contact law of contact_law.h with the wall material, a history
+// per disc and wall. Private to the force pass.
 #ifndef DEM_WALL_PASS_H
 #define DEM_WALL_PASS_H
 
@@ -15,29 +15,37 @@ namespace {
 // One disc-wall contact. The wall's inward normal is -n; n points from the disc to the
 // wall; t = (-ny, nx). (ux, uy) is the wall surface velocity (its belt speed enters the
 // slip; its normal speed is along n and drops out of the tangential projection).
-template <class R, int kLaw, int kLever, int kWall>
-inline void wall_contact(World<R>& w, uint32_t i, R h, uint8_t* mask, PassCounts<R>* pc) {
+template <class R, int kLaw, int kLever, int kFriction, int kWall>
+__attribute__((always_inline)) inline void wall_contact(World<R>& w, const LawConst<R>& c, uint32_t i, R h, uint8_t* mask, PassCounts<R>* pc) {
   constexpr int nxi = kWall == DEM_WALL_LEFT ? -1 : kWall == DEM_WALL_RIGHT ? 1 : 0;
   constexpr int nyi = kWall == DEM_WALL_BOTTOM ? -1 : kWall == DEM_WALL_TOP ? 1 : 0;
   const Body<R>& b = w.body[i];
   Wall<R>& wall = w.walls[kWall];
   pc->deep |= h > b.r;
-  const R fn = normal_force<R, kLaw>(w.p.cn, h);
-  const R a = lever_arm<R, kLever>(b.r, h);
   // (v - u).t with t = (-nyi, nxi), written out per wall so no term is multiplied by 0.
   R vt_lin;
   if constexpr (kWall == DEM_WALL_LEFT) vt_lin = wall.uy - b.vy;         // t = (0, -1)
   else if constexpr (kWall == DEM_WALL_RIGHT) vt_lin = b.vy - wall.uy;   // t = (0, 1)
   else if constexpr (kWall == DEM_WALL_BOTTOM) vt_lin = b.vx - wall.ux;  // t = (1, 0)
   else vt_lin = wall.ux - b.vx;                                          // t = (-1, 0)
-  const R vt = vt_lin + b.w * a;
-  bool slide;
-  R work = R(0);
-  const R fs = tangential_force(w.wall_fs[i][kWall], vt, w.p.dt, w.p.cs, w.p.inv_cs, w.p.ck * fn, &slide, &work);
+  bool was_sliding = false;
+  R inv_m = R(0), inv_i = R(0);
+  if constexpr (kFriction != kCoulomb) {
+    was_sliding = (w.wall_mask[i] & (16u << kWall)) != 0;
+    inv_m = b.inv_mass;
+    inv_i = b.inv_inertia;
+  }
+  const LawOut<R> o = contact_law<R, kLaw, kLever, kFriction, false>(c, h, vt_lin, b.w, b.r, R(0), R(0),
+                                                                   w.wall_fs[i][kWall], was_sliding, inv_m, inv_i,
+                                                                   R(0));
+  const R fn = o.fn, fs = o.fs;
   w.wall_fs[i][kWall] = fs;
+  const bool slide = o.slide;
+  if constexpr (kFriction != kCoulomb) pc->stiff |= o.stiff;
   *mask |= static_cast<uint8_t>((1u << kWall) | (slide ? 16u << kWall : 0u));
   ++pc->wall_contacts;
   if (slide) {
+    const R work = plastic_work<R, kFriction>(c, o);
     ++pc->sliding;
     w.wall_diss[i][kWall] = w.wall_diss[i][kWall] + work;
     pc->plastic_dw = pc->plastic_dw + work;
@@ -54,15 +62,16 @@ inline void wall_contact(World<R>& w, uint32_t i, R h, uint8_t* mask, PassCounts
   Vec3<R>& f = w.acc[i];
   f.x += fx;
   f.y += fy;
-  f.z += a * fs;
+  f.z += o.ai * fs;
   wall.fx -= fx;
   wall.fy -= fy;
 }
 
 // Only the discs the last rebuild found near a wall (neighbor.cpp) are visited, in
 // increasing id: every other disc has no wall contact and no wall history.
-template <class R, bool kPeriodic, int kLaw, int kLever>
-void wall_pass(World<R>& w, PassCounts<R>* pc) {
+template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction>
+void wall_pass_t(World<R>& w, PassCounts<R>* pc) {
+  const LawConst<R> c = law_const<R>(w.p.wall, w.p.dt);
   const R wl = w.walls[DEM_WALL_LEFT].pos, wr = w.walls[DEM_WALL_RIGHT].pos;
   const R wb = w.walls[DEM_WALL_BOTTOM].pos, wt = w.walls[DEM_WALL_TOP].pos;
   for (uint32_t q = 0, nq = w.n_near_wall; q < nq; ++q) {
@@ -70,15 +79,15 @@ void wall_pass(World<R>& w, PassCounts<R>* pc) {
     const Body<R>& b = w.body[i];
     uint8_t mask = 0;
     if constexpr (!kPeriodic) {
-      const R hl = b.r - (b.x - wl);
-      if (hl > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_LEFT>(w, i, hl, &mask, pc);
-      const R hr = b.r - (wr - b.x);
-      if (hr > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_RIGHT>(w, i, hr, &mask, pc);
+      const R hl = wall_overlap(b, DEM_WALL_LEFT, wl);
+      if (hl > R(0)) wall_contact<R, kLaw, kLever, kFriction, DEM_WALL_LEFT>(w, c, i, hl, &mask, pc);
+      const R hr = wall_overlap(b, DEM_WALL_RIGHT, wr);
+      if (hr > R(0)) wall_contact<R, kLaw, kLever, kFriction, DEM_WALL_RIGHT>(w, c, i, hr, &mask, pc);
     }
-    const R hb = b.r - (b.y - wb);
-    if (hb > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_BOTTOM>(w, i, hb, &mask, pc);
-    const R ht = b.r - (wt - b.y);
-    if (ht > R(0)) wall_contact<R, kLaw, kLever, DEM_WALL_TOP>(w, i, ht, &mask, pc);
+    const R hb = wall_overlap(b, DEM_WALL_BOTTOM, wb);
+    if (hb > R(0)) wall_contact<R, kLaw, kLever, kFriction, DEM_WALL_BOTTOM>(w, c, i, hb, &mask, pc);
+    const R ht = wall_overlap(b, DEM_WALL_TOP, wt);
+    if (ht > R(0)) wall_contact<R, kLaw, kLever, kFriction, DEM_WALL_TOP>(w, c, i, ht, &mask, pc);
     // Contacts that opened lose their history (only discs that had one are written).
     const uint8_t opened = static_cast<uint8_t>(w.wall_mask[i] & ~mask & 15u);
     if (opened) {
@@ -90,6 +99,13 @@ void wall_pass(World<R>& w, PassCounts<R>* pc) {
     }
     w.wall_mask[i] = mask;
   }
+}
+
+// The coulomb law compiled alone (the default), or the material's law at run time.
+template <class R, bool kPeriodic, int kLaw, int kLever>
+void wall_pass(World<R>& w, PassCounts<R>* pc) {
+  if (w.p.wall.friction == DEM_FRICTION_COULOMB) wall_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb>(w, pc);
+  else wall_pass_t<R, kPeriodic, kLaw, kLever, kAnyLaw>(w, pc);
 }
 
 }  // namespace

@@ -63,13 +63,34 @@ struct Wall {
 };
 
 template <class R>
-struct Params {      // dem_params converted to R, plus derived constants
-  R dt, cn, cs, ck, cv, cv_rot;
+struct Material {    // dem_material converted to R, plus derived constants
+  R cn, cs, ck, ck_kinetic, v0;
   R inv_cs;          // 1 / cs (0 when cs = 0: frictionless, never sliding)
+  R rate_c;          // ck cs / v0: the rate law's dashpot per unit overlap
+  R inv_v0;          // 1 / v0
+  int friction;      // dem_friction_law
+};
+
+template <class R>
+struct Params {      // dem_params converted to R, plus derived constants
+  R dt, cv, cv_rot;
+  Material<R> disc;  // disc-disc contacts
+  Material<R> wall;  // disc-wall contacts (the disc material when the walls follow it)
   R skin, cell_size;
   R period;          // box_right - box_left when periodic
   int integrator, normal_law, lever, periodic_x, number;
   uint64_t seed;
+};
+
+// Vector levels of the disc-disc pass (dem_simd without auto).
+enum : uint8_t { kSimdScalar = 1, kSimdSse2 = 2, kSimdAvx2 = 3 };
+
+template <class R>
+struct Halt {        // dem_halt (the DEM_ERR_TIMESTEP fields)
+  uint64_t step;
+  uint8_t wall;      // 1: a disc-wall contact (j is the wall)
+  uint32_t i, j;
+  R overlap, ratio, dt_max, dt_max_radius;
 };
 
 template <class R>
@@ -112,7 +133,8 @@ struct World {
   uint8_t cur;
   uint8_t list_valid;          // 0: rebuild before the next step
   uint8_t any_unforced;        // some disc has unforced[i] = 1
-  uint8_t avx2;                // the disc-disc pass may use AVX2 (cpu.h; a cache)
+  uint8_t simd;                // vector level of the disc-disc pass (kSimd*; a cache,
+                               // resolved from def.simd and the processor, cpu.h)
   R skin_used;                 // skin of the current list (>= p.skin)
   R rebuild_limit;             // rebuild before travel + next_move reaches this
   R travel;                    // >= every disc's displacement since the last rebuild: the
@@ -130,6 +152,8 @@ struct World {
   uint64_t first_warning_step;
   uint64_t warning_step[2];    // step each DEM_WARN_* bit (1 << k) was first raised
   dem_status halted;           // DEM_OK, or the error that stopped the world
+  Halt<R> halt;                // where it stopped (DEM_ERR_TIMESTEP)
+  dem_refusal refusal;         // the field the last refused call named (not state)
   Ledger<R> ledger;
 
   // Per disc.

@@ -48,6 +48,8 @@ typedef enum dem_status {
   DEM_ERR_UNSTABLE,     /* the run became non-finite: the world is halted */
   DEM_ERR_CORRUPT,      /* a snapshot is truncated, padded or fails its checksum */
   DEM_ERR_VERSION,      /* a snapshot of another format version or number type */
+  DEM_ERR_TIMESTEP,     /* dt is beyond a contact's stability limit (friction_law rate):
+                           the world is halted before it blows up; dem_get_halt says where */
   DEM_STATUS_COUNT
 } dem_status;
 
@@ -103,14 +105,49 @@ typedef enum dem_phase {
 
 const char* dem_phase_str(dem_phase phase); /* "idle", "compact", "rest", "shear" */
 
-/* ---- World definition ------------------------------------------------------------ */
-/* Allowed ranges are given as [..]; every double must be finite (else
- * DEM_ERR_NOT_FINITE), a value outside its range gives DEM_ERR_RANGE. */
-typedef struct dem_params {
-  double dt;       /* time step (paper: 1e-3)                              [> 0] */
+/* Friction law of a material: what eq (9) does once a contact slides. The onset is
+ * always Coulomb's, |Fs*| > ck Fn (Fs* the trial force Fs_old - cs dd). docs/model.md
+ * "Friction laws" has the readings, their plastic work and their stability. */
+typedef enum dem_friction_law {
+  DEM_FRICTION_COULOMB = 0,       /* Fs = sign(Fs*) ck Fn: static = kinetic = ck (the
+                                     sign reading of eq 9; the default) */
+  DEM_FRICTION_RATE = 1,          /* eq (9) as printed: Fs = -(ck cs / v0) h vt, vt the slip
+                                     rate: a tangential dashpot, stable only while
+                                     (ck cs h / v0) dt / m_eff <= 2 (else DEM_ERR_TIMESTEP) */
+  DEM_FRICTION_RATE_CAPPED = 2,   /* Fs = -sign(vt) ck Fn min(1, |vt| / v0): the printed
+                                     law capped at the Coulomb limit */
+  DEM_FRICTION_STATIC_KINETIC = 3 /* slides at Fs = sign(Fs*) ck_kinetic Fn; a sliding
+                                     contact re-sticks when |Fs*| <= ck_kinetic Fn or its
+                                     slip reverses */
+} dem_friction_law;
+
+/* The contact constants of one kind of contact (disc-disc, or disc-wall). */
+typedef struct dem_material {
   double cn;       /* normal stiffness (1e4)                               [> 0] */
   double cs;       /* tangential stiffness (1e4); 0: frictionless          [>= 0] */
-  double ck;       /* Coulomb friction coefficient (0.5)                   [>= 0] */
+  double ck;       /* friction coefficient (0.5): static, and the sliding limit [>= 0] */
+  dem_friction_law friction_law; /* DEM_FRICTION_COULOMB */
+  double ck_kinetic; /* static_kinetic: the coefficient while sliding (0.3) [0, ck] */
+  double v0;       /* rate laws: the slip rate at which the force is ck Fn (1) [> 0] */
+} dem_material;
+
+/* Vector level of the disc-disc pass. Results are the same bits on every level; only
+ * the speed differs. */
+typedef enum dem_simd {
+  DEM_SIMD_AUTO = 0,   /* the best this processor has (default) */
+  DEM_SIMD_SCALAR = 1, /* one contact at a time (every target; the only level of fixed point) */
+  DEM_SIMD_SSE2 = 2,   /* two contacts per SSE2 vector (x86-64) */
+  DEM_SIMD_AVX2 = 3    /* four per AVX2 vector (x86-64 processors with AVX2) */
+} dem_simd;
+
+/* ---- World definition ------------------------------------------------------------ */
+/* Allowed ranges are given as [..]; every double must be finite (else
+ * DEM_ERR_NOT_FINITE), a value outside its range gives DEM_ERR_RANGE, and
+ * dem_params_check names the field. dem_param_count / dem_param_get list every field
+ * with its name, default, range and meaning. */
+typedef struct dem_params {
+  double dt;       /* time step (paper: 1e-3)                              [> 0] */
+  dem_material disc; /* disc-disc contacts (the paper's set (15)) */
   double cv;       /* viscous force coefficient, f = -cv v (10)            [>= 0] */
   double cv_rot;   /* viscous torque coefficient, torque = -cv_rot omega (10) [>= 0];
                       set it with cv: it does not follow cv by itself */
@@ -125,11 +162,56 @@ typedef struct dem_params {
   double cell_size; /* grid cell size, 0 = automatic; results do not depend on it [>= 0] */
   uint64_t seed;    /* seed of the world's PRNG (used by dem_fill_rsa) */
   dem_number number;
+  int wall_follows_disc; /* 1 (default): disc-wall contacts use `disc` and `wall` is
+                      ignored; 0: they use `wall` (LAMMPS fix wall/gran's own constants) */
+  dem_material wall; /* disc-wall contacts when wall_follows_disc is 0 */
+  dem_simd simd;    /* DEM_SIMD_AUTO; a level the processor (or the number type) lacks is
+                      refused with DEM_ERR_RANGE */
 } dem_params;
 
-/* The paper's set (15): dt 1e-3, cn 1e4, cs 1e4, ck 0.5, cv 10, cv_rot 10; central
- * difference, linear law, radius lever, box [0,20]x[0,20], skin 0.2, seed 1. */
+/* The paper's set (15): dt 1e-3, cn 1e4, cs 1e4, ck 0.5 (coulomb), cv 10, cv_rot 10;
+ * central difference, linear law, radius lever, box [0,20]x[0,20], skin 0.2, seed 1;
+ * walls of the disc material; simd auto. */
 dem_params dem_default_params(void);
+
+/* Why a definition is refused: the field ("disc.ck", "dem_disc_def.r") and the rule it
+ * breaks ("must be >= 0"), static strings. */
+typedef struct dem_refusal {
+  const char* field;
+  const char* rule;
+} dem_refusal;
+
+/* The check dem_world_init makes, with the field named: DEM_OK, or the status
+ * dem_world_init would return and *out (may be null) the first refused field. */
+dem_status dem_params_check(const dem_params* params, dem_refusal* out);
+
+/* The fields of dem_params (group 0) and dem_protocol_def (group 1), in state order. */
+typedef enum dem_param_type {
+  DEM_PARAM_REAL = 0, /* double */
+  DEM_PARAM_ENUM = 1, /* an enum: values 0 .. max, named by the words of `choices` */
+  DEM_PARAM_INT = 2,  /* int in [min, max] */
+  DEM_PARAM_U64 = 3   /* uint64_t */
+} dem_param_type;
+
+typedef struct dem_param_info {
+  const char* key;      /* its name for front ends: "cn_wall" */
+  const char* field;    /* the member: "wall.cn" */
+  int group;            /* 0: dem_params, 1: dem_protocol_def */
+  dem_param_type type;
+  size_t offset;        /* offsetof the member in its struct */
+  double def;           /* default (dem_default_params / dem_default_protocol_def) */
+  double min, max;      /* REAL: range (min excluded when min_open); INT, ENUM: [min, max] */
+  int min_open;
+  const char* choices;  /* ENUM: "word0|word1|..." (word k is value k); else "" */
+  const char* follows;  /* a front end's default is this key's value ("cv"), or NULL */
+  int front_end;        /* 0: a front end sets it from keys of its own (box_left ...) */
+  int affects_results;  /* 0: results do not depend on it (skin, cell_size, simd) */
+  const char* help;     /* one line */
+} dem_param_info;
+
+uint32_t dem_param_count(void);
+/* Entry k < dem_param_count() (static data), else NULL. */
+const dem_param_info* dem_param_get(uint32_t k);
 
 /* ---- World memory ------------------------------------------------------------------ */
 typedef struct dem_world dem_world; /* opaque; lives in caller memory */
@@ -287,8 +369,32 @@ typedef struct dem_stats {
 
 dem_status dem_get_stats(const dem_world* w, dem_stats* out);
 
-/* ---- Contacts ------------------------------------------------------------------------ */
 typedef enum dem_contact_kind { DEM_CONTACT_DISC = 0, DEM_CONTACT_WALL = 1 } dem_contact_kind;
+
+/* Why the world halted, for a world whose dem_step returns an error that halts it
+ * (DEM_ERR_UNSTABLE, DEM_ERR_TIMESTEP); status DEM_OK while it runs. */
+typedef struct dem_halt {
+  dem_status status;   /* DEM_OK, DEM_ERR_UNSTABLE or DEM_ERR_TIMESTEP */
+  uint64_t step;       /* the step at which it halted */
+  /* DEM_ERR_TIMESTEP: the first contact (disc pairs in (i, j) order, then walls) whose
+   * rate-law dashpot c = (ck cs / v0) h is beyond the explicit limit c dt / m_eff <= 2,
+   * m_eff = 1 / (1/m_i + 1/m_j + a_i^2/I_i + a_j^2/I_j) its effective tangential mass. */
+  dem_contact_kind kind;
+  uint32_t i, j;       /* discs, or disc and dem_wall */
+  double overlap;      /* h */
+  double ratio;        /* c dt / m_eff, > 2 */
+  double dt_max;       /* the largest stable dt for this contact at this overlap */
+  double dt_max_radius; /* ... at any overlap up to the smaller radius (a deeper overlap
+                           is an unstable run anyway): a dt that keeps it stable */
+} dem_halt;
+
+dem_status dem_get_halt(const dem_world* w, dem_halt* out);
+
+/* The field a call on w refused last (DEM_ERR_RANGE, DEM_ERR_NOT_FINITE ...), or
+ * {"", ""} when no call has been refused for a field. Not part of the state. */
+dem_status dem_last_refusal(const dem_world* w, dem_refusal* out);
+
+/* ---- Contacts ------------------------------------------------------------------------ */
 
 typedef struct dem_contact {
   dem_contact_kind kind;

@@ -1,0 +1,188 @@
+// lanes.h - the lane types the contact law is written over, and the few operations it
+// needs beyond + - * / and the comparisons: select, abs, sqrt, min, masks.
+//
+// A lane type is one number (double, or the fixed-point type: one contact at a time) or
+// a vector of doubles (v2d: two contacts per SSE2 vector; v4d: four per AVX2 vector,
+// defined only in pair_pass_avx2.cpp, which is compiled for AVX2). Every operation does
+// in each lane what the scalar operation does on the same operands, so the law gives
+// the same bits on every lane type.
+//
+// Everything here has internal linkage (an anonymous namespace): the AVX2 translation
+// unit instantiates its own copies under its target, and they can never be mixed with
+// the baseline ones by the linker.
+#ifndef DEM_LANES_H
+#define DEM_LANES_H
+
+#include "neighbor.h"
+#include "num.h"
+#include "simd.h"
+
+namespace dem {
+
+namespace {
+
+template <class L>
+struct Lanes;
+
+// One number per lane (double or Fixed): a mask is a bool.
+template <class R>
+struct ScalarLanes {
+  using Mask = bool;
+  static constexpr int kN = 1;
+  // x * (1/c) may stand for x / c (Num<R>::kReciprocalOk: double, not fixed point).
+  static constexpr bool kReciprocalOk = Num<R>::kReciprocalOk;
+  __attribute__((always_inline)) static inline R zero() { return R(0); }
+  __attribute__((always_inline)) static inline R splat(R v) { return v; }
+  template <class F>
+  __attribute__((always_inline)) static inline R make(F f) {
+    return f(0);
+  }
+  template <class F>
+  __attribute__((always_inline)) static inline bool make_mask(F f) {
+    return f(0);
+  }
+  __attribute__((always_inline)) static inline R load(const R* p) { return *p; }
+  __attribute__((always_inline)) static inline R sel(bool m, R a, R b) { return m ? a : b; }
+  // m ? -v : v (for a double: v with its sign bit flipped where m).
+  __attribute__((always_inline)) static inline R neg_if(bool m, R v) { return m ? -v : v; }
+  __attribute__((always_inline)) static inline R abs(R v) { return Num<R>::abs(v); }
+  __attribute__((always_inline)) static inline R sqrt(R v) { return Num<R>::sqrt(v); }
+  __attribute__((always_inline)) static inline R min(R a, R b) { return num_min(a, b); }
+  __attribute__((always_inline)) static inline bool and_(bool a, bool b) { return a && b; }
+  __attribute__((always_inline)) static inline bool or_(bool a, bool b) { return a || b; }
+  __attribute__((always_inline)) static inline bool not_(bool a) { return !a; }
+  __attribute__((always_inline)) static inline int bits(bool m) { return m ? 1 : 0; }
+  __attribute__((always_inline)) static inline R lane(R v, int) { return v; }
+  // Minimum-image x separation (neighbor.h).
+  __attribute__((always_inline)) static inline R wrap(R dx, R period, R half) { return wrap_dx(dx, period, half); }
+};
+
+template <>
+struct Lanes<double> : ScalarLanes<double> {};
+template <>
+struct Lanes<Fixed> : ScalarLanes<Fixed> {};
+
+#if DEM_PAIR_SIMD
+// Two doubles per SSE2 vector (baseline on x86-64).
+template <>
+struct Lanes<v2d> {
+  using Mask = decltype(v2d{} < v2d{});  // the compiler's comparison result (long or long long lanes)
+  static constexpr int kN = 2;
+  static constexpr bool kReciprocalOk = true;
+  __attribute__((always_inline)) static inline v2d zero() { return v2d{0.0, 0.0}; }
+  __attribute__((always_inline)) static inline v2d splat(double v) { return v2d{v, v}; }
+  // The (x, y) force of each lane as one vector: {gx[l], gy[l]} (unpcklpd, unpckhpd).
+  struct XY {
+    v2d gx, gy;
+    __attribute__((always_inline)) XY(v2d x, v2d y) : gx(x), gy(y) {}
+    template <int l>
+    __attribute__((always_inline)) v2d get() const {
+      if constexpr (l == 0) return lo_lanes(gx, gy);
+      else return hi_lanes(gx, gy);
+    }
+  };
+  template <class F>
+  __attribute__((always_inline)) static inline v2d make(F f) {
+    return v2d{f(0), f(1)};
+  }
+  template <class F>
+  __attribute__((always_inline)) static inline Mask make_mask(F f) {
+    return Mask{f(0) ? -1 : 0, f(1) ? -1 : 0};
+  }
+  __attribute__((always_inline)) static inline v2d load(const double* p) { return load2(p); }
+  __attribute__((always_inline)) static inline v2d sel(Mask m, v2d a, v2d b) {
+    return (v2d)((m & (Mask)a) | (~m & (Mask)b));
+  }
+  __attribute__((always_inline)) static inline v2d neg_if(Mask m, v2d v) {
+    const long long s = (long long)0x8000000000000000ull;
+    return (v2d)((Mask)v ^ (m & Mask{s, s}));
+  }
+  __attribute__((always_inline)) static inline v2d abs(v2d v) {
+    const long long s = (long long)0x8000000000000000ull;
+    return (v2d)((v2l)v & ~v2l{s, s});
+  }
+  __attribute__((always_inline)) static inline v2d sqrt(v2d v) { return __builtin_ia32_sqrtpd(v); }
+  // minpd(b, a) is b < a ? b : a per lane, num_min(a, b).
+  __attribute__((always_inline)) static inline v2d min(v2d a, v2d b) { return __builtin_ia32_minpd(b, a); }
+  __attribute__((always_inline)) static inline Mask and_(Mask a, Mask b) { return a & b; }
+  __attribute__((always_inline)) static inline Mask or_(Mask a, Mask b) { return a | b; }
+  __attribute__((always_inline)) static inline Mask not_(Mask a) { return ~a; }
+  __attribute__((always_inline)) static inline int bits(Mask m) { return __builtin_ia32_movmskpd((v2d)m); }
+  __attribute__((always_inline)) static inline double lane(v2d v, int l) { return v[l]; }
+  // wrap_dx per lane: dx - period, dx - (-period) = dx + period, or dx - 0 = dx.
+  __attribute__((always_inline)) static inline v2d wrap(v2d dx, double period, double half) {
+    const v2d pv = v2d{period, period};
+    const Mask up = dx > v2d{half, half}, down = dx < v2d{-half, -half};
+    return dx - (v2d)((up & (Mask)pv) | (down & (Mask)(-pv)));
+  }
+};
+#endif
+
+// The AVX2 lanes, only in the translation unit compiled for AVX2 (pair_pass_avx2.cpp
+// defines DEM_LANES_AVX2 and its target before including this file).
+#if DEM_PAIR_AVX2 && defined(DEM_LANES_AVX2)
+template <>
+struct Lanes<v4d> {
+  using Mask = decltype(v4d{} < v4d{});
+  static constexpr int kN = 4;
+  static constexpr bool kReciprocalOk = true;
+  __attribute__((always_inline)) static inline v4d zero() { return v4d{0.0, 0.0, 0.0, 0.0}; }
+  __attribute__((always_inline)) static inline v4d splat(double v) { return v4d{v, v, v, v}; }
+  // {gx[l], gy[l]} per lane: (x, y) of lanes 0 and 2 in one vector, of 1 and 3 in another,
+  // then their halves.
+  struct XY {
+    v4d glo, ghi;
+    __attribute__((always_inline)) XY(v4d x, v4d y)
+        : glo(__builtin_shufflevector(x, y, 0, 4, 2, 6)), ghi(__builtin_shufflevector(x, y, 1, 5, 3, 7)) {}
+    template <int l>
+    __attribute__((always_inline)) v2d get() const {
+      if constexpr (l == 0) return __builtin_shufflevector(glo, glo, 0, 1);
+      else if constexpr (l == 1) return __builtin_shufflevector(ghi, ghi, 0, 1);
+      else if constexpr (l == 2) return __builtin_shufflevector(glo, glo, 2, 3);
+      else return __builtin_shufflevector(ghi, ghi, 2, 3);
+    }
+  };
+  template <class F>
+  __attribute__((always_inline)) static inline v4d make(F f) {
+    return v4d{f(0), f(1), f(2), f(3)};
+  }
+  template <class F>
+  __attribute__((always_inline)) static inline Mask make_mask(F f) {
+    return Mask{f(0) ? -1 : 0, f(1) ? -1 : 0, f(2) ? -1 : 0, f(3) ? -1 : 0};
+  }
+  __attribute__((always_inline)) static inline v4d load(const double* p) {
+    v4d v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+  }
+  __attribute__((always_inline)) static inline v4d sel(Mask m, v4d a, v4d b) {
+    return (v4d)((m & (Mask)a) | (~m & (Mask)b));
+  }
+  __attribute__((always_inline)) static inline v4d neg_if(Mask m, v4d v) {
+    const long long s = (long long)0x8000000000000000ull;
+    return (v4d)((Mask)v ^ (m & Mask{s, s, s, s}));
+  }
+  __attribute__((always_inline)) static inline v4d abs(v4d v) {
+    const long long s = (long long)0x8000000000000000ull;
+    return (v4d)((v4l)v & ~v4l{s, s, s, s});
+  }
+  __attribute__((always_inline)) static inline v4d sqrt(v4d v) { return __builtin_ia32_sqrtpd256(v); }
+  __attribute__((always_inline)) static inline v4d min(v4d a, v4d b) { return __builtin_ia32_minpd256(b, a); }
+  __attribute__((always_inline)) static inline Mask and_(Mask a, Mask b) { return a & b; }
+  __attribute__((always_inline)) static inline Mask or_(Mask a, Mask b) { return a | b; }
+  __attribute__((always_inline)) static inline Mask not_(Mask a) { return ~a; }
+  __attribute__((always_inline)) static inline int bits(Mask m) { return __builtin_ia32_movmskpd256((v4d)m); }
+  __attribute__((always_inline)) static inline double lane(v4d v, int l) { return v[l]; }
+  __attribute__((always_inline)) static inline v4d wrap(v4d dx, double period, double half) {
+    const v4d pv = v4d{period, period, period, period};
+    const v4d hv = v4d{half, half, half, half};
+    const Mask up = dx > hv, down = dx < -hv;
+    return dx - (v4d)((up & (Mask)pv) | (down & (Mask)(-pv)));
+  }
+};
+#endif
+
+}  // namespace
+
+}  // namespace dem
+#endif
