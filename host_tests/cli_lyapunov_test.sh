@@ -97,7 +97,7 @@ fi
 
 # ---- bad command lines: exit 2, nothing on stdout ---------------------------------------------
 for args in 'eps=-1' 'eps=abc' 'eps=1e-30' 'perturb_dir=z' 'perturb_disc=1000' 'perturb_disc=-1' 'set_discs=all' \
-            'fit_from=1' 'fit_to=0' 'horizon=0' 'tau=0' 'eps=1 eps=2' 'bogus=1' 'U=-1' 'discs=d.csv' 'series=s.csv' \
+            'fit_from=1' 'fit_to=0' 'horizon=0' 'tau=0' 'eps=1 eps=2' 'bogus=1' 'U=nan' 'discs=d.csv' 'series=s.csv' \
             'checkpoint=c' 'stress=st.csv' 'perturb_at=2' 'summary=nodir/s.csv' 'summary=' 'noequals' \
             'eps=100' 'number=fixed eps=1e-11'; do
   # shellcheck disable=SC2086

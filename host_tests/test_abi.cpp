@@ -714,3 +714,84 @@ TEST(Abi, MoveDiscKeepsTheDynamicStateAndZeroIsNoChange) {
   EXPECT_EQ(c.y, a.y);
   for (uint32_t i = 0; i < dem_disc_count(tw); ++i) EXPECT_EQ(disc(tw, i).ax, before.discs[i].ax);
 }
+
+// ---- Refusals name their field -----------------------------------------------------------------
+
+// Every row of the parameter table: a value outside its range is refused by
+// dem_params_check with that very field named (and dem_world_init refuses it the same way).
+TEST(Abi, ParamsCheckNamesEveryRefusedField) {
+  const dem_params p0 = dem_default_params();
+  ASSERT_EQ(dem_params_check(&p0, nullptr), DEM_OK);
+  uint32_t tried = 0;
+  for (uint32_t k = 0; k < dem_param_count(); ++k) {
+    const dem_param_info& f = *dem_param_get(k);
+    if (f.group != 0) continue;
+    dem_params p = p0;
+    p.wall_follows_disc = 0;  // so that the wall rows are checked too
+    p.wall = p.disc;
+    unsigned char* at = reinterpret_cast<unsigned char*>(&p) + f.offset;
+    if (f.type == DEM_PARAM_REAL) {
+      if (!(f.min > -1e300)) continue;  // box positions: any value
+      const double bad = f.min_open ? f.min : std::nextafter(f.min, -kInf);
+      std::memcpy(at, &bad, sizeof bad);
+    } else if (f.type == DEM_PARAM_ENUM || f.type == DEM_PARAM_INT) {
+      const int bad = static_cast<int>(f.max) + 1;
+      std::memcpy(at, &bad, sizeof bad);
+    } else {
+      continue;  // seed: any value
+    }
+    dem_refusal why{"", ""};
+    EXPECT_EQ(dem_params_check(&p, &why), DEM_ERR_RANGE) << f.field;
+    EXPECT_STREQ(why.field, f.field);
+    EXPECT_GT(std::strlen(why.rule), 5u) << f.field;
+    TestWorld& tw = shared_world(0);
+    EXPECT_EQ(tw.init(p), DEM_ERR_RANGE) << f.field;
+    ++tried;
+  }
+  EXPECT_GE(tried, 20u);
+  // NaN: not finite, named; the first refused field wins.
+  dem_params p = p0;
+  p.cv = kNaN;
+  p.disc.ck = -1.0;
+  dem_refusal why{"", ""};
+  EXPECT_EQ(dem_params_check(&p, &why), DEM_ERR_NOT_FINITE);
+  EXPECT_STREQ(why.field, "cv");
+  // A cross-field rule.
+  p = p0;
+  p.disc.friction_law = DEM_FRICTION_STATIC_KINETIC;
+  p.disc.ck_kinetic = 0.6;
+  EXPECT_EQ(dem_params_check(&p, &why), DEM_ERR_RANGE);
+  EXPECT_STREQ(why.field, "disc.ck_kinetic");
+}
+
+TEST(Abi, RefusedWorldCallsNameTheirField) {
+  TestWorld& tw = shared_world(0);
+  ASSERT_EQ(tw.init(dem_default_params()), DEM_OK);
+  dem_refusal why;
+  ASSERT_EQ(dem_last_refusal(tw, &why), DEM_OK);
+  EXPECT_STREQ(why.field, "");
+  dem_disc_def d = dem_default_disc_def();
+  d.x = d.y = 5.0;
+  d.r = -1.0;
+  EXPECT_EQ(dem_add_disc(tw, &d, nullptr), DEM_ERR_RANGE);
+  ASSERT_EQ(dem_last_refusal(tw, &why), DEM_OK);
+  EXPECT_STREQ(why.field, "dem_disc_def.r");
+  d.r = 1.0;
+  d.y = 50.0;
+  EXPECT_EQ(dem_add_disc(tw, &d, nullptr), DEM_ERR_GEOMETRY);
+  ASSERT_EQ(dem_last_refusal(tw, &why), DEM_OK);
+  EXPECT_STREQ(why.field, "dem_disc_def.y");
+  dem_rsa_def r = dem_default_rsa_def();
+  r.density = -2.0;
+  EXPECT_EQ(dem_fill_rsa(tw, &r, nullptr), DEM_ERR_RANGE);
+  ASSERT_EQ(dem_last_refusal(tw, &why), DEM_OK);
+  EXPECT_STREQ(why.field, "dem_rsa_def.density");
+  dem_protocol_def q = dem_default_protocol_def();
+  q.compact_speed = 0.0;
+  EXPECT_EQ(dem_protocol_start(tw, &q), DEM_ERR_RANGE);
+  ASSERT_EQ(dem_last_refusal(tw, &why), DEM_OK);
+  EXPECT_STREQ(why.field, "compact_speed");
+  EXPECT_EQ(dem_protocol_check(&q, &why), DEM_ERR_RANGE);
+  EXPECT_STREQ(why.field, "compact_speed");
+  EXPECT_EQ(dem_disc_count(tw), 0u);  // nothing was added by the refused calls
+}

@@ -128,21 +128,35 @@ template <class R>
 struct DiscConstants {
   R r, m, inertia;
 };
+// A refused input: the status, with the field and rule in *why.
+inline dem_status fail(dem_refusal* why, dem_status s, const char* field, const char* rule) {
+  refuse(why, field, rule);
+  return s;
+}
+
 template <class R>
-dem_status disc_constants_in(double r, double m, double inertia, DiscConstants<R>* out) {
-  if (!fin(r) || !fin(m) || !fin(inertia)) return DEM_ERR_NOT_FINITE;
-  if (!(r > 0.0) || !(m > 0.0) || inertia < 0.0) return DEM_ERR_RANGE;
+dem_status disc_constants_in(double r, double m, double inertia, DiscConstants<R>* out, dem_refusal* why,
+                             const char* rf = "dem_disc_def.r", const char* mf = "dem_disc_def.m",
+                             const char* inf = "dem_disc_def.inertia") {
+  if (!fin(r)) return fail(why, DEM_ERR_NOT_FINITE, rf, "must be finite");
+  if (!fin(m)) return fail(why, DEM_ERR_NOT_FINITE, mf, "must be finite");
+  if (!fin(inertia)) return fail(why, DEM_ERR_NOT_FINITE, inf, "must be finite");
+  if (!(r > 0.0)) return fail(why, DEM_ERR_RANGE, rf, "must be > 0");
+  if (!(m > 0.0)) return fail(why, DEM_ERR_RANGE, mf, "must be > 0");
+  if (inertia < 0.0) return fail(why, DEM_ERR_RANGE, inf, "must be >= 0 (0: a uniform disc)");
   Inputs<R> in;
   DiscConstants<R> c;
   c.r = in.get(r, true);
+  if (in.status != DEM_OK) return fail(why, in.status, rf, "does not fit the fixed-point type, or rounds to 0");
   c.m = in.get(m, true);
+  if (in.status != DEM_OK) return fail(why, in.status, mf, "does not fit the fixed-point type, or rounds to 0");
   c.inertia = inertia == 0.0 ? R(0) : in.get(inertia, true);
-  if (in.status != DEM_OK) return in.status;
+  if (in.status != DEM_OK) return fail(why, in.status, inf, "does not fit the fixed-point type, or rounds to 0");
   if (inertia == 0.0) c.inertia = Num<R>::from_ratio(1, 2) * c.m * c.r * c.r;
   const R one = Num<R>::from_int(1);
   // Underflow/overflow of m r^2 / 2, and reciprocals that do not fit R.
   if (!(c.inertia > R(0)) || !is_finite(c.inertia) || !is_finite(one / c.m) || !is_finite(one / c.inertia))
-    return DEM_ERR_RANGE;
+    return fail(why, DEM_ERR_RANGE, inf, "the inertia or a reciprocal (1/m, 1/I) does not fit the number type");
   *out = c;
   return DEM_OK;
 }
@@ -155,36 +169,37 @@ struct DiscIn {
 
 // A disc definition against world w, converted to R.
 template <class R>
-dem_status disc_in(const World<R>& w, const dem_disc_def* d, DiscIn<R>* out) {
+dem_status disc_in(const World<R>& w, const dem_disc_def* d, DiscIn<R>* out, dem_refusal* why) {
   const double v[] = {d->x, d->y, d->theta, d->vx, d->vy, d->omega};
-  for (double x : v)
-    if (!fin(x)) return DEM_ERR_NOT_FINITE;
+  const char* names[] = {"dem_disc_def.x", "dem_disc_def.y", "dem_disc_def.theta",
+                         "dem_disc_def.vx", "dem_disc_def.vy", "dem_disc_def.omega"};
+  for (int k = 0; k < 6; ++k)
+    if (!fin(v[k])) return fail(why, DEM_ERR_NOT_FINITE, names[k], "must be finite");
   DiscIn<R> q;
-  dem_status s = disc_constants_in(d->r, d->m, d->inertia, &q.c);
+  dem_status s = disc_constants_in(d->r, d->m, d->inertia, &q.c, why);
   if (s != DEM_OK) return s;
-  Inputs<R> in;
-  q.x = in.get(d->x);
-  q.y = in.get(d->y);
-  q.theta = in.get(d->theta);
-  q.vx = in.get(d->vx);
-  q.vy = in.get(d->vy);
-  q.omega = in.get(d->omega);
-  if (in.status != DEM_OK) return in.status;
+  R* dst[] = {&q.x, &q.y, &q.theta, &q.vx, &q.vy, &q.omega};
   const R huge = Num<R>::huge();
-  const R vals[] = {q.x, q.y, q.theta, q.vx, q.vy, q.omega};
-  for (R x : vals)
-    if (!(x < huge && x > -huge)) return DEM_ERR_RANGE;
+  for (int k = 0; k < 6; ++k) {
+    Inputs<R> in;
+    *dst[k] = in.get(v[k]);
+    if (in.status != DEM_OK || !(*dst[k] < huge && *dst[k] > -huge))
+      return fail(why, DEM_ERR_RANGE, names[k], "must be of magnitude below 1e150 (fixed point: the state bound)");
+  }
   const Wall<R>* wl = w.walls;
   if (w.p.periodic_x) {
-    if (!(q.x >= wl[DEM_WALL_LEFT].pos && q.x < wl[DEM_WALL_RIGHT].pos)) return DEM_ERR_GEOMETRY;
+    if (!(q.x >= wl[DEM_WALL_LEFT].pos && q.x < wl[DEM_WALL_RIGHT].pos))
+      return fail(why, DEM_ERR_GEOMETRY, "dem_disc_def.x", "must be in [left, right) of the periodic box");
     // Minimum image must be unique for the largest pair cut-off (r_bound bounds the
     // other radii in O(1); it may exceed them after a disc shrank, which only errs on
     // the side of refusing).
-    if (!period_fits(w, num_max(q.c.r, w.r_bound))) return DEM_ERR_GEOMETRY;
+    if (!period_fits(w, num_max(q.c.r, w.r_bound)))
+      return fail(why, DEM_ERR_GEOMETRY, "dem_disc_def.r", "too large for the period: 2 (2 r_max + skin) < period");
   } else if (!(q.x >= wl[DEM_WALL_LEFT].pos && q.x <= wl[DEM_WALL_RIGHT].pos)) {
-    return DEM_ERR_GEOMETRY;
+    return fail(why, DEM_ERR_GEOMETRY, "dem_disc_def.x", "must lie between the left and right walls");
   }
-  if (!(q.y >= wl[DEM_WALL_BOTTOM].pos && q.y <= wl[DEM_WALL_TOP].pos)) return DEM_ERR_GEOMETRY;
+  if (!(q.y >= wl[DEM_WALL_BOTTOM].pos && q.y <= wl[DEM_WALL_TOP].pos))
+    return fail(why, DEM_ERR_GEOMETRY, "dem_disc_def.y", "must lie between the bottom and top walls");
   *out = q;
   return DEM_OK;
 }
@@ -354,6 +369,54 @@ dem_status load_as(void* mem, const uint8_t* in, size_t len, const dem_params& d
   return DEM_OK;
 }
 
+// A dem_rsa_def checked and converted (every size it can draw a valid disc).
+template <class R>
+dem_status rsa_sizes_in(const dem_rsa_def& def, RsaSizes<R>* out, dem_refusal* why) {
+  if (def.max_failures == 0) return fail(why, DEM_ERR_RANGE, "dem_rsa_def.max_failures", "must be >= 1");
+  if (!fin(def.density)) return fail(why, DEM_ERR_NOT_FINITE, "dem_rsa_def.density", "must be finite");
+  if (def.density < 0.0) return fail(why, DEM_ERR_RANGE, "dem_rsa_def.density", "must be >= 0");
+  // A table, or a density, fixes the inertia (uniform discs): a given one is refused.
+  if ((def.radii || def.density > 0.0) && def.inertia != 0.0)
+    return fail(why, DEM_ERR_RANGE, "dem_rsa_def.inertia", "must be 0 with a radius table or a density (uniform discs)");
+  if (def.radii && def.n_radii == 0) return fail(why, DEM_ERR_RANGE, "dem_rsa_def.n_radii", "must be >= 1 with a table");
+  RsaSizes<R> sz;
+  Inputs<R> in;
+  sz.density = in.get(def.density, def.density > 0.0);
+  if (in.status != DEM_OK)
+    return fail(why, in.status, "dem_rsa_def.density", "does not fit the fixed-point type, or rounds to 0");
+  DiscConstants<R> c;
+  // The one size, or the mass shared by every size of the table.
+  const dem_status s = disc_constants_in(def.radii ? 1.0 : def.r, def.m, def.radii ? 0.0 : def.inertia, &c, why,
+                                         "dem_rsa_def.r", "dem_rsa_def.m", "dem_rsa_def.inertia");
+  if (s != DEM_OK) return s;
+  sz.r = sz.r_max = c.r;
+  sz.m = c.m;
+  sz.inertia = c.inertia;
+  if (def.radii) {
+    sz.table = def.radii;
+    sz.n_table = def.n_radii;
+    sz.r_max = R(0);
+  }
+  // Every size the call can draw must make a valid disc (mass from the density too).
+  for (uint32_t k = 0; k < (def.radii ? def.n_radii : 1u); ++k) {
+    R r = sz.r;
+    if (def.radii) {
+      const double rk = def.radii[k];
+      if (!fin(rk)) return fail(why, DEM_ERR_NOT_FINITE, "dem_rsa_def.radii", "every entry must be finite");
+      if (!(rk > 0.0)) return fail(why, DEM_ERR_RANGE, "dem_rsa_def.radii", "every entry must be > 0");
+      r = in.get(rk, true);
+      if (in.status != DEM_OK)
+        return fail(why, in.status, "dem_rsa_def.radii", "an entry does not fit the fixed-point type, or rounds to 0");
+    }
+    if (!rsa_disc_valid(sz, r))
+      return fail(why, DEM_ERR_RANGE, def.radii ? "dem_rsa_def.radii" : "dem_rsa_def.r",
+                  "gives a disc whose mass, inertia or their reciprocals do not fit the number type");
+    sz.r_max = num_max(sz.r_max, r);
+  }
+  *out = sz;
+  return DEM_OK;
+}
+
 }  // namespace
 
 extern "C" {
@@ -457,8 +520,12 @@ dem_status dem_add_disc(dem_world* h, const dem_disc_def* def, uint32_t* out_id)
     if (!def) return DEM_ERR_NULL;
     if (w.halted != DEM_OK) return DEM_ERR_STATE;
     DiscIn<R> d;
-    const dem_status s = disc_in(w, def, &d);
-    if (s != DEM_OK) return s;
+    dem_refusal why = no_refusal();
+    const dem_status s = disc_in(w, def, &d, &why);
+    if (s != DEM_OK) {
+      w.refusal = why;
+      return s;
+    }
     if (w.n >= kMaxDiscs) return DEM_ERR_CAPACITY;
     const uint32_t id = w.n;
     write_disc(w, id, d);
@@ -475,8 +542,12 @@ dem_status dem_set_disc(dem_world* h, uint32_t id, const dem_disc_def* def) {
     if (id >= w.n) return DEM_ERR_INDEX;
     if (w.halted != DEM_OK) return DEM_ERR_STATE;
     DiscIn<R> d;
-    const dem_status s = disc_in(w, def, &d);
-    if (s != DEM_OK) return s;
+    dem_refusal why = no_refusal();
+    const dem_status s = disc_in(w, def, &d, &why);
+    if (s != DEM_OK) {
+      w.refusal = why;
+      return s;
+    }
     write_disc(w, id, d);
     return DEM_OK;
   });
@@ -582,54 +653,24 @@ dem_status dem_fill_rsa(dem_world* h, const dem_rsa_def* def, uint32_t* out_adde
     using R = decltype(w.r_bound);
     if (!def) return DEM_ERR_NULL;
     if (w.halted != DEM_OK) return DEM_ERR_STATE;
-    if (def->max_failures == 0) return DEM_ERR_RANGE;
-    if (!fin(def->density)) return DEM_ERR_NOT_FINITE;
-    // A table, or a density, fixes the inertia (uniform discs): a given one is refused.
-    if (def->density < 0.0 || ((def->radii || def->density > 0.0) && def->inertia != 0.0) ||
-        (def->radii && def->n_radii == 0))
-      return DEM_ERR_RANGE;
+    dem_refusal why = no_refusal();
     RsaSizes<R> sz;
-    Inputs<R> in;
-    sz.density = in.get(def->density, def->density > 0.0);
-    if (in.status != DEM_OK) return in.status;
-    DiscConstants<R> c;
-    // The one size, or the mass shared by every size of the table.
-    const dem_status s = disc_constants_in(def->radii ? 1.0 : def->r, def->m, def->radii ? 0.0 : def->inertia, &c);
-    if (s != DEM_OK) return s;
-    sz.r = sz.r_max = c.r;
-    sz.m = c.m;
-    sz.inertia = c.inertia;
-    if (def->radii) {
-      sz.table = def->radii;
-      sz.n_table = def->n_radii;
-      sz.r_max = R(0);
-    }
-    // Every size the call can draw must make a valid disc (mass from the density too).
-    for (uint32_t k = 0; k < (def->radii ? def->n_radii : 1u); ++k) {
-      R r = sz.r;
-      if (def->radii) {
-        const double rk = def->radii[k];
-        if (!fin(rk)) return DEM_ERR_NOT_FINITE;
-        if (!(rk > 0.0)) return DEM_ERR_RANGE;
-        r = in.get(rk, true);
-        if (in.status != DEM_OK) return in.status;
-      }
-      if (!rsa_disc_valid(sz, r)) return DEM_ERR_RANGE;
-      sz.r_max = num_max(sz.r_max, r);
+    const dem_status s = rsa_sizes_in(*def, &sz, &why);
+    if (s != DEM_OK) {
+      w.refusal = why;
+      return s;
     }
     return fill_rsa(w, sz, def->max_failures, def->max_discs, out_added);
   });
 }
 
-dem_protocol_def dem_default_protocol_def(void) {
-  dem_protocol_def d;
-  d.target_width = 14.0;
-  d.target_height = 14.0;
-  d.compact_speed = 1.0;
-  d.rest_speed = 1e-3;
-  d.rest_max_time = 20.0;
-  d.shear_speed = 5.0;
-  return d;
+dem_protocol_def dem_default_protocol_def(void) { return protocol_default(); }
+
+dem_status dem_protocol_check(const dem_protocol_def* def, dem_refusal* out) {
+  dem_refusal why = no_refusal();
+  const dem_status s = protocol_check(def, &why);
+  if (out) *out = why;
+  return s;
 }
 
 dem_status dem_protocol_start(dem_world* h, const dem_protocol_def* def) {
@@ -637,19 +678,16 @@ dem_status dem_protocol_start(dem_world* h, const dem_protocol_def* def) {
     using R = decltype(w.r_bound);
     if (!def) return DEM_ERR_NULL;
     if (w.halted != DEM_OK) return DEM_ERR_STATE;
-    const double v[] = {def->target_width, def->target_height, def->compact_speed, def->rest_speed,
-                        def->rest_max_time, def->shear_speed};
-    for (double x : v)
-      if (!fin(x)) return DEM_ERR_NOT_FINITE;
-    if (!(def->target_width > 0.0) || !(def->target_height > 0.0) || !(def->compact_speed > 0.0) ||
-        def->rest_speed < 0.0 || def->rest_max_time < 0.0)
-      return DEM_ERR_RANGE;
-    Inputs<R> in;
-    const Protocol<R> q{in.get(def->target_width, true), in.get(def->target_height, true),
-                        in.get(def->compact_speed, true), in.get(def->rest_speed),
-                        in.get(def->rest_max_time),       in.get(def->shear_speed)};
-    if (in.status != DEM_OK) return in.status;
-    return protocol_start(w, q);
+    dem_refusal why = no_refusal();
+    dem_status s = protocol_check(def, &why);
+    Protocol<R> q;
+    if (s == DEM_OK) s = protocol_convert(*def, &q, &why);
+    if (s == DEM_OK) {
+      s = protocol_start(w, q);
+      if (s != DEM_OK) refuse(&why, "target_width", "the target box must fit the current box (periodic: target_width = the period)");
+    }
+    if (s != DEM_OK) w.refusal = why;
+    return s;
   });
 }
 

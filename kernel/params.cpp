@@ -109,17 +109,27 @@ bool same_material(const dem_material& a, const dem_material& b) {
 
 }  // namespace
 
+// Every REAL row flagged kConv goes to the member of the same name in Params<R> or
+// Protocol<R> (p, from the definition d, through the checked conversion in).
+#define DEM_CONV_REAL(fld, flags)                                             \
+  if constexpr (((flags) & kConv) != 0) {                                     \
+    if (!((flags) & kWall) || own_walls) p.fld = in.get(d.fld, (flags), #fld); \
+  }
+#define DEM_CONV_ENUM(fld, flags)
+#define DEM_CONV_INT(fld, flags)
+#define DEM_CONV_U64(fld, flags)
+#define DEM_CONV(kind, fld, key, def, mn, mo, mx, flags, ch, fol, help) DEM_CONV_##kind(fld, flags)
+
 const ParamRow* param_rows(uint32_t* count) {
   *count = kRowCount;
   return kRows;
 }
 
-dem_params params_default() {
-  dem_params p;
-  __builtin_memset(&p, 0, sizeof p);
+// Every field of group g in the struct s at its default.
+void fill_defaults(int g, void* s) {
   for (const ParamRow& r : kRows) {
-    if (r.info.group != 0) continue;
-    unsigned char* at = reinterpret_cast<unsigned char*>(&p) + r.info.offset;
+    if (r.info.group != g) continue;
+    unsigned char* at = static_cast<unsigned char*>(s) + r.info.offset;
     switch (r.info.type) {
       case DEM_PARAM_REAL: __builtin_memcpy(at, &r.info.def, sizeof(double)); break;
       case DEM_PARAM_U64: {
@@ -134,7 +144,49 @@ dem_params params_default() {
       }
     }
   }
+}
+
+dem_params params_default() {
+  dem_params p;
+  __builtin_memset(&p, 0, sizeof p);
+  fill_defaults(0, &p);
   return p;
+}
+
+dem_protocol_def protocol_default() {
+  dem_protocol_def q;
+  __builtin_memset(&q, 0, sizeof q);
+  fill_defaults(1, &q);
+  return q;
+}
+
+dem_status protocol_check(const dem_protocol_def* q, dem_refusal* why) {
+  if (!q) return DEM_ERR_NULL;
+  for (const ParamRow& r : kRows) {
+    if (r.info.group != 1 || r.info.type != DEM_PARAM_REAL) continue;
+    if (!is_finite(read_real(q, r.info.offset))) {
+      refuse(why, r.info.field, "must be finite");
+      return DEM_ERR_NOT_FINITE;
+    }
+  }
+  for (const ParamRow& r : kRows) {
+    if (r.info.group != 1) continue;
+    const dem_status s = check_row(r, q, why);
+    if (s != DEM_OK) return s;
+  }
+  return DEM_OK;
+}
+
+template <class R>
+dem_status protocol_convert(const dem_protocol_def& d, Protocol<R>* out, dem_refusal* why) {
+  Conv<R> in{why, DEM_OK};
+  Protocol<R> p;
+  __builtin_memset(&p, 0, sizeof p);
+  const bool own_walls = true;  // (no wall rows in the protocol)
+  DEM_PROTOCOL_TABLE(DEM_CONV)
+  if (in.status != DEM_OK) return in.status;
+  *out = p;
+  return DEM_OK;
 }
 
 dem_status params_check(const dem_params* p, dem_refusal* why) {
@@ -189,17 +241,7 @@ dem_status params_convert(const dem_params& d, Params<R>* out, dem_refusal* why)
   Params<R> p;
   __builtin_memset(&p, 0, sizeof p);
   const bool own_walls = d.wall_follows_disc == 0;
-  // Every REAL row flagged kConv goes to the member of the same name in Params<R>.
-#define DEM_CONV_REAL(fld, flags)                                             \
-  if constexpr (((flags) & kConv) != 0) {                                     \
-    if (!((flags) & kWall) || own_walls) p.fld = in.get(d.fld, (flags), #fld); \
-  }
-#define DEM_CONV_ENUM(fld, flags)
-#define DEM_CONV_INT(fld, flags)
-#define DEM_CONV_U64(fld, flags)
-#define DEM_CONV(kind, fld, key, def, mn, mo, mx, flags, ch, fol, help) DEM_CONV_##kind(fld, flags)
   DEM_PARAMS_TABLE(DEM_CONV)
-#undef DEM_CONV
   in.get(d.box_left, 0, "box_left");
   in.get(d.box_right, 0, "box_right");
   in.get(d.box_bottom, 0, "box_bottom");
@@ -241,5 +283,7 @@ bool params_legacy(const dem_params& d) {
 
 template dem_status params_convert<double>(const dem_params&, Params<double>*, dem_refusal*);
 template dem_status params_convert<Fixed>(const dem_params&, Params<Fixed>*, dem_refusal*);
+template dem_status protocol_convert<double>(const dem_protocol_def&, Protocol<double>*, dem_refusal*);
+template dem_status protocol_convert<Fixed>(const dem_protocol_def&, Protocol<Fixed>*, dem_refusal*);
 
 }  // namespace dem

@@ -34,6 +34,11 @@ dem_status params_check(const dem_params* p, dem_refusal* why);
 template <class R>
 dem_status params_convert(const dem_params& d, Params<R>* out, dem_refusal* why);
 
+dem_protocol_def protocol_default();
+dem_status protocol_check(const dem_protocol_def* q, dem_refusal* why);
+template <class R>
+dem_status protocol_convert(const dem_protocol_def& d, Protocol<R>* out, dem_refusal* why);
+
 // Whether the definition uses nothing beyond the paper's model: the coulomb law, walls of
 // the disc material (the state hash then leaves the extension block out: state.h).
 bool params_legacy(const dem_params& d);

@@ -325,6 +325,8 @@ typedef struct dem_protocol_def {
 } dem_protocol_def;
 
 dem_protocol_def dem_default_protocol_def(void);
+/* The checks of dem_protocol_start that need no world, with the field named. */
+dem_status dem_protocol_check(const dem_protocol_def* def, dem_refusal* out);
 dem_status dem_protocol_start(dem_world* w, const dem_protocol_def* def);
 /* Leave the protocol: phase becomes idle, walls keep their current velocities. */
 dem_status dem_protocol_stop(dem_world* w);

@@ -28,7 +28,72 @@ static_assert(DEM_INTEGRATOR_CENTRAL == 0 && DEM_INTEGRATOR_EULER == 1, "integra
 static_assert(DEM_NORMAL_LINEAR == 0 && DEM_NORMAL_HERTZ == 1, "normal_law words");
 static_assert(DEM_LEVER_RADIUS == 0 && DEM_LEVER_CONTACT == 1, "lever words");
 
+// The model's keys into the kernel's definitions, by the offsets of the kernel's own
+// table (keys.h): no key is copied by hand.
+void apply_kernel_keys(const Settings& k, dem_params* params, dem_protocol_def* proto) {
+  for (const KeySpec& s : key_table()) {
+    if (!s.kernel) continue;
+    unsigned char* base = s.kernel->group == 0 ? reinterpret_cast<unsigned char*>(params)
+                                               : reinterpret_cast<unsigned char*>(proto);
+    unsigned char* at = base + s.kernel->offset;
+    switch (s.kernel->type) {
+      case DEM_PARAM_REAL: {
+        const double v = k.real(s.name);
+        std::memcpy(at, &v, sizeof v);
+        break;
+      }
+      case DEM_PARAM_ENUM: {
+        const int v = k.choice(s.name);
+        std::memcpy(at, &v, sizeof v);
+        break;
+      }
+      case DEM_PARAM_INT: {
+        const int v = static_cast<int>(k.whole(s.name));
+        std::memcpy(at, &v, sizeof v);
+        break;
+      }
+      case DEM_PARAM_U64: {
+        const uint64_t v = k.whole(s.name);
+        std::memcpy(at, &v, sizeof v);
+        break;
+      }
+    }
+  }
+}
+
+// A definition the kernel refuses is a usage error naming the key (and the kernel's field).
+[[noreturn]] void refused(const char* what, const dem_refusal& why, dem_status s) {
+  const std::string key = key_of_field(why.field);
+  throw UsageError("bad value for key '" + key + "': " + why.rule + " (the kernel refuses " + what + "." +
+                   why.field + ": " + dem_status_str(s) + ")");
+}
+
+void check_definition(const dem_params& p) {
+  dem_refusal why;
+  const dem_status s = dem_params_check(&p, &why);
+  if (s != DEM_OK) refused("dem_params", why, s);
+}
+
+void check_protocol(const dem_protocol_def& q) {
+  dem_refusal why;
+  const dem_status s = dem_protocol_check(&q, &why);
+  if (s != DEM_OK) refused("dem_protocol_def", why, s);
+}
+
 }  // namespace
+
+std::string halt_detail(const dem_world* w) {
+  dem_halt h;
+  if (dem_get_halt(w, &h) != DEM_OK || h.status != DEM_ERR_TIMESTEP) return "";
+  std::string what = h.kind == DEM_CONTACT_DISC
+                         ? "disc " + std::to_string(h.i) + " - disc " + std::to_string(h.j)
+                         : "disc " + std::to_string(h.i) + " - wall " + std::to_string(h.j);
+  return "\n  contact " + what + " (overlap " + format_double(h.overlap) + ") at step " + std::to_string(h.step) +
+         ": its rate-law dashpot c = (ck cs / v0) h has c dt / m_eff = " + format_double(h.ratio) +
+         " > 2 (explicitly unstable)\n  largest stable dt for this contact now: " + format_double(h.dt_max) +
+         "; for any overlap up to a disc radius: " + format_double(h.dt_max_radius) +
+         " (dt=" + format_double(h.dt_max_radius) + " runs)";
+}
 
 // (Public: experiment.h; demsim lyapunov uses these two.)
 void print_warnings(const dem_world* w) {
@@ -263,7 +328,8 @@ LoopEnd run_loop(const RunPlan& plan, dem_world* w, Sinks& out, LoopPoint& at, P
     uint32_t done = 0;
     dem_status s = dem_step(w, 1, &done);
     step += done;
-    check(s, "dem_step", step + 1);
+    // A step that halts the world was taken (its number is step); a refused one was not.
+    check(s, "dem_step", (s == DEM_ERR_UNSTABLE || s == DEM_ERR_TIMESTEP) ? step : step + 1, w);
     outputs(step);
     if (stop) return LoopEnd::Stopped;
     if (checkpoints && plan.checkpoint_every && step % plan.checkpoint_every == 0 &&
@@ -353,16 +419,12 @@ RunPlan plan_run(const Settings& k, bool read_init) {
   const bool periodic = k.whole("periodic_x") != 0;
 
   p.params = dem_default_params();
-  p.params.dt = k.real("dt");
-  p.params.cn = k.real("cn");
-  p.params.cs = k.real("cs");
-  p.params.ck = k.real("ck");
-  p.params.cv = k.real("cv");
-  p.params.cv_rot = k.real("cv_rot");
-  p.params.integrator = static_cast<dem_integrator>(k.choice("integrator"));
-  p.params.normal_law = static_cast<dem_normal_law>(k.choice("normal_law"));
-  p.params.lever = static_cast<dem_lever>(k.choice("lever"));
-  p.params.periodic_x = periodic ? 1 : 0;
+  p.protocol = dem_default_protocol_def();
+  apply_kernel_keys(k, &p.params, &p.protocol);
+  // The wall keys are resolved (cn_wall defaults to cn ...): the walls carry their own
+  // material, equal to the discs' unless a wall key says otherwise (the same results,
+  // and the same state hash, as walls that follow the discs).
+  p.params.wall_follows_disc = 0;
   p.params.box_left = 0.0;
   p.params.box_bottom = 0.0;
   if (periodic) {  // period box1; same area as box0 x box0
@@ -372,11 +434,7 @@ RunPlan plan_run(const Settings& k, bool read_init) {
     p.params.box_right = box0;
     p.params.box_top = box0;
   }
-  p.params.skin = k.real("skin");
-  p.params.cell_size = k.real("cell_size");
-  p.params.seed = k.whole("seed");
-  p.params.number = k.choice("number") == 1 ? DEM_NUMBER_FIXED : DEM_NUMBER_DOUBLE;
-
+  check_definition(p.params);
   p.rsa = dem_default_rsa_def();
   p.rsa.r = k.real("radius");
   p.rsa.m = k.real("mass");
@@ -395,13 +453,9 @@ RunPlan plan_run(const Settings& k, bool read_init) {
     throw UsageError("key 'inertia' must be 0 with radius_dist or density (discs are uniform)");
   }
 
-  p.protocol = dem_default_protocol_def();
   p.protocol.target_width = box1;
   p.protocol.target_height = box1;
-  p.protocol.compact_speed = k.real("compact_speed");
-  p.protocol.rest_speed = k.real("rest_speed");
-  p.protocol.rest_max_time = k.real("rest_max_time");
-  p.protocol.shear_speed = k.real("U");
+  check_protocol(p.protocol);
 
   p.shear_time = k.real("shear_time");
   p.output_every = static_cast<uint32_t>(k.whole("output_every"));

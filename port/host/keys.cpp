@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 
 #include "errors.h"
 #include "numfmt.h"
@@ -41,21 +42,62 @@ KeySpec path_key(const char* name, const char* meaning) {
   return KeySpec{name, KeyKind::Path, nullptr, meaning};
 }
 
+// Texts the generated rows point to (the table lives for the whole process).
+const char* keep(std::string text) {
+  static std::vector<std::unique_ptr<std::string>> store;
+  store.push_back(std::make_unique<std::string>(std::move(text)));
+  return store.back()->c_str();
+}
+
+// The row of a kernel field (dem_param_info) as a key.
+KeySpec kernel_key(const dem_param_info& f) {
+  KeySpec k{f.key, KeyKind::Real, nullptr, f.help};
+  k.kernel = &f;
+  k.default_from = f.follows;
+  switch (f.type) {
+    case DEM_PARAM_REAL:
+      k.kind = KeyKind::Real;
+      k.min = f.min;
+      k.min_open = f.min_open != 0;
+      if (!k.default_from) k.def = keep(format_double(f.def));
+      break;
+    case DEM_PARAM_ENUM: {
+      k.kind = KeyKind::Choice;
+      k.choices = f.choices;
+      std::string_view all(f.choices);
+      size_t start = 0;
+      for (int i = 0; i < static_cast<int>(f.def); ++i) start = all.find('|', start) + 1;
+      const size_t bar = all.find('|', start);
+      if (!k.default_from) k.def = keep(std::string(all.substr(start, bar == std::string_view::npos ? bar : bar - start)));
+      break;
+    }
+    case DEM_PARAM_INT:
+    case DEM_PARAM_U64: {
+      k.kind = KeyKind::Whole;
+      k.min = f.type == DEM_PARAM_INT ? f.min : 0.0;
+      k.max = f.type == DEM_PARAM_INT ? static_cast<uint64_t>(f.max) : kU64;
+      std::string d;
+      append_u64(d, static_cast<uint64_t>(f.def));
+      if (!k.default_from) k.def = keep(d);
+      break;
+    }
+  }
+  return k;
+}
+
 std::vector<KeySpec> make_table() {
   const bool open = true, closed = false;
-  return {
+  (void)open;
+  std::vector<KeySpec> t = {
       path_key("exp",
                "keys of a named experiment (below) or a .exp file, read first; given keys win"),
-      whole_key("seed", "1", 0, kU64, "seed of the world's PRNG (random sequential addition)"),
-      real_key("U", "5", 0, closed, "shear speed: bottom wall belt +U, top wall -U"),
-      real_key("dt", "1e-3", 0, open, "time step"),
-      real_key("cn", "1e4", 0, open, "normal stiffness Cn"),
-      real_key("cs", "1e4", 0, closed, "tangential stiffness Cs (0: frictionless)"),
-      real_key("ck", "0.5", 0, closed, "Coulomb friction coefficient Ck"),
-      real_key("cv", "10", 0, closed, "viscous force coefficient: f = -cv v"),
-      real_key("cv_rot", nullptr, 0, closed,
-               "viscous torque coefficient: torque = -cv_rot omega (default: the value of cv)",
-               "cv"),
+  };
+  // The model: every field of dem_params and dem_protocol_def a front end sets.
+  for (uint32_t i = 0, n = dem_param_count(); i < n; ++i) {
+    const dem_param_info* f = dem_param_get(i);
+    if (f->front_end) t.push_back(kernel_key(*f));
+  }
+  const std::vector<KeySpec> own = {
       real_key("box0", "20", 0, open,
                "initial box side: walls at [0,box0]x[0,box0] (periodic: [0,box1]x[0,box0^2/box1])"),
       real_key("box1", "14", 0, open,
@@ -74,28 +116,12 @@ std::vector<KeySpec> make_table() {
                "> 0: RSA disc mass = density pi r^2 (instead of mass)"),
       whole_key("rsa_failures", "1000", 1, kU32,
                 "RSA stops after this many consecutive failed throws"),
-      real_key("compact_speed", "1", 0, open, "speed of each wall during consolidation"),
-      real_key("rest_speed", "1e-3", 0, closed,
-               "at rest when every disc has |v| and |omega| r below this"),
-      real_key("rest_max_time", "20", 0, closed,
-               "longest rest phase; shear then starts anyway, with a warning"),
       real_key("shear_time", "3", 0, closed, "duration of the shear phase; the run then stops"),
-      whole_key("periodic_x", "0", 0, 1, "1: x periodic with period box1 (no left/right walls)"),
       whole_key("output_every", "10", 1, kU32, "steps between output rows (stdout and discs=)"),
       whole_key("stress_every", "10", 1, kU32,
                 "steps between stress= blocks (at step 0 and multiples of it)"),
       whole_key("contacts_every", "10", 1, kU32,
                 "steps between contacts= blocks (at step 0 and multiples of it)"),
-      choice_key("integrator", "central", "central|euler",
-                 "central: central difference (Cundall); euler: eq 2 as printed"),
-      choice_key("normal_law", "linear", "linear|hertz", "normal force: cn h (linear) or cn h^1.5 (hertz)"),
-      choice_key("lever", "radius", "radius|contact",
-                 "lever arm of the tangential force: r_i, or r_i - h/2 (contact point)"),
-      choice_key("number", "double", "double|fixed",
-                 "number type: double, or fixed (Q32.32 integers: bit-exact on any platform)"),
-      real_key("skin", "0.2", 0, closed, "near-pair margin (results do not depend on it)"),
-      real_key("cell_size", "0", 0, closed,
-               "grid cell size, 0 = automatic (results do not depend on it)"),
       path_key("init", "read discs from this CSV (header: x,y,r[,m,I,theta,vx,vy,omega]) instead of RSA"),
       path_key("discs", "write the discs' state to this CSV at every output row (columns below)"),
       path_key("stress", "write every disc's stress to this CSV every stress_every steps"),
@@ -109,6 +135,8 @@ std::vector<KeySpec> make_table() {
       whole_key("max_steps", "10000000", 1, kU64 >> 1,
                 "safety cap on the steps of a run; reaching it is an error"),
   };
+  t.insert(t.end(), own.begin(), own.end());
+  return t;
 }
 
 // Parses text for key k into v; returns a reason on failure.
@@ -291,6 +319,13 @@ std::vector<std::string> Settings::assignments() const {
     out.push_back(std::string(t[i].name) + "=" + values_[i].text);
   }
   return out;
+}
+
+std::string key_of_field(const char* field) {
+  for (const KeySpec& k : key_table()) {
+    if (k.kernel && std::strcmp(k.kernel->field, field) == 0) return k.name;
+  }
+  return field;
 }
 
 }  // namespace demsim

@@ -1,8 +1,12 @@
 // keys.h - the table of run keys (name, type, default, meaning) and the parsed values.
 //
-// To add a key: add one row to the table in keys.cpp, then read it where it is used
-// with settings.real("name") / whole() / choice() / path() / given(). Help text and
-// the replay listing (Settings::assignments) follow from the table.
+// The model's keys come from the kernel's own table (dem_param_get: every field of
+// dem_params and dem_protocol_def with its name, default, range and help), so a kernel
+// parameter is a demsim key the day it is added; plan_run copies them into the
+// definitions by their offsets. demsim's own keys (box0, radius, outputs ...) are rows
+// of keys.cpp. Read any key with settings.real("name") / whole() / choice() / path() /
+// given(). Help text and the replay listing (Settings::assignments) follow from the
+// table.
 #ifndef DEMSIM_KEYS_H
 #define DEMSIM_KEYS_H
 
@@ -11,6 +15,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "dem.h"
 
 namespace demsim {
 
@@ -31,6 +37,7 @@ struct KeySpec {
   uint64_t max = 0;          // Whole: largest allowed value
   const char* choices = "";  // Choice: "word0|word1|..."
   const char* default_from = nullptr;  // key whose value is the default (cv_rot <- cv)
+  const dem_param_info* kernel = nullptr;  // the kernel's field behind the key, or null
 };
 
 // Every key demsim run accepts, in help order.
@@ -38,6 +45,9 @@ const std::vector<KeySpec>& key_table();
 
 // Writes "  key=default  meaning" for every key.
 void print_key_help(std::FILE* out);
+
+// The key of a kernel field ("disc.ck" -> "ck"), or the field itself when no key has it.
+std::string key_of_field(const char* field);
 
 struct KeyValue {
   bool given = false;   // set on the command line

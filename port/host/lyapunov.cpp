@@ -265,7 +265,7 @@ int execute_lyapunov(const std::vector<std::string>& args) {
     throw UsageError("keys 'init' and 'summary' name the same file '" + opt.summary_path + "'");
   }
   const double dt = plan.params.dt;
-  const double tau = opt.tau > 0.0 ? opt.tau : std::sqrt(settings.real("mass") / plan.params.cn);
+  const double tau = opt.tau > 0.0 ? opt.tau : std::sqrt(settings.real("mass") / plan.params.disc.cn);
   const double period = plan.params.periodic_x ? plan.params.box_right - plan.params.box_left : 0.0;
 
   CsvSink summary;  // opened first, so an unwritable file is a usage error; removed on one
