@@ -4,8 +4,8 @@
 set -u
 . "$(dirname "$0")/cli_lib.sh" cli "${1:-}"
 
-HEADER='step,t,phase,n_discs,n_contacts,n_wall_contacts,n_sliding,kinetic_energy,max_speed,wall_left_x,wall_right_x,wall_bottom_y,wall_top_y,fx_left,fy_left,fx_right,fy_right,fx_bottom,fy_bottom,fx_top,fy_top,sxx_box,sxy_box,syx_box,syy_box,w_walls,e_kinetic,e_elastic,d_friction_dd,d_friction_dw,d_viscous,e_residual,friction_rate,e_initial,state_hash'
-NCOLS=35
+HEADER='step,t,phase,n_discs,n_contacts,n_wall_contacts,n_sliding,kinetic_energy,max_speed,wall_left_x,wall_right_x,wall_bottom_y,wall_top_y,fx_left,fy_left,fx_right,fy_right,fx_bottom,fy_bottom,fx_top,fy_top,sxx_box,sxy_box,syx_box,syy_box,w_walls,e_kinetic,e_elastic,d_friction_dd,d_friction_dw,d_viscous,e_residual,friction_rate,e_initial,mu,mu_top,spring_stretch,belt_velocity,n_glued,state_hash'
+NCOLS=40
 DISCS_HEADER='step,t,id,x,y,theta,vx,vy,omega,r'
 STRESS_HEADER='step,t,id,x,y,r,s11,s12,s21,s22,p1,p2,compression_angle'
 CONTACTS_HEADER='step,t,i,j,kind,cx,cy,nx,ny,overlap,fn,fs,sliding,dissipation'
@@ -296,12 +296,12 @@ if [ $rc -eq 0 ] && [ ! -s ser.out ] && cmp -s ser.csv run2.csv && grep -qx 'ser
 
 # ---- demsim verify ------------------------------------------------------------------------------
 "$DEMSIM" verify run2.csv >v.out 2>v.err; rc=$?
-want="identical ($(($(wc -l <run2.csv) - 1)) rows, last step $(tail -n 1 run2.csv | cut -d, -f1), hash $(tail -n 1 run2.csv | cut -d, -f35))"
+want="identical ($(($(wc -l <run2.csv) - 1)) rows, last step $(tail -n 1 run2.csv | cut -d, -f1), hash $(tail -n 1 run2.csv | cut -d, -f40))"
 if [ $rc -eq 0 ] && [ "$(cat v.out)" = "$want" ]; then ok "verify an unmodified run: identical, exit 0"; else bad "verify an unmodified run: identical, exit 0" "rc=$rc $(cat v.out) $(head -c 200 v.err) (wanted: $want)"; fi
 # One hash edited (the 6th row): that step is reported, with both hashes.
 cp run2.csv.run ed.csv.run
 sed '7s/,[0-9a-f]\{16\}$/,0123456789abcdef/' run2.csv >ed.csv
-step6=$(sed -n 7p run2.csv | cut -d, -f1); hash6=$(sed -n 7p run2.csv | cut -d, -f35)
+step6=$(sed -n 7p run2.csv | cut -d, -f1); hash6=$(sed -n 7p run2.csv | cut -d, -f40)
 "$DEMSIM" verify ed.csv >v.out 2>v.err; rc=$?
 if [ $rc -eq 1 ] && ! cmp -s ed.csv run2.csv && [ "$(cat v.out)" = "differs at step $step6: expected 0123456789abcdef, got $hash6" ]; then
   ok "verify after editing one hash: that step, exit 1"; else bad "verify after editing one hash: that step, exit 1" "rc=$rc $(cat v.out) $(head -c 200 v.err)"; fi

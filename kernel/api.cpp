@@ -9,6 +9,7 @@
 #include "neighbor.h"
 #include "params.h"
 #include "prepare.h"
+#include "protocol.h"
 #include "snapshot.h"
 #include "step.h"
 #include "world.h"
@@ -308,7 +309,7 @@ void world_init(World<R>& w, const dem_params& def, const Params<R>& p) {
     wall.has_target = 0;
     wall.present = !(def.periodic_x && (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT));
   }
-  w.proto = Protocol<R>{R(0), R(0), R(0), R(0), R(0), R(0)};
+  w.proto = Protocol<R>{R(0), R(0), R(0), R(0), R(0), R(0), 0, R(0), R(0), R(0), 0, R(0), R(0), 0};
   w.phase = DEM_PHASE_IDLE;
   w.phase_start = 0;
   w.np = 0;
@@ -321,6 +322,7 @@ void world_init(World<R>& w, const dem_params& def, const Params<R>& p) {
   w.warning_step[0] = w.warning_step[1] = 0;
   w.halted = DEM_OK;
   w.halt = Halt<R>{0, 0, 0, 0, R(0), R(0), R(0), R(0)};
+  w.drive = Drive<R>{R(0), R(0), R(0), R(0), R(0), R(0), {0, 0}, 0};
   w.refusal = no_refusal();
   using Acc = typename Num<R>::Acc;
   w.ledger = Ledger<R>{0, 0, R(0), Acc(0), Acc(0), Acc(0), Acc(0), R(0), R(0), R(0), R(0)};
@@ -693,10 +695,7 @@ dem_status dem_protocol_start(dem_world* h, const dem_protocol_def* def) {
 
 dem_status dem_protocol_stop(dem_world* h) {
   return with_world(h, [&](auto& w) {
-    w.phase = DEM_PHASE_IDLE;
-    w.phase_start = w.step;
-    for (int k = 0; k < kWalls; ++k) w.walls[k].has_target = 0;
-    ++w.epoch;
+    protocol_stop(w);
     return DEM_OK;
   });
 }
@@ -741,7 +740,8 @@ dem_status dem_get_stats(const dem_world* h, dem_stats* out) {
     out->n_pairs = w.np;
     out->n_rebuilds = w.n_rebuilds;
     R s2 = R(0);
-    for (uint32_t i = 0; i < w.n; ++i) s2 = num_max(s2, disc_speed2(w.body[i]));
+    for (uint32_t i = 0; i < w.n; ++i)
+      if (!w.glued[i]) s2 = num_max(s2, disc_speed2(w.body[i]));  // glued discs: part of a belt
     out->kinetic_energy = to_d(kinetic_energy(w));
     out->max_speed = to_d(Num<R>::sqrt(s2));
     out->warnings = w.warnings;
@@ -900,6 +900,28 @@ dem_status dem_snapshot_load(void* mem, size_t bytes, const void* snap, size_t l
   if (static_cast<uint32_t>(number) != snapshot_number(in)) return DEM_ERR_CORRUPT;  // header and payload disagree
   if (number == DEM_NUMBER_FIXED) return load_as<Fixed>(mem, in, len, def, out);
   return load_as<double>(mem, in, len, def, out);
+}
+
+dem_status dem_get_drive(const dem_world* h, dem_drive_state* out) {
+  return with_world(h, [&](const auto& w) {
+    if (!out) return DEM_ERR_NULL;
+    const auto& d = w.drive;
+    const auto& top = w.walls[DEM_WALL_TOP];
+    out->belt_travel = to_d(d.x_belt);
+    out->spring_end = to_d(d.x_point);
+    out->spring_stretch = to_d(d.x_point - d.x_belt);
+    out->spring_force = to_d(d.f_spring);
+    out->belt_velocity = to_d(top.ux);
+    out->wall_velocity = to_d(top.uy);
+    const bool stress = w.phase == DEM_PHASE_SHEAR && w.proto.confine == DEM_CONFINE_STRESS;
+    const auto width = w.p.periodic_x ? w.p.period : w.walls[DEM_WALL_RIGHT].pos - w.walls[DEM_WALL_LEFT].pos;
+    out->normal_load = stress ? -to_d(w.proto.p_normal * width) : 0.0;
+    out->wall_mass = to_d(d.mass);
+    out->n_glued_bottom = d.n_glued[0];
+    out->n_glued_top = d.n_glued[1];
+    out->n_released = d.n_released;
+    return DEM_OK;
+  });
 }
 
 dem_status dem_get_halt(const dem_world* h, dem_halt* out) {

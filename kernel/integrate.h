@@ -18,7 +18,9 @@ namespace {
 // -cv v_old, works over this kick on (v_old + v_new)/2 (the kinetic-energy identity of
 // the scheme: K(new) - K(old) = dt sum F . (v_old + v_new)/2 exactly).
 // kLanes: x and y in SSE2 lanes (the same operations; the vector levels), else scalar.
-template <class R, bool kEuler, bool kPeriodic, bool kUnforced, bool kLanes>
+// kGlued: some discs are glued to a belt (protocol.h): they move with it, at its
+// velocity, without turning, and book no viscous work (they are part of the belt).
+template <class R, bool kEuler, bool kPeriodic, bool kUnforced, bool kLanes, bool kGlued = false>
 void integrate(World<R>& w) {
   const R dt = w.p.dt;
   R lin = R(0), rot = R(0);  // sum v_old.(v_old + v_new), sum omega_old (omega_old + omega_new)
@@ -38,6 +40,20 @@ void integrate(World<R>& w) {
   };
   for (uint32_t i = 0, n = w.n; i < n; ++i) {
     Body<R>& b = body[i];
+    if constexpr (kGlued) {
+      if (w.glued[i]) {
+        const Wall<R>& wall = w.walls[w.glued[i] == 1 ? DEM_WALL_BOTTOM : DEM_WALL_TOP];
+        b.vx = wall.ux;
+        b.vy = wall.uy;
+        b.w = R(0);
+        acc[i] = Vec3<R>{R(0), R(0), R(0), acc[i].theta};
+        if constexpr (kUnforced) w.unforced[i] = 0;
+        b.x += b.vx * dt;
+        b.y += b.vy * dt;
+        end_move(b);
+        continue;
+      }
+    }
     const Vec3<R> a = acc[i];
     R theta = a.theta;
     const R vx0 = b.vx, vy0 = b.vy, w0 = b.w;
@@ -122,7 +138,9 @@ void move_walls(World<R>& w) {
 // Viscous terms (eq 10), accelerations (eqs 13-14), and what the next step needs to
 // know: the largest move of the coming step (the list's travel bound, world_step), and
 // the largest speed (rest criterion). Returns false when the state is no longer finite.
-template <class R, bool kEuler, bool kRest, bool kLanes>
+// kGlued: a glued disc's force (its contacts with other discs) loads its belt, and it
+// has no acceleration of its own.
+template <class R, bool kEuler, bool kRest, bool kLanes, bool kGlued = false>
 bool finish_pass(World<R>& w) {
   const R dt = w.p.dt, cv = w.p.cv, cvr = w.p.cv_rot, huge = Num<R>::huge();
   R pred = R(0), speed2 = R(0);
@@ -130,6 +148,19 @@ bool finish_pass(World<R>& w) {
   for (uint32_t i = 0, n = w.n; i < n; ++i) {
     const Body<R>& b = w.body[i];
     Vec3<R>& a = w.acc[i];
+    if constexpr (kGlued) {
+      if (w.glued[i]) {
+        Wall<R>& wall = w.walls[w.glued[i] == 1 ? DEM_WALL_BOTTOM : DEM_WALL_TOP];
+        wall.fx += a.x;
+        wall.fy += a.y;
+        a.x = a.y = a.z = R(0);
+        const R mx = b.vx * dt, my = b.vy * dt;
+        const R p2 = mx * mx + my * my;
+        ok &= static_cast<int>(p2 < huge);
+        pred = num_max(pred, p2);
+        continue;
+      }
+    }
 #if DEM_PAIR_SIMD
     if constexpr (Num<R>::kFloatingPoint && kLanes) {  // (x, y) in two lanes: the same operations
       const v2d vxy = load2(&b.vx);

@@ -56,6 +56,7 @@ bool pair_contact(const World<R>& w, uint32_t k, ContactGeom<R>* g, R* aj) {
 template <class R>
 bool wall_contact_geom(const World<R>& w, uint32_t i, int k, ContactGeom<R>* g) {
   if (w.p.periodic_x && (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT)) return false;
+  if (w.glued[i]) return false;  // part of its belt: its wall contacts are frozen, not forces
   const Body<R>& b = w.body[i];
   const R one = Num<R>::from_int(1);
   g->nx = R(0);
@@ -79,6 +80,7 @@ R kinetic_energy(const World<R>& w) {
   const R half = Num<R>::from_ratio(1, 2);
   R ke = R(0);
   for (uint32_t i = 0; i < w.n; ++i) {
+    if (w.glued[i]) continue;  // glued discs are part of their belt
     const Body<R>& b = w.body[i];
     ke = ke + half * w.mass[i] * (b.vx * b.vx + b.vy * b.vy) + half * w.inertia[i] * (b.w * b.w);
   }
@@ -201,6 +203,33 @@ void box_stress(const World<R>& w, double out[4]) {
       const R fx = -(g.fn * g.nx) - g.fs * g.ny;
       const R fy = g.fs * g.nx - g.fn * g.ny;
       const R cx = b.x + g.a * g.nx, cy = b.y + g.a * g.ny;
+      s[0] = s[0] + Num<R>::to_double(fx * cx);
+      s[1] = s[1] + Num<R>::to_double(fx * cy);
+      s[2] = s[2] + Num<R>::to_double(fy * cx);
+      s[3] = s[3] + Num<R>::to_double(fy * cy);
+    }
+  }
+  // Glued discs are part of the belts: their contacts with free discs are contacts of
+  // the boundary (the force of the glued disc on the free one, at the free one's contact
+  // point).
+  if ((w.drive.n_glued[0] | w.drive.n_glued[1]) != 0) {
+    R aj;
+    for (uint32_t k = 0; k < w.np; ++k) {
+      const PairIJ pr = w.pairs[w.cur][k];
+      if ((w.glued[pr.i] != 0) == (w.glued[pr.j] != 0)) continue;
+      if (!pair_contact(w, k, &g, &aj)) continue;
+      // Force on i: -fn n + fs t.
+      R fx = -(g.fn * g.nx) - g.fs * g.ny, fy = g.fs * g.nx - g.fn * g.ny;
+      R cx, cy;
+      if (w.glued[pr.j]) {  // i free, pushed by j
+        cx = w.body[pr.i].x + g.a * g.nx;
+        cy = w.body[pr.i].y + g.a * g.ny;
+      } else {              // j free, pushed by i with the opposite force
+        fx = -fx;
+        fy = -fy;
+        cx = w.body[pr.j].x - aj * g.nx;
+        cy = w.body[pr.j].y - aj * g.ny;
+      }
       s[0] = s[0] + Num<R>::to_double(fx * cx);
       s[1] = s[1] + Num<R>::to_double(fx * cy);
       s[2] = s[2] + Num<R>::to_double(fy * cx);

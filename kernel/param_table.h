@@ -122,7 +122,23 @@ constexpr double kNoMin = -1e308, kNoMax = 1e308;
   X(REAL, rest_max_time, "rest_max_time", 20, 0, 0, dem::kNoMax, dem::kConv, "", nullptr, \
     "longest rest phase; shear then starts anyway, with a warning") \
   X(REAL, shear_speed, "U", 5, dem::kNoMin, 0, dem::kNoMax, dem::kConv, "", nullptr, \
-    "shear speed: bottom wall belt +U, top wall -U (negative reverses the shear)")
+    "shear speed: bottom wall belt +U, top wall -U (negative reverses the shear)") \
+  X(ENUM, drive, "drive", 0, 0, 0, 1, dem::kExt, "velocity|spring", nullptr, \
+    "velocity: belts at +-U (the paper); spring: the top belt pulled through a spring from a point moving at -U") \
+  X(REAL, k_drive, "k_drive", 1e3, 0, 1, dem::kNoMax, dem::kPos | dem::kConv | dem::kExt, "", nullptr, \
+    "spring drive: stiffness of the spring (force per length)") \
+  X(REAL, c_drive, "c_drive", 0, 0, 0, dem::kNoMax, dem::kNz | dem::kConv | dem::kExt, "", nullptr, \
+    "spring drive: dashpot beside the spring (force per speed)") \
+  X(REAL, wall_mass, "wall_mass", 58, 0, 1, dem::kNoMax, dem::kPos | dem::kConv | dem::kExt, "", nullptr, \
+    "spring drive, stress confinement: mass of the top wall (the paper's discs weigh 58)") \
+  X(ENUM, confine, "confine", 0, 0, 0, 1, dem::kExt, "volume|stress", nullptr, \
+    "volume: walls fixed in their normal direction (the paper); stress: the top wall carries the load p_normal") \
+  X(REAL, p_normal, "p_normal", 500, 0, 1, dem::kNoMax, dem::kPos | dem::kConv | dem::kExt, "", nullptr, \
+    "stress confinement: normal load on the top wall per unit width (a 2D stress)") \
+  X(REAL, c_normal, "c_normal", 0, 0, 0, dem::kNoMax, dem::kNz | dem::kConv | dem::kExt, "", nullptr, \
+    "stress confinement: dashpot on the top wall's normal motion (force per speed)") \
+  X(ENUM, wall_rough, "wall_rough", 0, 0, 0, 1, dem::kExt, "smooth|glued", nullptr, \
+    "smooth: flat belts (the paper); glued: the discs touching a belt at the start of shear move with it")
 // clang-format on
 
 #endif

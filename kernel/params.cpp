@@ -185,6 +185,9 @@ dem_status protocol_convert(const dem_protocol_def& d, Protocol<R>* out, dem_ref
   const bool own_walls = true;  // (no wall rows in the protocol)
   DEM_PROTOCOL_TABLE(DEM_CONV)
   if (in.status != DEM_OK) return in.status;
+  p.drive = read_int(&d.drive, 0);
+  p.confine = read_int(&d.confine, 0);
+  p.wall_rough = read_int(&d.wall_rough, 0);
   *out = p;
   return DEM_OK;
 }

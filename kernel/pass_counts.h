@@ -17,13 +17,14 @@ struct PassCounts {
   bool deep;   // an overlap beyond a disc radius
   bool stiff;  // a rate-law contact beyond its stability limit (DEM_ERR_TIMESTEP)
   R plastic_dd, plastic_dw;  // friction dissipation of this step
+  R released_ke;             // kinetic energy of the glued discs released this step
 };
 
 template <class R>
 inline void pass_counts_zero(PassCounts<R>* pc) {
   pc->contacts = pc->wall_contacts = pc->sliding = 0;
   pc->deep = pc->stiff = false;
-  pc->plastic_dd = pc->plastic_dw = R(0);
+  pc->plastic_dd = pc->plastic_dw = pc->released_ke = R(0);
 }
 
 }  // namespace dem

@@ -43,6 +43,7 @@ void disc_init(World<R>& w, uint32_t i, R x, R y, R r, R m, R inertia) {
     w.wall_diss[i][k] = R(0);
   }
   w.wall_mask[i] = 0;
+  if (i >= w.n) w.glued[i] = 0;  // a new disc is free; a replaced one keeps its belt
   w.unforced[i] = 1;  // its a = 0 holds no viscous force: the ledger must not book one
   w.any_unforced = 1;
 }
@@ -214,51 +215,9 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
   return DEM_OK;
 }
 
-template <class R>
-dem_status protocol_start(World<R>& w, const Protocol<R>& def) {
-  const R half = Num<R>::from_ratio(1, 2);
-  Wall<R>* wl = w.walls;
-  R targets[kWalls] = {R(0), R(0), R(0), R(0)};  // left/right unused when periodic
-  // Consolidation moves walls inward: a target larger than the box is refused.
-  if (def.target_height > wl[DEM_WALL_TOP].pos - wl[DEM_WALL_BOTTOM].pos) return DEM_ERR_RANGE;
-  if (w.p.periodic_x) {
-    if (!(def.target_width == w.p.period)) return DEM_ERR_RANGE;
-  } else {
-    if (def.target_width > wl[DEM_WALL_RIGHT].pos - wl[DEM_WALL_LEFT].pos) return DEM_ERR_RANGE;
-    const R cx = (wl[DEM_WALL_LEFT].pos + wl[DEM_WALL_RIGHT].pos) * half;
-    targets[DEM_WALL_LEFT] = cx - def.target_width * half;
-    targets[DEM_WALL_RIGHT] = cx + def.target_width * half;
-  }
-  const R cy = (wl[DEM_WALL_BOTTOM].pos + wl[DEM_WALL_TOP].pos) * half;
-  targets[DEM_WALL_BOTTOM] = cy - def.target_height * half;
-  targets[DEM_WALL_TOP] = cy + def.target_height * half;
-
-  w.proto = def;
-  protocol_enter(w, DEM_PHASE_COMPACT);  // clears nothing the compaction needs
-  bool moving = false;
-  for (int k = 0; k < kWalls; ++k) {
-    Wall<R>& wall = wl[k];
-    wall.ux = R(0);
-    wall.uy = R(0);
-    wall.has_target = 0;
-    if (!wall.present || wall.pos == targets[k]) continue;
-    const R u = wall.pos < targets[k] ? def.compact_speed : -def.compact_speed;
-    if (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT) wall.ux = u;
-    else wall.uy = u;
-    wall.target = targets[k];
-    wall.has_target = 1;
-    moving = true;
-  }
-  if (!moving) protocol_enter(w, DEM_PHASE_REST);
-  ++w.epoch;
-  return DEM_OK;
-}
-
 template void disc_init<double>(World<double>&, uint32_t, double, double, double, double, double);
 template dem_status fill_rsa<double>(World<double>&, const RsaSizes<double>&, uint32_t, uint32_t, uint32_t*);
-template dem_status protocol_start<double>(World<double>&, const Protocol<double>&);
 template void disc_init<Fixed>(World<Fixed>&, uint32_t, Fixed, Fixed, Fixed, Fixed, Fixed);
 template dem_status fill_rsa<Fixed>(World<Fixed>&, const RsaSizes<Fixed>&, uint32_t, uint32_t, uint32_t*);
-template dem_status protocol_start<Fixed>(World<Fixed>&, const Protocol<Fixed>&);
 
 }  // namespace dem

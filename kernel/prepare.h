@@ -1,5 +1,5 @@
-// prepare.h - preparation protocols of MODEL.md "The experiments": random sequential
-// addition, and the consolidation -> rest -> shear protocol.
+// prepare.h - preparation of the packing: random sequential addition, disc set-up (the
+// consolidation -> rest -> shear protocol is protocol.h).
 #ifndef DEM_PREPARE_H
 #define DEM_PREPARE_H
 
@@ -51,10 +51,6 @@ inline bool rsa_disc_valid(const RsaSizes<R>& sz, R r) {
 template <class R>
 dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures, uint32_t max_discs,
                     uint32_t* out_added);
-
-// Start the protocol (def validated and converted). Nothing changes on failure.
-template <class R>
-dem_status protocol_start(World<R>& w, const Protocol<R>& def);
 
 // Initialise disc i's constants and zero its dynamic state and histories.
 template <class R>

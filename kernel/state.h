@@ -156,6 +156,29 @@ void visit_state(World<R>& w, V& v) {
   v.real(q.shear_speed);
   visit_int(v, w.phase);
   v.u64(w.phase_start);
+  // The drives beyond the paper's (extension block: hashed when the protocol uses them).
+  const bool drives = !V::kHashOnly || q.drive != DEM_DRIVE_VELOCITY || q.confine != DEM_CONFINE_VOLUME ||
+                      q.wall_rough != DEM_WALL_SMOOTH;
+  if (drives) {
+    visit_int(v, q.drive);
+    v.real(q.k_drive);
+    v.real(q.c_drive);
+    v.real(q.wall_mass);
+    visit_int(v, q.confine);
+    v.real(q.p_normal);
+    v.real(q.c_normal);
+    visit_int(v, q.wall_rough);
+    Drive<R>& d = w.drive;
+    v.real(d.x_belt);
+    v.real(d.x_point);
+    v.real(d.a_belt);
+    v.real(d.f_spring);
+    v.real(d.a_normal);
+    v.real(d.mass);
+    v.u32(d.n_glued[0]);
+    v.u32(d.n_glued[1]);
+    v.u32(d.n_released);
+  }
 
   v.u32(w.warnings);
   v.u64(w.first_warning_step);
@@ -213,6 +236,7 @@ void visit_state(World<R>& w, V& v) {
     for (int k = 0; k < kWalls; ++k) v.measure(w.wall_diss[i][k]);
     v.u8(w.wall_mask[i]);
     v.u8(w.unforced[i]);
+    if (drives) v.u8(w.glued[i]);
   }
 
   // Contacts with history, in (i, j) order. A loader puts them in the current buffer

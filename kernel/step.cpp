@@ -14,6 +14,7 @@
 #include "pair_pass.h"
 #include "pair_pass_avx2.h"
 #include "pass_counts.h"
+#include "protocol.h"
 #include "wall_pass.h"
 
 namespace dem {
@@ -24,6 +25,17 @@ namespace {
 template <class R, bool kLanes>
 void integrate_dispatch(World<R>& w) {
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
+  if (any_glued(w)) {  // one scalar path (the same bits as the lanes)
+    if (w.any_unforced) {
+      if (w.p.periodic_x) euler ? integrate<R, true, true, true, false, true>(w) : integrate<R, false, true, true, false, true>(w);
+      else euler ? integrate<R, true, false, true, false, true>(w) : integrate<R, false, false, true, false, true>(w);
+    } else if (w.p.periodic_x) {
+      euler ? integrate<R, true, true, false, false, true>(w) : integrate<R, false, true, false, false, true>(w);
+    } else {
+      euler ? integrate<R, true, false, false, false, true>(w) : integrate<R, false, false, false, false, true>(w);
+    }
+    return;
+  }
   if (w.any_unforced) {  // first step after discs were added or changed
     if (w.p.periodic_x) euler ? integrate<R, true, true, true, kLanes>(w) : integrate<R, false, true, true, kLanes>(w);
     else euler ? integrate<R, true, false, true, kLanes>(w) : integrate<R, false, false, true, kLanes>(w);
@@ -35,14 +47,6 @@ void integrate_dispatch(World<R>& w) {
 }
 
 // ---- Step 2: forces -------------------------------------------------------------------
-
-template <class R>
-void raise_warning(World<R>& w, uint32_t bit) {
-  if (w.warnings & bit) return;
-  if (!w.warnings) w.first_warning_step = w.step;
-  w.warning_step[bit == DEM_WARN_DEEP_OVERLAP ? 0 : 1] = w.step;
-  w.warnings |= bit;
-}
 
 // The disc-disc pass on the world's vector level (pair_pass.h).
 template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction>
@@ -130,12 +134,25 @@ dem_status force_pass_t(World<R>& w) {
   w.n_wall_contacts = pc.wall_contacts;
   w.n_sliding = pc.sliding;
   if (pc.deep) raise_warning(w, DEM_WARN_DEEP_OVERLAP);
+  const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
+  const bool lanes = w.simd >= kSimdSse2;
+  bool ok;
+  if (any_glued(w)) {
+    ok = euler ? finish_pass<R, true, false, false, true>(w) : finish_pass<R, false, false, false, true>(w);
+  } else if (w.phase == DEM_PHASE_REST) {
+    if (lanes) ok = euler ? finish_pass<R, true, true, true>(w) : finish_pass<R, false, true, true>(w);
+    else ok = euler ? finish_pass<R, true, true, false>(w) : finish_pass<R, false, true, false>(w);
+  } else {
+    if (lanes) ok = euler ? finish_pass<R, true, false, true>(w) : finish_pass<R, false, false, true>(w);
+    else ok = euler ? finish_pass<R, true, false, false>(w) : finish_pass<R, false, false, false>(w);
+  }
   // Ledger: friction of this step, and the work of the wall forces F_w (on the discs,
-  // the opposite of the stored reaction): the normal part over the wall's actual move
-  // this step (a compaction stops exactly on its target), the tangential part over the
-  // belt's travel u_t dt.
+  // the opposite of the stored reaction, glued discs' forces included): the normal part
+  // over the wall's actual move this step (a compaction stops exactly on its target),
+  // the tangential part over the belt's travel u_t dt; and the kinetic energy a belt
+  // gave the discs it released.
   Ledger<R>& L = w.ledger;
-  R ww = R(0);
+  R ww = pc.released_ke;
   for (int k = 0; k < kWalls; ++k) {
     const Wall<R>& wall = w.walls[k];
     if (!wall.present) continue;
@@ -150,16 +167,7 @@ dem_status force_pass_t(World<R>& w) {
   L.w_walls = L.w_walls + L.step_w_walls;
   L.d_dd = L.d_dd + L.step_d_dd;
   L.d_dw = L.d_dw + L.step_d_dw;
-  const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
-  const bool lanes = w.simd >= kSimdSse2;
-  bool ok;
-  if (w.phase == DEM_PHASE_REST) {
-    if (lanes) ok = euler ? finish_pass<R, true, true, true>(w) : finish_pass<R, false, true, true>(w);
-    else ok = euler ? finish_pass<R, true, true, false>(w) : finish_pass<R, false, true, false>(w);
-  } else {
-    if (lanes) ok = euler ? finish_pass<R, true, false, true>(w) : finish_pass<R, false, false, true>(w);
-    else ok = euler ? finish_pass<R, true, false, false>(w) : finish_pass<R, false, false, false>(w);
-  }
+  drive_forces(w);
   // The wall forces reach no disc check (a fixed-point overflow in their sums would
   // otherwise show only as NaN in the ledger and the readers).
   if (!(ok && is_finite(ww))) return DEM_ERR_UNSTABLE;
@@ -189,45 +197,7 @@ dem_status force_pass(World<R>& w) {
   return contact ? force_pass_f<R, false, 0, 1>(w) : force_pass_f<R, false, 0, 0>(w);
 }
 
-// Phase transitions, checked after the forces of a step.
-template <class R>
-void protocol_update(World<R>& w) {
-  if (w.phase == DEM_PHASE_COMPACT) {
-    for (int k = 0; k < kWalls; ++k) {
-      const Wall<R>& wall = w.walls[k];
-      if (wall.present && wall.has_target && !(wall.pos == wall.target)) return;
-    }
-    protocol_enter(w, DEM_PHASE_REST);
-  } else if (w.phase == DEM_PHASE_REST) {
-    const R rs = w.proto.rest_speed;
-    if (w.max_speed2 < rs * rs) {
-      protocol_enter(w, DEM_PHASE_SHEAR);
-    } else if (Num<R>::from_int(static_cast<int64_t>(w.step - w.phase_start)) * w.p.dt >= w.proto.rest_max_time) {
-      raise_warning(w, DEM_WARN_REST_TIMEOUT);
-      protocol_enter(w, DEM_PHASE_SHEAR);
-    }
-  }
-}
-
 }  // namespace
-
-template <class R>
-void protocol_enter(World<R>& w, int phase) {
-  w.phase = phase;
-  w.phase_start = w.step;
-  Wall<R>* wl = w.walls;
-  if (phase == DEM_PHASE_REST || phase == DEM_PHASE_SHEAR) {
-    for (int k = 0; k < kWalls; ++k) {
-      wl[k].ux = R(0);
-      wl[k].uy = R(0);
-      wl[k].has_target = 0;
-    }
-  }
-  if (phase == DEM_PHASE_SHEAR) {
-    wl[DEM_WALL_BOTTOM].ux = w.proto.shear_speed;
-    wl[DEM_WALL_TOP].ux = -w.proto.shear_speed;
-  }
-}
 
 // Whether a wall moved a quarter of the skin since the last rebuild (the near-wall list
 // assumes it did not).
@@ -255,6 +225,7 @@ dem_status world_step(World<R>& w) {
     ++w.n_rebuilds;  // counted here: a reader's rebuild of a stale list is not a step's
   }
   if (!w.ledger.started) ledger_start(w);  // after the rebuild: every contact is listed
+  drive_kick(w);  // the top wall as a body: its velocity first, as the discs'
   if (w.simd >= kSimdSse2) integrate_dispatch<R, true>(w);
   else integrate_dispatch<R, false>(w);
   w.any_unforced = 0;
@@ -273,8 +244,6 @@ dem_status world_step(World<R>& w) {
 }
 
 template dem_status world_step<double>(World<double>&);
-template void protocol_enter<double>(World<double>&, int);
 template dem_status world_step<Fixed>(World<Fixed>&);
-template void protocol_enter<Fixed>(World<Fixed>&, int);
 
 }  // namespace dem

@@ -13,9 +13,5 @@ namespace dem {
 template <class R>
 dem_status world_step(World<R>& w);
 
-// Enter a protocol phase at the current step and set the wall velocities it drives.
-template <class R>
-void protocol_enter(World<R>& w, int phase);
-
 }  // namespace dem
 #endif

@@ -6,6 +6,7 @@
 
 #include "contact_law.h"
 #include "pass_counts.h"
+#include "protocol.h"
 #include "world.h"
 
 namespace dem {
@@ -67,6 +68,14 @@ __attribute__((always_inline)) inline void wall_contact(World<R>& w, const LawCo
   wall.fy -= fy;
 }
 
+// Whether the room between disc b and a side wall is less than the largest diameter:
+// where a glued disc is released, and where no disc is glued (protocol.cpp).
+template <class R>
+inline bool near_side_wall(const World<R>& w, const Body<R>& b) {
+  const R room = Num<R>::from_int(2) * w.r_bound;
+  return (b.x - b.r) - w.walls[DEM_WALL_LEFT].pos < room || w.walls[DEM_WALL_RIGHT].pos - (b.x + b.r) < room;
+}
+
 // Only the discs the last rebuild found near a wall (neighbor.cpp) are visited, in
 // increasing id: every other disc has no wall contact and no wall history.
 template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction>
@@ -74,9 +83,27 @@ void wall_pass_t(World<R>& w, PassCounts<R>* pc) {
   const LawConst<R> c = law_const<R>(w.p.wall, w.p.dt);
   const R wl = w.walls[DEM_WALL_LEFT].pos, wr = w.walls[DEM_WALL_RIGHT].pos;
   const R wb = w.walls[DEM_WALL_BOTTOM].pos, wt = w.walls[DEM_WALL_TOP].pos;
+  const bool glued = any_glued(w);
   for (uint32_t q = 0, nq = w.n_near_wall; q < nq; ++q) {
     const uint32_t i = w.near_wall[q];
     const Body<R>& b = w.body[i];
+    bool released = false;
+    if (glued && w.glued[i]) {
+      // A glued disc is part of its belt: no wall contact of its own. Near a side wall it
+      // is released: once the room between it and the wall is less than the largest
+      // disc's diameter (the belt would crush a disc there against the wall, or drive
+      // the glued disc into it); from this pass on it is free, and the kinetic energy
+      // the belt gave it enters the ledger as the belt's work.
+      if (kPeriodic || !near_side_wall(w, b)) continue;
+      Drive<R>& d = w.drive;
+      const uint8_t g = w.glued[i];
+      w.glued[i] = 0;
+      --d.n_glued[g - 1];
+      if (g == 2) d.mass = d.mass - w.mass[i];
+      ++d.n_released;
+      pc->released_ke = pc->released_ke + Num<R>::from_ratio(1, 2) * w.mass[i] * (b.vx * b.vx + b.vy * b.vy);
+      released = true;
+    }
     uint8_t mask = 0;
     if constexpr (!kPeriodic) {
       const R hl = wall_overlap(b, DEM_WALL_LEFT, wl);
@@ -98,6 +125,13 @@ void wall_pass_t(World<R>& w, PassCounts<R>* pc) {
         }
     }
     w.wall_mask[i] = mask;
+    if (released) {  // its wall contacts, frozen in the belt, now store energy of the discs
+      for (int k = 0; k < kWalls; ++k) {
+        if (!(mask & (1u << k))) continue;
+        const R h = wall_overlap(b, k, w.walls[k].pos);
+        pc->released_ke = pc->released_ke + contact_energy(w.p.normal_law, w.p.wall.cn, w.p.wall.cs, h, w.wall_fs[i][k]);
+      }
+    }
   }
 }
 

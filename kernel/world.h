@@ -94,8 +94,27 @@ struct Halt {        // dem_halt (the DEM_ERR_TIMESTEP fields)
 };
 
 template <class R>
-struct Protocol {
+struct Protocol {    // dem_protocol_def converted to R (the enums as ints)
   R target_width, target_height, compact_speed, rest_speed, rest_max_time, shear_speed;
+  int drive;         // dem_drive
+  R k_drive, c_drive, wall_mass;
+  int confine;       // dem_confine
+  R p_normal, c_normal;
+  int wall_rough;    // dem_wall_rough
+};
+
+// The top wall as a body (spring drive, stress confinement) and the glued discs, during
+// the shear phase (protocol.cpp).
+template <class R>
+struct Drive {
+  R x_belt;          // spring: the top belt's travel since the shear started
+  R x_point;         // spring: the far end of the spring, -U t
+  R a_belt;          // spring: the belt's acceleration at the last force pass
+  R f_spring;        // spring: its force on the belt at the last force pass
+  R a_normal;        // stress: the top wall's normal acceleration at the last force pass
+  R mass;            // the top wall's mass, the discs glued to it included
+  uint32_t n_glued[2];  // discs glued to the bottom and to the top belt
+  uint32_t n_released;  // glued discs released at a side wall
 };
 
 template <class R>
@@ -155,6 +174,7 @@ struct World {
   Halt<R> halt;                // where it stopped (DEM_ERR_TIMESTEP)
   dem_refusal refusal;         // the field the last refused call named (not state)
   Ledger<R> ledger;
+  Drive<R> drive;
 
   // Per disc.
   Body<R> body[kMaxDiscs];
@@ -165,6 +185,7 @@ struct World {
   R wall_diss[kMaxDiscs][kWalls];          // their plastic work (dem_contact.dissipation)
   uint8_t wall_mask[kMaxDiscs];            // bit k: touching wall k; bit 4+k: sliding on it
   uint8_t unforced[kMaxDiscs];             // 1: a was set by add/set (0), not by a force pass
+  uint8_t glued[kMaxDiscs];                // 0 free; 1, 2: glued to the bottom, top belt
 
   // Per near pair (double-buffered for the history merge at rebuild).
   PairIJ pairs[2][kMaxPairs];

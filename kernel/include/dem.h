@@ -310,18 +310,49 @@ dem_rsa_def dem_default_rsa_def(void);
 /* Refused with DEM_ERR_CAPACITY (nothing added) if the discs would not fit. */
 dem_status dem_fill_rsa(dem_world* w, const dem_rsa_def* def, uint32_t* out_added);
 
-/* Consolidation, rest and shear (MODEL.md, experiments 2-3). Compaction moves every
- * present wall toward the box centre at compact_speed until the box is
+/* Consolidation, rest and shear (docs/model.md, "The experiments"). Compaction moves
+ * every present wall toward the box centre at compact_speed until the box is
  * target_width x target_height, no larger than the current box (periodic: only bottom
- * and top move; target_width must equal the period). Rest holds the walls until every disc has |v| < rest_speed and
- * |omega| r < rest_speed, or rest_max_time has passed (then a warning is raised).
- * Shear then slides the bottom wall at +shear_speed and the top at -shear_speed along x. */
+ * and top move; target_width must equal the period). Rest holds the walls until every
+ * disc has |v| < rest_speed and |omega| r < rest_speed, or rest_max_time has passed (then
+ * a warning is raised). Shear then slides the bottom wall at +shear_speed and the top at
+ * -shear_speed along x: the paper's velocity drive and fixed box (the defaults), or, as
+ * granular stick-slip studies drive it, the top belt pulled through a spring, the top
+ * wall under a constant normal stress, and rough belts (docs/model.md "Drives"). */
+typedef enum dem_drive {
+  DEM_DRIVE_VELOCITY = 0, /* both belts at +-shear_speed (the paper) */
+  DEM_DRIVE_SPRING = 1    /* the top belt is a body of mass wall_mass pulled through a
+                             spring k_drive (and a dashpot c_drive) from a point moving
+                             at -shear_speed; the bottom belt moves at +shear_speed */
+} dem_drive;
+
+typedef enum dem_confine {
+  DEM_CONFINE_VOLUME = 0, /* walls fixed in their normal direction (the paper) */
+  DEM_CONFINE_STRESS = 1  /* the top wall is a body of mass wall_mass under the normal load
+                             p_normal x its width (and a dashpot c_normal on its motion) */
+} dem_confine;
+
+typedef enum dem_wall_rough {
+  DEM_WALL_SMOOTH = 0, /* the belts' surfaces are flat half-planes (the paper) */
+  DEM_WALL_GLUED = 1   /* the discs touching a belt when shear starts are glued to it:
+                          they move rigidly with it and their forces load it; in a box
+                          with side walls a glued disc that reaches one is released */
+} dem_wall_rough;
+
 typedef struct dem_protocol_def {
   double target_width, target_height; /* 14 x 14                     [> 0] */
   double compact_speed;               /* 1.0 per wall                [> 0] */
   double rest_speed;                  /* 1e-3                        [>= 0] */
   double rest_max_time;               /* 20                          [>= 0] */
   double shear_speed;                 /* U, 5; negative reverses the shear [any] */
+  dem_drive drive;                    /* DEM_DRIVE_VELOCITY */
+  double k_drive;                     /* spring: stiffness, force per length (1e3) [> 0] */
+  double c_drive;                     /* spring: dashpot, force per speed (0) [>= 0] */
+  double wall_mass;                   /* spring, stress: the top wall's mass (58) [> 0] */
+  dem_confine confine;                /* DEM_CONFINE_VOLUME */
+  double p_normal;                    /* stress: normal load per unit width (500) [> 0] */
+  double c_normal;                    /* stress: dashpot on the wall's normal motion (0) [>= 0] */
+  dem_wall_rough wall_rough;          /* DEM_WALL_SMOOTH */
 } dem_protocol_def;
 
 dem_protocol_def dem_default_protocol_def(void);
@@ -330,6 +361,21 @@ dem_status dem_protocol_check(const dem_protocol_def* def, dem_refusal* out);
 dem_status dem_protocol_start(dem_world* w, const dem_protocol_def* def);
 /* Leave the protocol: phase becomes idle, walls keep their current velocities. */
 dem_status dem_protocol_stop(dem_world* w);
+/* The shear phase's drive: the top wall as a body, the glued discs. */
+typedef struct dem_drive_state {
+  double belt_travel;     /* spring: the top belt's travel since the shear started */
+  double spring_end;      /* spring: the far end of the spring, -U t */
+  double spring_stretch;  /* spring: spring_end - belt_travel (negative: pulling -x) */
+  double spring_force;    /* spring: its force on the belt along x, last force pass */
+  double belt_velocity;   /* the top belt's velocity along x */
+  double wall_velocity;   /* the top wall's normal velocity (stress confinement) */
+  double normal_load;     /* stress: the applied load, -p_normal x width (along y) */
+  double wall_mass;       /* the top wall's mass, its glued discs included */
+  uint32_t n_glued_bottom, n_glued_top, n_released;
+} dem_drive_state;
+
+dem_status dem_get_drive(const dem_world* w, dem_drive_state* out);
+
 dem_phase dem_world_phase(const dem_world* w);
 /* Step at which the current phase began. */
 uint64_t dem_phase_start_step(const dem_world* w);

@@ -21,7 +21,7 @@ const char* const kSeriesHeader =
     "fx_left,fy_left,fx_right,fy_right,fx_bottom,fy_bottom,fx_top,fy_top,"
     "sxx_box,sxy_box,syx_box,syy_box,"
     "w_walls,e_kinetic,e_elastic,d_friction_dd,d_friction_dw,d_viscous,e_residual,"
-    "friction_rate,e_initial,state_hash";
+    "friction_rate,e_initial,mu,mu_top,spring_stretch,belt_velocity,n_glued,state_hash";
 
 const char* const kDiscsHeader = "step,t,id,x,y,theta,vx,vy,omega,r";
 
@@ -109,6 +109,16 @@ uint64_t append_series_row(std::string& out, const dem_world* w, SeriesMemory& m
   const double rate = mem.have_prev ? (friction - mem.friction) / (s.time - mem.t) : 0.0;
   field(out, rate);
   field(out, L.e_initial);
+  // Macroscopic friction: the box's shear over its normal stress (positive for U > 0),
+  // and the top wall's tangential over its normal force (the spring-slider's reading).
+  field(out, box[3] != 0.0 ? box[1] / box[3] : 0.0);
+  const dem_wall_state& top = wall[DEM_WALL_TOP];
+  field(out, top.fy != 0.0 ? top.fx / top.fy : 0.0);
+  dem_drive_state drive;
+  check(dem_get_drive(w, &drive), "dem_get_drive", s.step);
+  field(out, drive.spring_stretch);
+  field(out, drive.belt_velocity);
+  field(out, uint64_t{drive.n_glued_bottom + drive.n_glued_top});
   uint64_t hash = 0;
   check(dem_state_hash(w, &hash), "dem_state_hash", s.step);
   out += ',';
