@@ -53,7 +53,8 @@ help:
 	@echo "make sanitize   the tests of make test under ASan and UBSan, built into build-san/"
 	@echo "make bench      Google Benchmark: time per step for 60 .. 1e5 discs"
 	@echo "make deps       install the optional tools (Debian: lammps, gnuplot-nox) with apt-get"
-	@echo "make figures    run the paper's experiments and the polydisperse example, draw the figures into $(BUILD)/figures/ (gnuplot)"
+	@echo "make figures    run the paper's experiments, the polydisperse and spring-slider examples, draw the figures into $(BUILD)/figures/ (gnuplot)"
+	@echo "make regime-map seeds x U x friction law: which reading of eq (9) gives which regime (docs/regime_map.csv, about a minute)"
 	@echo "make compare-lammps  side-by-side check of the contact law against LAMMPS"
 
 $(BUILD)/kernel/%.o: kernel/%.cpp $(KERNEL_HDR) Makefile
@@ -120,6 +121,7 @@ test: $(LIB) $(TESTS) $(CEXAMPLE) $(DEMSIM)
 test-suites: $(TESTS) $(CEXAMPLE) $(DEMSIM)
 	./$(CEXAMPLE) host_tests/golden/paper_u5.txt 5
 	./$(CEXAMPLE) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
+	./$(CEXAMPLE) host_tests/golden/paper_rate_capped_u005.txt 0.05 double rate_capped
 	./$(TESTS) --gtest_brief=1
 	bash host_tests/cli_test.sh ./$(DEMSIM)
 	bash host_tests/cli_exp_test.sh ./$(DEMSIM)
@@ -153,6 +155,16 @@ deps:
 .PHONY: figures
 figures: $(DEMSIM)
 	bash tools/figures/figures.sh ./$(DEMSIM) $(BUILD)/figures docs/figures
+
+# The regime map (docs/paper.md "The regime map"): seeds 1-8 x 7 wall speeds x the four
+# friction laws, 60 s of shear each, 2 processes (about a minute); the CSV and the figure
+# into build/regime_map/, copied to docs/.
+.PHONY: regime-map
+regime-map: $(DEMSIM)
+	bash tools/regime_map/regime_map.sh ./$(DEMSIM) $(BUILD)/regime_map
+	cp $(BUILD)/regime_map/regime_map.csv docs/regime_map.csv
+	cp $(BUILD)/regime_map/summary.txt docs/regime_map.txt
+	if [ -f $(BUILD)/regime_map/regime_map.png ]; then cp $(BUILD)/regime_map/regime_map.png docs/figures/regime_map.png; fi
 
 compare-lammps: $(DEMSIM)
 	bash tools/lammps_compare/run.sh

@@ -21,12 +21,18 @@ if [ $rc -eq 0 ] && [ -z "$missing" ] && grep -Eq '^ +exp=' help.out; then
 else bad "help lists the exp key and the named experiments with a description" "rc=$rc missing:$missing"; fi
 
 # ---- named experiments ------------------------------------------------------------------------
-# paper-u5 is the paper's default case: with the default intervals and 3 s of shear its
-# stdout is byte-identical to a plain `demsim run`.
+# paper-sign-u5 is the kernel's default case (the sign reading of eq 9): with the default
+# intervals and 3 s of shear its stdout is byte-identical to a plain `demsim run`;
+# paper-u5 is the same with friction_law=rate_capped (the regime map's reading).
 "$DEMSIM" run >plain.csv 2>/dev/null
-"$DEMSIM" run exp=paper-u5 shear_time=3 output_every=10 stress_every=10 contacts_every=10 >named.csv 2>named.err; rc=$?
-if [ $rc -eq 0 ] && cmp -s plain.csv named.csv; then ok "exp=paper-u5 shear_time=3 (default intervals): byte-identical to demsim run"
-else bad "exp=paper-u5 shear_time=3 (default intervals): byte-identical to demsim run" "rc=$rc $(head -c 200 named.err)"; fi
+"$DEMSIM" run exp=paper-sign-u5 shear_time=3 output_every=10 stress_every=10 contacts_every=10 >named.csv 2>named.err; rc=$?
+if [ $rc -eq 0 ] && cmp -s plain.csv named.csv; then ok "exp=paper-sign-u5 shear_time=3 (default intervals): byte-identical to demsim run"
+else bad "exp=paper-sign-u5 shear_time=3 (default intervals): byte-identical to demsim run" "rc=$rc $(head -c 200 named.err)"; fi
+"$DEMSIM" run friction_law=rate_capped >plain_rc.csv 2>/dev/null
+"$DEMSIM" run exp=paper-u5 shear_time=3 output_every=10 stress_every=10 contacts_every=10 >named_rc.csv 2>named_rc.err; rc=$?
+if [ $rc -eq 0 ] && cmp -s plain_rc.csv named_rc.csv && ! cmp -s plain.csv plain_rc.csv; then
+  ok "exp=paper-u5 shear_time=3: byte-identical to demsim run friction_law=rate_capped (and not to the sign reading)"
+else bad "exp=paper-u5 shear_time=3: byte-identical to demsim run friction_law=rate_capped" "rc=$rc $(head -c 200 named_rc.err)"; fi
 # Every named experiment runs; all three prepare the same packing (seed 1, 20 -> 14, rest):
 # stopped at the shear start, their discs files are identical; their U and shear_time are
 # those of the paper's cases.

@@ -418,7 +418,7 @@ fi
 # A synthetic series (columns reordered, an extra one): rest rows, then shear rows every 0.1
 # at friction_rate 1 but for the rows at t = 1.0 and 1.1 (rate 100). Shear intervals: 15 over
 # (0.5, 2.0]; mean rate 14.2; quiet (<= 1.42) 13 of them; one event (0.9, 1.1], energy 20.
-AN_SUMMARY='n_rows,t_start,t_end,duration,energy,mean_rate,median_rate,cv_rate,ref_rate,quiet_threshold,quiet_fraction,on_rate,off_rate,n_events,n_complete,event_time_fraction,event_energy_fraction,emin,n_b,b_value,b_error,b_error_shi_bolt,beta,n_waits,mean_wait,std_wait,cv_wait,n_multizone,mean_hot_share'
+AN_SUMMARY='n_rows,t_start,t_end,duration,energy,mean_rate,median_rate,cv_rate,ref_rate,quiet_threshold,quiet_fraction,on_rate,off_rate,n_events,n_complete,event_time_fraction,event_energy_fraction,emin,n_b,b_value,b_error,b_error_shi_bolt,beta,n_waits,mean_wait,std_wait,cv_wait,n_multizone,mean_hot_share,window_cv,n_quiet,mean_quiet,longest_quiet,wall_share,jam_time,n_drops,mean_drop,max_drop,drop_beta,mean_recurrence,cv_recurrence'
 AN_EVENTS='event,start,end,duration,energy,excess,peak_rate,t_peak,truncated,n_blocks,contact_energy,hot_i,hot_j,hot_wall,hot_x,hot_y,hot_share,n_hot,n_zones'
 mkdir -p an && (cd an && {
   echo "extra,friction_rate,phase,t"
@@ -430,7 +430,7 @@ mkdir -p an && (cd an && {
 an_val() { awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i } NR == 2 && c { print $c }' "$1"; }
 "$DEMSIM" analyze an/syn.csv >an/syn.out 2>an/syn.err; rc=$?
 if [ $rc -eq 0 ] && [ "$(head -n 1 an/syn.out)" = "$AN_SUMMARY" ] && [ "$(wc -l <an/syn.out)" = 2 ] && [ ! -s an/syn.err ] &&
-   csv_shape an/syn.out 29 >/dev/null; then ok "analyze: summary is one header row and one value row"; else bad "analyze: summary is one header row and one value row" "rc=$rc $(head -c 300 an/syn.err)"; fi
+   csv_shape an/syn.out 41 >/dev/null; then ok "analyze: summary is one header row and one value row"; else bad "analyze: summary is one header row and one value row" "rc=$rc $(head -c 300 an/syn.err)"; fi
 got="$(an_val an/syn.out n_rows) $(an_val an/syn.out n_events) $(an_val an/syn.out n_complete)"
 if [ "$got" = "16 1 1" ] && awk -v q="$(an_val an/syn.out quiet_fraction)" -v m="$(an_val an/syn.out mean_rate)" "$AWK_FUNCS"'
      BEGIN { exit !(rel_ok(q, 13 / 15, 1e-9) && rel_ok(m, 14.2, 1e-9)) }'; then

@@ -50,7 +50,9 @@ TEST(Drives, SpringDrivenBeltFollowsItsEquationOfMotion) {
     const dem_drive_state a = drive(tw);
     const dem_wall_state wa = wall(tw, DEM_WALL_TOP);
     const double want = q.k_drive * (a.spring_end - a.belt_travel) + q.c_drive * (-q.shear_speed - a.belt_velocity);
-    if (n > 0) ASSERT_NEAR(a.spring_force, want, 1e-9 * (std::fabs(want) + 1.0)) << "step " << n;
+    if (n > 0) {
+      ASSERT_NEAR(a.spring_force, want, 1e-9 * (std::fabs(want) + 1.0)) << "step " << n;
+    }
     EXPECT_EQ(a.spring_stretch, a.spring_end - a.belt_travel);
     step(tw, 1);
     const dem_drive_state b = drive(tw);
@@ -90,7 +92,9 @@ TEST(Drives, StressConfinedWallHoldsTheNormalLoad) {
   for (int k = 0; k < n; ++k) {
     const dem_drive_state a = drive(tw);
     const dem_wall_state wa = wall(tw, DEM_WALL_TOP);
-    if (k > 0) EXPECT_EQ(a.normal_load, -q.p_normal * width);
+    if (k > 0) {
+      EXPECT_EQ(a.normal_load, -q.p_normal * width);
+    }
     step(tw, 1);
     const dem_drive_state b = drive(tw);
     const dem_wall_state wb = wall(tw, DEM_WALL_TOP);
@@ -147,11 +151,15 @@ TEST(Drives, GluedDiscsMoveWithTheirBelt) {
       for (uint32_t i = 0; i < dem_disc_count(tw); ++i) seen += glued(i) ? 1u : 0u;
       // Their wall contacts are part of the belt: none is listed (so none slides).
       for (const dem_contact& c : contacts(tw))
-        if (c.kind == DEM_CONTACT_WALL) EXPECT_FALSE(glued(c.i)) << "glued disc " << c.i << " listed on wall " << c.j;
+        if (c.kind == DEM_CONTACT_WALL) {
+          EXPECT_FALSE(glued(c.i)) << "glued disc " << c.i << " listed on wall " << c.j;
+        }
       EXPECT_GE(seen, d.n_glued_bottom + d.n_glued_top) << "every glued disc at its belt's velocity";
     }
     EXPECT_EQ(stats(tw).warnings & DEM_WARN_DEEP_OVERLAP, 0u);
-    if (periodic) EXPECT_EQ(d.n_released, 0u);
+    if (periodic) {
+      EXPECT_EQ(d.n_released, 0u);
+    }
     else EXPECT_GT(d.n_released, 0u);  // 10 length units of belt travel in a 14-wide box
   }
 }

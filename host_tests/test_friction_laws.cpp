@@ -65,7 +65,9 @@ TEST(FrictionLaw, RateCappedSlidesAtCkFnTimesTheSlipRateOverV0) {
       const double want = -(s.vt > 0 ? 1.0 : -1.0) * cap * std::fmin(1.0, std::fabs(s.vt) / r.p.disc.v0);
       EXPECT_NEAR(s.c.fs, want, 8 * kEps * cap) << "U " << U << " step " << n;
       EXPECT_LE(std::fabs(s.c.fs), cap * (1 + 2 * kEps));
-      if (U < 1.0) EXPECT_LT(std::fabs(s.c.fs), 0.5 * cap);  // far below the cap at slow slip
+      if (U < 1.0) {  // far below the cap at slow slip
+        EXPECT_LT(std::fabs(s.c.fs), 0.5 * cap);
+      }
     }
   }
 }
@@ -110,7 +112,9 @@ TEST(FrictionLaw, StaticKineticDropsToTheKineticLevelAndResticksOnReversal) {
       EXPECT_LE(std::fabs(s.c.fs), stat * (1 + 4 * kEps)) << "step " << n;
       if (first_slide > 0 && restick < 0) restick = n;
     }
-    if (n < 150 && first_slide > 0 && n > first_slide) EXPECT_EQ(s.c.sliding, 1) << "step " << n << ": goes on sliding";
+    if (n < 150 && first_slide > 0 && n > first_slide) {
+      EXPECT_EQ(s.c.sliding, 1) << "step " << n << ": goes on sliding";
+    }
   }
   EXPECT_GT(first_slide, 90);   // the spring reached ck fn = 10 (0.1 a step) first
   EXPECT_LT(first_slide, 110);

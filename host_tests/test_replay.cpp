@@ -47,6 +47,7 @@ struct PaperCase {
   const char* label;  // as printed in the file's header
   double shear_speed;
   dem_number number = DEM_NUMBER_DOUBLE;
+  dem_friction_law law = DEM_FRICTION_COULOMB;
 };
 const PaperCase kU5 = {"paper_u5.txt", "5", 5.0};
 const PaperCase kU05 = {"paper_u05.txt", "0.5", 0.5};
@@ -55,6 +56,12 @@ const PaperCase kU005 = {"paper_u005.txt", "0.05", 0.05};
 const PaperCase kFixedU5 = {"paper_fixed_u5.txt", "5", 5.0, DEM_NUMBER_FIXED};
 const PaperCase kFixedU05 = {"paper_fixed_u05.txt", "0.5", 0.5, DEM_NUMBER_FIXED};
 const PaperCase kFixedU005 = {"paper_fixed_u005.txt", "0.05", 0.05, DEM_NUMBER_FIXED};
+// The paper's experiments as the regime map reads eq (9) (exp=paper-u*): rate_capped.
+const PaperCase kRcU5 = {"paper_rate_capped_u5.txt", "5", 5.0, DEM_NUMBER_DOUBLE, DEM_FRICTION_RATE_CAPPED};
+const PaperCase kRcU05 = {"paper_rate_capped_u05.txt", "0.5", 0.5, DEM_NUMBER_DOUBLE, DEM_FRICTION_RATE_CAPPED};
+const PaperCase kRcU005 = {"paper_rate_capped_u005.txt", "0.05", 0.05, DEM_NUMBER_DOUBLE, DEM_FRICTION_RATE_CAPPED};
+const PaperCase kFixedRcU005 = {"paper_fixed_rate_capped_u005.txt", "0.05", 0.05, DEM_NUMBER_FIXED,
+                                DEM_FRICTION_RATE_CAPPED};
 
 std::string env_or(const char* name, const char* fallback) {
   const char* v = std::getenv(name);
@@ -92,9 +99,10 @@ uint64_t hash_of(const dem_world* w) {
 // dem_default_params (seed 1) with the given cell size and skin, RSA with the defaults,
 // dem_default_protocol_def with shear_speed U, protocol started: step 0 of the case.
 void start_paper(TestWorld& tw, double shear_speed, double cell_size = 0.0, double skin = -1.0,
-                 dem_number number = DEM_NUMBER_DOUBLE) {
+                 dem_number number = DEM_NUMBER_DOUBLE, dem_friction_law law = DEM_FRICTION_COULOMB) {
   dem_params p = dem_default_params();
   p.number = number;
+  p.disc.friction_law = law;
   p.cell_size = cell_size;
   if (skin >= 0.0) p.skin = skin;
   ASSERT_EQ(tw.init(p), DEM_OK);
@@ -117,9 +125,9 @@ struct GoldenRun {
 
 // The case run from step 0 to kGoldenSteps, hashed every kGoldenEvery steps.
 GoldenRun run_golden(TestWorld& tw, double shear_speed, double cell_size, double skin,
-                     dem_number number = DEM_NUMBER_DOUBLE) {
+                     dem_number number = DEM_NUMBER_DOUBLE, dem_friction_law law = DEM_FRICTION_COULOMB) {
   GoldenRun g;
-  start_paper(tw, shear_speed, cell_size, skin, number);
+  start_paper(tw, shear_speed, cell_size, skin, number, law);
   if (::testing::Test::HasFatalFailure()) return g;
   g.n_discs = dem_disc_count(tw);
   for (uint32_t s = 0;; ++s) {
@@ -170,10 +178,12 @@ bool write_golden(const std::string& path, const PaperCase& c, const GoldenRun& 
   std::ofstream out(path);
   if (!out) return false;
   const bool fixed = c.number == DEM_NUMBER_FIXED;
+  const bool rc = c.law == DEM_FRICTION_RATE_CAPPED;
   out << "# Golden state hashes: the paper's case with U = " << c.label
-      << (fixed ? ", in fixed point (number = DEM_NUMBER_FIXED)" : "") << ".\n"
+      << (fixed ? ", in fixed point (number = DEM_NUMBER_FIXED)" : "")
+      << (rc ? ", friction_law rate_capped (exp=paper-u*)" : "") << ".\n"
       << "# Made by host_tests/test_replay.cpp (Golden.Paper*): dem_default_params() (seed 1"
-      << (fixed ? ", number fixed" : "") << "),\n"
+      << (fixed ? ", number fixed" : "") << (rc ? ", disc.friction_law DEM_FRICTION_RATE_CAPPED" : "") << "),\n"
       << "# dem_fill_rsa(dem_default_rsa_def()), dem_default_protocol_def() with shear_speed = "
       << c.label << ",\n"
       << "# dem_protocol_start, then dem_step to step " << kGoldenSteps << " (compaction, rest and shear);\n"
@@ -218,7 +228,7 @@ void check_golden(const PaperCase& c) {
   const bool writing = env_or("DEM_GOLDEN_WRITE", "0") == "1";
   if (!dem_fp_env_ok())
     ADD_FAILURE() << "the floating-point unit flushes subnormals (FTZ/DAZ): the golden hashes cannot match";
-  GoldenRun g = run_golden(shared_world(), c.shear_speed, cell, skin, c.number);
+  GoldenRun g = run_golden(shared_world(), c.shear_speed, cell, skin, c.number, c.law);
   ASSERT_FALSE(::testing::Test::HasFatalFailure());
   ASSERT_EQ(g.seq.size(), size_t(kGoldenSteps / kGoldenEvery + 1));
   EXPECT_GT(g.rest_from, 0u);
@@ -252,6 +262,10 @@ TEST(Golden, PaperU005) { check_golden(kU005); }
 TEST(Golden, PaperFixedU5) { check_golden(kFixedU5); }
 TEST(Golden, PaperFixedU05) { check_golden(kFixedU05); }
 TEST(Golden, PaperFixedU005) { check_golden(kFixedU005); }
+TEST(Golden, PaperRateCappedU5) { check_golden(kRcU5); }
+TEST(Golden, PaperRateCappedU05) { check_golden(kRcU05); }
+TEST(Golden, PaperRateCappedU005) { check_golden(kRcU005); }
+TEST(Golden, PaperFixedRateCappedU005) { check_golden(kFixedRcU005); }
 
 // A snapshot in the middle of the U = 0.5 case continues with the golden hashes, in
 // another buffer; or, with DEM_GOLDEN_SNAPSHOT_IN, from a file another build wrote.

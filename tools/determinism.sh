@@ -15,9 +15,9 @@
 #     build (time series, discs, stress and contacts files).
 # The "caps" build has other capacities and runs with another cell size and skin, the
 # "tiny" one has capacities just large enough (the hashes must not depend on them); the
-# "scalar" one turns off the SSE2 lanes of the double passes (DEM_PAIR_SIMD=0, kernel/simd.h),
-# the "sse2" one the AVX2 four-pair path (DEM_PAIR_AVX2=0, kernel/cpu.h; the other builds
-# take it where the processor has AVX2). Rows marked "must differ" are controls built with
+# "scalar" one compiles no vector lanes at all (DEM_PAIR_SIMD=0, kernel/simd.h: what a
+# target without SSE2 builds). The run-time vector levels (scalar, SSE2, AVX2) of every
+# other build are compared with each other by make test (VectorLevels.*). Rows marked "must differ" are controls built with
 # flags the contract excludes: they pass when their double hashes do NOT match (C example
 # only) while their fixed-point hashes still do (integer arithmetic does not care).
 #
@@ -47,7 +47,6 @@ CONFIGS=(
   "caps|g++|gcc|-O2|$CAPS|DEM_GOLDEN_CELL_SIZE=5.0 DEM_GOLDEN_SKIN=0.5|full"
   "tiny|clang++|clang|-O2|$TINY||full"
   "scalar|g++|gcc|-O2|-DDEM_PAIR_SIMD=0||full"
-  "sse2|g++|gcc|-O2|-DDEM_PAIR_AVX2=0||full"
   "gcc-fma|g++|gcc|-O2|-mfma -ffp-contract=fast||differ"
   "gcc-fast-math|g++|gcc|-O2|-ffast-math||differ"
 )
@@ -65,6 +64,9 @@ selected() {
 }
 
 GOLDEN=(host_tests/golden/paper_u5.txt:5 host_tests/golden/paper_u05.txt:0.5 host_tests/golden/paper_u005.txt:0.05)
+# The paper's experiments as the regime map reads eq (9) (friction_law rate_capped).
+RC_GOLDEN=(host_tests/golden/paper_rate_capped_u5.txt:5 host_tests/golden/paper_rate_capped_u05.txt:0.5
+           host_tests/golden/paper_rate_capped_u005.txt:0.05)
 # The fixed-point cases (number = DEM_NUMBER_FIXED): integer arithmetic, so every build,
 # the controls included, must reproduce them.
 FIXED_GOLDEN=(host_tests/golden/paper_fixed_u5.txt:5 host_tests/golden/paper_fixed_u05.txt:0.5
@@ -114,6 +116,12 @@ for c in "${CONFIGS[@]}"; do
       # shellcheck disable=SC2086
       env $runenv "$dir/c_example" "${g%%:*}" "${g##*:}" fixed >>"$log" 2>&1 || cex=FAIL
     done
+    for g in "${RC_GOLDEN[@]}"; do
+      # shellcheck disable=SC2086
+      env $runenv "$dir/c_example" "${g%%:*}" "${g##*:}" double rate_capped >>"$log" 2>&1 || cex=FAIL
+    done
+    # shellcheck disable=SC2086
+    env $runenv "$dir/c_example" host_tests/golden/paper_fixed_rate_capped_u005.txt 0.05 fixed rate_capped >>"$log" 2>&1 || cex=FAIL
     # demsim: the default run with every output file, byte for byte against the first build.
     cdir="$dir/cli"
     rm -rf "$cdir" && mkdir -p "$cdir"
@@ -130,7 +138,14 @@ for c in "${CONFIGS[@]}"; do
         density=0.3183098861837907 U=0.5 >"$cdir/other.csv" 2>>"$log" || echo "demsim other paths: failed" >>"$cdir/other.csv"
       # shellcheck disable=SC2086
       "$dir/demsim" run $keys integrator=euler shear_time=0.5 >"$cdir/euler.csv" 2>>"$log" || true
-      sum=$(cd "$cdir" && cat series.csv discs.csv stress.csv contacts.csv other.csv euler.csv | md5sum | cut -c1-32)
+      # The friction laws and drives beyond the paper's reading: the spring-slider (static
+      # and kinetic friction, spring, stress, glued belts) and the map's law at walls of
+      # their own material.
+      # shellcheck disable=SC2086
+      "$dir/demsim" run $keys exp=spring-slider shear_time=5 box0=28 box1=20 >"$cdir/slider.csv" 2>>"$log" || echo "slider: failed" >>"$cdir/slider.csv"
+      # shellcheck disable=SC2086
+      "$dir/demsim" run $keys friction_law=rate_capped ck_wall=0.7 cn_wall=2e4 U=0.5 >"$cdir/rc.csv" 2>>"$log" || echo "rc: failed" >>"$cdir/rc.csv"
+      sum=$(cd "$cdir" && cat series.csv discs.csv stress.csv contacts.csv other.csv euler.csv slider.csv rc.csv | md5sum | cut -c1-32)
       echo "demsim output md5 $sum" >>"$log"
       # Its state_hash column at the golden steps (the default run is the U = 5 case).
       awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "state_hash") c = i; next }

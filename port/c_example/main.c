@@ -7,7 +7,7 @@
  * or the numbers make no sense.
  *
  * With arguments, it then reproduces golden state hashes from C (README, "Determinism"):
- *   c_example GOLDEN_FILE U [double|fixed]
+ *   c_example GOLDEN_FILE U [double|fixed [coulomb|rate_capped]]
  * runs the paper's case with shear speed U (dem_default_params, seed 1; the default RSA;
  * dem_default_protocol_def with shear_speed U) in the number type given (default double;
  * fixed: DEM_NUMBER_FIXED) and compares dem_state_hash with every "step hash" line of
@@ -94,7 +94,7 @@ static int read_golden(const char* path, unsigned long long* steps, unsigned lon
 }
 
 /* The paper's case with shear speed U, hashed at the golden file's steps. */
-static int golden_check(const char* path, const char* speed, const char* number) {
+static int golden_check(const char* path, const char* speed, const char* number, const char* law) {
   static unsigned long long steps[MAX_GOLDEN], hashes[MAX_GOLDEN];
   dem_params params = dem_default_params();
   dem_rsa_def rsa = dem_default_rsa_def();
@@ -108,6 +108,8 @@ static int golden_check(const char* path, const char* speed, const char* number)
 
   if (strcmp(number, "fixed") == 0) params.number = DEM_NUMBER_FIXED;
   else if (strcmp(number, "double") != 0) return fail("the number type must be double or fixed");
+  if (strcmp(law, "rate_capped") == 0) params.disc.friction_law = DEM_FRICTION_RATE_CAPPED;
+  else if (strcmp(law, "coulomb") != 0) return fail("the friction law must be coulomb or rate_capped");
   proto.shear_speed = strtod(speed, &end);
   if (end == speed || *end != '\0') return fail("the shear speed U is not a number");
   if (env_double("DEM_GOLDEN_CELL_SIZE", 0.0, &params.cell_size) != 0) return 1;
@@ -143,12 +145,13 @@ static int experiment(void);
 
 int main(int argc, char** argv) {
   int rc;
-  if (argc != 1 && argc != 3 && argc != 4) {
-    fprintf(stderr, "usage: c_example [GOLDEN_FILE U [double|fixed]]\n");
+  if (argc != 1 && argc != 3 && argc != 4 && argc != 5) {
+    fprintf(stderr, "usage: c_example [GOLDEN_FILE U [double|fixed [coulomb|rate_capped]]]\n");
     return 2;
   }
   rc = experiment();
-  if (rc == 0 && argc >= 3) rc = golden_check(argv[1], argv[2], argc == 4 ? argv[3] : "double");
+  if (rc == 0 && argc >= 3)
+    rc = golden_check(argv[1], argv[2], argc >= 4 ? argv[3] : "double", argc == 5 ? argv[4] : "coulomb");
   return rc;
 }
 

@@ -1,7 +1,9 @@
 // analyze.cpp - `demsim analyze`: its keys, the order of the analysis, its CSV output.
 #include "analyze.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <string_view>
@@ -9,6 +11,7 @@
 #include "analyze_events.h"
 #include "analyze_input.h"
 #include "analyze_rate.h"
+#include "analyze_regime.h"
 #include "analyze_stats.h"
 #include "analyze_zones.h"
 #include "errors.h"
@@ -20,7 +23,11 @@ const char* const kAnalyzeSummaryHeader =
     "n_rows,t_start,t_end,duration,energy,mean_rate,median_rate,cv_rate,ref_rate,"
     "quiet_threshold,quiet_fraction,on_rate,off_rate,n_events,n_complete,"
     "event_time_fraction,event_energy_fraction,emin,n_b,b_value,b_error,b_error_shi_bolt,"
-    "beta,n_waits,mean_wait,std_wait,cv_wait,n_multizone,mean_hot_share";
+    "beta,n_waits,mean_wait,std_wait,cv_wait,n_multizone,mean_hot_share,"
+    "window_cv,n_quiet,mean_quiet,longest_quiet,wall_share,jam_time,"
+    "n_drops,mean_drop,max_drop,drop_beta,mean_recurrence,cv_recurrence";
+
+const char* const kAnalyzeDropsHeader = "drop,start,end,duration,mu_before,mu_after,size,recurrence";
 
 const char* const kAnalyzeEventsHeader =
     "event,start,end,duration,energy,excess,peak_rate,t_peak,truncated,n_blocks,"
@@ -35,6 +42,11 @@ struct Options {
   std::string contacts;     // "" : no contacts analysis
   std::string events_file;  // "" : no catalogue file
   bool print_events = false;  // output=events: the catalogue on stdout instead of the summary
+  bool print_drops = false;   // output=drops: the catalogue of mu drops
+  double window = 0.5;        // window_cv's windows
+  double drop_min = 0.005;    // smallest mu drop catalogued
+  double jam_speed = 0.01;    // jammed: max_speed below jam_speed x |U| ...
+  double jam_min = 2.0;       // ... to the end of the window, for at least jam_min
   RowSelection rows;
   RefRule ref = RefRule::Mean;
   double ref_fixed = 0.0;
@@ -92,12 +104,34 @@ const std::vector<AnalyzeKey>& analyze_keys() {
   static const std::vector<AnalyzeKey> keys = {
       {"contacts", "FILE", "contacts file of the same run: where each event dissipates",
        [](Options& o, std::string_view v) { return path_value(v, o.contacts); }},
-      {"output", "summary", "summary|events: one summary row, or one row per event",
+      {"output", "summary", "summary|events|drops: one summary row, one row per event, or per mu drop",
        [](Options& o, std::string_view v) -> std::string {
-         if (v != "summary" && v != "events") return "not summary or events";
+         if (v != "summary" && v != "events" && v != "drops") return "not summary, events or drops";
          o.print_events = v == "events";
+         o.print_drops = v == "drops";
          return "";
        }},
+      {"signal", "friction_rate", "friction_rate|kinetic_energy|mu|mu_top: the column of the quiet and event statistics",
+       [](Options& o, std::string_view v) -> std::string {
+         if (v != "friction_rate" && v != "kinetic_energy" && v != "mu" && v != "mu_top")
+           return "not friction_rate, kinetic_energy, mu or mu_top";
+         o.rows.signal = std::string(v);
+         return "";
+       }},
+      {"drop_signal", "mu", "mu|mu_top: the macroscopic friction whose drops are catalogued",
+       [](Options& o, std::string_view v) -> std::string {
+         if (v != "mu" && v != "mu_top") return "not mu or mu_top";
+         o.rows.drop_signal = std::string(v);
+         return "";
+       }},
+      {"drop_min", "0.005", "smallest drop of mu catalogued (from a peak to the lowest value before a rise of drop_min/2)",
+       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, false, o.drop_min); }},
+      {"window", "0.5", "window_cv: coefficient of variation of the signal over windows this long",
+       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, true, o.window); }},
+      {"jam_speed", "0.01", "jammed: max_speed below jam_speed x |U| (the sidecar's) to the end ...",
+       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, true, o.jam_speed); }},
+      {"jam_min", "2", "... for at least jam_min (jam_time: the start of that stretch)",
+       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, false, o.jam_min); }},
       {"events", "FILE", "also write the event catalogue (output=events columns) to FILE",
        [](Options& o, std::string_view v) { return path_value(v, o.events_file); }},
       {"phase", "shear", "shear|all: the rows of the shear phase only, or every row",
@@ -305,6 +339,27 @@ int execute_analyze(const std::vector<std::string>& args) {
     if (hot) mean_hot_share = share_sum / static_cast<double>(hot);
   }
 
+  // The regime statistics: windows, quiet stretches, the walls' share, a jam, mu drops.
+  const QuietStretches qs = quiet_stretches(iv, rs.quiet_threshold);
+  const double friction = (in.dd1 - in.dd0) + (in.dw1 - in.dw0);
+  const double wall_share = in.have_friction && friction > 0.0 ? (in.dw1 - in.dw0) / friction : nan();
+  const double u = sidecar_shear_speed(o.series);
+  const double jam = in.max_speed.size() == in.t.size() && std::isfinite(u) && u != 0.0
+                         ? jam_time(in.t, in.max_speed, o.jam_speed * std::fabs(u), o.jam_min)
+                         : nan();
+  std::vector<Drop> drops;
+  if (in.drop_signal.size() == in.t.size()) drops = mu_drops(in.t, in.drop_signal, o.drop_min, 0.5 * o.drop_min);
+  std::vector<double> drop_sizes, drop_starts;
+  double drop_sum = 0.0, drop_max = nan();
+  for (const Drop& d : drops) {
+    drop_sizes.push_back(d.size());
+    drop_starts.push_back(d.start);
+    drop_sum += d.size();
+    if (!(d.size() <= drop_max)) drop_max = d.size();
+  }
+  const BValue db = gr_bvalue(drop_sizes, o.drop_min > 0.0 ? o.drop_min : drop_sizes.empty() ? nan() : *std::min_element(drop_sizes.begin(), drop_sizes.end()));
+  const WaitStats dw = wait_stats(drop_starts);
+
   std::string summary = std::string(kAnalyzeSummaryHeader) + "\n";
   put(summary, in.n_rows);
   put(summary, rs.t_start);
@@ -335,11 +390,36 @@ int execute_analyze(const std::vector<std::string>& args) {
   put(summary, ws.cv);
   put(summary, n_multizone);
   put(summary, mean_hot_share);
+  put(summary, window_cv(iv, o.window));
+  put(summary, qs.n);
+  put(summary, qs.mean);
+  put(summary, qs.longest);
+  put(summary, wall_share);
+  put(summary, jam);
+  put(summary, drops.size());
+  put(summary, drops.empty() ? nan() : drop_sum / static_cast<double>(drops.size()));
+  put(summary, drop_max);
+  put(summary, db.beta);
+  put(summary, dw.mean);
+  put(summary, dw.cv);
   summary += '\n';
+  std::string drop_rows = std::string(kAnalyzeDropsHeader) + "\n";
+  for (size_t k = 0; k < drops.size(); ++k) {
+    const Drop& d = drops[k];
+    put(drop_rows, k);
+    put(drop_rows, d.start);
+    put(drop_rows, d.end);
+    put(drop_rows, d.duration());
+    put(drop_rows, d.mu_before);
+    put(drop_rows, d.mu_after);
+    put(drop_rows, d.size());
+    put(drop_rows, k ? d.start - drops[k - 1].start : nan());
+    drop_rows += '\n';
+  }
   const std::string catalogue = events_csv(events, o.contacts.empty() ? nullptr : &zones);
 
   if (!o.events_file.empty()) write_file(o.events_file, catalogue);
-  const std::string& text = o.print_events ? catalogue : summary;
+  const std::string& text = o.print_events ? catalogue : o.print_drops ? drop_rows : summary;
   if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0) {
     throw RunError(std::string("error writing stdout: ") + std::strerror(errno));
   }

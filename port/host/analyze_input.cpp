@@ -93,6 +93,13 @@ class Columns {
     what_ = what;
   }
   size_t count() const { return names_.size(); }
+  // The column's position, or count() when there is none.
+  size_t find(const std::string& name) const {
+    for (size_t k = 0; k < names_.size(); ++k) {
+      if (names_[k] == name) return k;
+    }
+    return names_.size();
+  }
   size_t index(const char* name) const {
     for (size_t k = 0; k < names_.size(); ++k) {
       if (names_[k] == name) return k;
@@ -136,9 +143,13 @@ SeriesInput read_series(const std::string& path, const RowSelection& sel) {
   LineReader in(path);
   const Columns cols(in, path, "a demsim time series");
   const size_t c_t = cols.index("t");
-  const size_t c_rate = cols.index("friction_rate");
+  const size_t c_rate = cols.index(sel.signal.c_str());
   const size_t c_phase = sel.shear_only ? cols.index("phase") : 0;
+  const size_t none = cols.count();
+  const size_t c_speed = cols.find("max_speed"), c_drop = cols.find(sel.drop_signal);
+  const size_t c_dd = cols.find("d_friction_dd"), c_dw = cols.find("d_friction_dw");
   SeriesInput s;
+  s.have_friction = c_dd != none && c_dw != none;
   std::vector<std::string_view> f;
   std::string_view line;
   bool have_prev = false, prev_selected = false, selection_ended = false;
@@ -147,7 +158,7 @@ SeriesInput read_series(const std::string& path, const RowSelection& sel) {
     split_fields(line, f);
     check_field_count(in, f, cols.count());
     const double t = real_field(in, f[c_t], "t");
-    const double rate = real_field(in, f[c_rate], "friction_rate");
+    const double rate = real_field(in, f[c_rate], sel.signal.c_str());
     if (have_prev && !(t > prev_t)) {
       throw UsageError(in.where() + "t does not increase (" + std::string(f[c_t]) + " after " +
                        format_double(prev_t) + ")");
@@ -162,6 +173,17 @@ SeriesInput read_series(const std::string& path, const RowSelection& sel) {
     if (selected) {
       if (prev_selected) s.intervals.push_back({prev_t, t, rate});
       ++s.n_rows;
+      s.t.push_back(t);
+      if (c_speed != none) s.max_speed.push_back(real_field(in, f[c_speed], "max_speed"));
+      if (c_drop != none) s.drop_signal.push_back(real_field(in, f[c_drop], sel.drop_signal.c_str()));
+      if (s.have_friction) {
+        s.dd1 = real_field(in, f[c_dd], "d_friction_dd");
+        s.dw1 = real_field(in, f[c_dw], "d_friction_dw");
+        if (s.n_rows == 1) {
+          s.dd0 = s.dd1;
+          s.dw0 = s.dw1;
+        }
+      }
     }
     have_prev = true;
     prev_selected = selected;
@@ -232,6 +254,23 @@ double sidecar_period_x(const std::string& series_path) {
     throw UsageError(path + ": periodic_x=1 without a valid box1 (give period_x=)");
   }
   return period;
+}
+
+double sidecar_shear_speed(const std::string& series_path) {
+  std::string text;
+  if (!read_whole_file(series_path + ".run", text).empty()) return nan();
+  size_t start = 0;
+  while (start < text.size()) {
+    size_t nl = text.find('\n', start);
+    if (nl == std::string::npos) nl = text.size();
+    const std::string_view line = trim(std::string_view(text).substr(start, nl - start));
+    if (line.substr(0, 2) == "U=") {
+      double u = 0.0;
+      if (!parse_real(line.substr(2), u)) return u;
+    }
+    start = nl + 1;
+  }
+  return nan();
 }
 
 }  // namespace analyze

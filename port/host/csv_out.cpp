@@ -106,7 +106,11 @@ uint64_t append_series_row(std::string& out, const dem_world* w, SeriesMemory& m
   field(out, L.d_viscous);
   field(out, L.e_residual);
   const double friction = L.d_friction_dd + L.d_friction_dw;
-  const double rate = mem.have_prev ? (friction - mem.friction) / (s.time - mem.t) : 0.0;
+  double rate = mem.have_prev ? (friction - mem.friction) / (s.time - mem.t) : 0.0;
+  // The ledger restarted since the previous row (a belt glued its discs, discs were
+  // changed): the rate since the restart.
+  const double start_t = s.step > 0 ? static_cast<double>(L.start_step) * (s.time / static_cast<double>(s.step)) : 0.0;
+  if (mem.have_prev && start_t > mem.t && s.time > start_t) rate = friction / (s.time - start_t);
   field(out, rate);
   field(out, L.e_initial);
   // Macroscopic friction: the box's shear over its normal stress (positive for U > 0),

@@ -3,7 +3,7 @@
 # (friction_rate / U) on the same logarithmic scale: the total, and its disc-disc part
 # (the rest is the sliding of discs on the walls; values below the axis are drawn on it). Called by figures.sh with:
 #   files="a.dat b.dat c.dat" (series.awk), speeds="5 0.5 0.05", durations="20 60 200",
-#   out="file.png"
+#   reading="the friction law's name (the subtitle)", out="file.png"
 if (!exists("term")) { term = "pngcairo" }
 set encoding utf8
 if (term eq "pngcairo") { set terminal pngcairo size 800,640 font "sans,9" } else { set terminal png size 800,640 font "sans,9" }
@@ -22,7 +22,7 @@ set ylabel "dissipation rate / U"
 set key top right horizontal font "sans,8" opaque
 set grid ytics lc rgb "#e0e0e0"
 set multiplot layout 3, 1 margins 0.09, 0.97, 0.07, 0.91 spacing 0, 0.07 \
-    title "Figs 5-7: friction dissipation rate per unit wall speed (friction\\_rate / U)\nsame scale for the three U; time from the start of shear" font "sans,10"
+    title sprintf("Figs 5-7: friction dissipation rate per unit wall speed (friction\\_rate / U), same scale for the three U\n%s; time from the start of shear", exists("reading") ? reading : "") font "sans,10"
 do for [k = 1:3] {
   f = word(files, k)
   set title sprintf("U = %s", word(speeds, k)) offset 0, -0.6

@@ -56,14 +56,18 @@ echo "figures: running the experiments"
 "$DEMSIM" run exp=paper-u5 series=u5.csv discs=u5.discs.csv stress=u5.stress.csv contacts=u5.contacts.csv
 "$DEMSIM" run exp=paper-u0.5 series=u0.5.csv
 "$DEMSIM" run exp=paper-u0.05 series=u0.05.csv contacts=u0.05.contacts.csv
-for r in u5 u0.5 u0.05; do
+# The sign reading of eq (9) (static = kinetic friction), for Figs 5-7 beside the map's.
+"$DEMSIM" run exp=paper-sign-u5 series=s5.csv
+"$DEMSIM" run exp=paper-sign-u0.5 series=s0.5.csv
+"$DEMSIM" run exp=paper-sign-u0.05 series=s0.05.csv contacts=s0.05.contacts.csv
+for r in u5 u0.5 u0.05 s5 s0.5 s0.05; do
   printf 'figures: demsim verify %s.csv: ' "$r"
   "$DEMSIM" verify "$r.csv"
 done
 
 # t0: the time shear started (the run ends shear_time after it); s0: its step.
 declare -A T0 S0 U DUR
-for r in u5 u0.5 u0.05; do
+for r in u5 u0.5 u0.05 s5 s0.5 s0.05; do
   U[$r]=$(key "$r.csv.run" U)
   DUR[$r]=$(key "$r.csv.run" shear_time)
   dt=$(key "$r.csv.run" dt)
@@ -94,7 +98,8 @@ gp fig3_stress.gp "frames='${frames# }'; chains='${chains# }'; labels='$labels';
 gp fig4_compression.gp "frames='frame_0.dat frame_10.dat'; labels='$(echo "$labels" | cut -d'|' -f1)|$(echo "$labels" | cut -d'|' -f3)'; box='$BOX'; U='${U[u5]}'; out='fig4_compression.png'"
 
 # ---- Figs 5-7: dissipation rate per unit U ------------------------------------------------
-gp fig5_7_dissipation.gp "files='u5.dat u0.5.dat u0.05.dat'; speeds='${U[u5]} ${U[u0.5]} ${U[u0.05]}'; durations='${DUR[u5]} ${DUR[u0.5]} ${DUR[u0.05]}'; out='fig5_7_dissipation.png'"
+gp fig5_7_dissipation.gp "files='u5.dat u0.5.dat u0.05.dat'; speeds='${U[u5]} ${U[u0.5]} ${U[u0.05]}'; durations='${DUR[u5]} ${DUR[u0.5]} ${DUR[u0.05]}'; reading='eq (9) as printed, capped at the Coulomb limit (friction\\_law=rate\\_capped: exp=paper-u*)'; out='fig5_7_dissipation.png'"
+gp fig5_7_dissipation.gp "files='s5.dat s0.5.dat s0.05.dat'; speeds='${U[s5]} ${U[s0.5]} ${U[s0.05]}'; durations='${DUR[s5]} ${DUR[s0.5]} ${DUR[s0.05]}'; reading='the sign reading of eq (9), static = kinetic friction (friction\\_law=coulomb: exp=paper-sign-u*)'; out='fig5_7_dissipation_sign.png'"
 
 # ---- Fig 8 (U = 5): displacements, velocity profile, corners ----------------------------------
 OE=$(key u5.csv.run output_every)
@@ -170,10 +175,45 @@ hnames=$(awk -v seeds="$POLY_SEEDS" '/^# intended/ { split($0, a, "mean radius "
 names="polydisperse (exp=poly-lognormal, $(wc -l <poly.radii) discs)|paper (exp=paper-u0.5, $(wc -l <mono.radii) unit discs)"
 gp fig_poly.gp "frame='poly_frame.dat'; chains='poly_chains.dat'; flabel='$flabel'; box='$PBOX'; hist='poly_hist.dat'; hnames='$hnames'; blocks='poly.blocks mono.blocks'; names='$names'; locks='${LOCK[poly]} ${LOCK[mono]}'; U='${U[poly]}'; duration='${DUR[poly]}'; bw='1'; out='fig_poly.png'"
 
+# ==== beyond the paper: the spring-slider (fig_slider.png) ====================================
+# exp=spring-slider: constant normal stress, spring drive, glued belts, static/kinetic
+# friction. (a) mu_top against time with the catalogued drops; (b) the distributions of
+# the drop sizes and of the friction-rate events' energies, N(> size).
+echo "figures: running the spring-slider experiment (exp=spring-slider)"
+"$DEMSIM" run exp=spring-slider series=slider.csv contacts=slider.contacts.csv
+printf 'figures: demsim verify slider.csv: '
+"$DEMSIM" verify slider.csv
+SL_FROM=40  # after the spring first loaded the packing (the first slip)
+SL_T0=$(awk -F, 'NR > 1 && $3 == "shear" { print $2; exit }' slider.csv)
+"$DEMSIM" analyze slider.csv drop_signal=mu_top drop_min=0.01 t_from="$(awk -v a="$SL_T0" -v b="$SL_FROM" 'BEGIN { printf "%.9g", a + b }')" \
+  output=drops >slider.drops.csv
+"$DEMSIM" analyze slider.csv drop_signal=mu_top drop_min=0.01 \
+  t_from="$(awk -v a="$SL_T0" -v b="$SL_FROM" 'BEGIN { printf "%.9g", a + b }')" events=slider.events.csv contacts=slider.contacts.csv >slider.summary.csv
+awk -F, -v t0="$SL_T0" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next } $c["phase"] == "shear" { print $2 - t0, $c["mu_top"], $c["friction_rate"], $c["wall_top_y"], $c["spring_stretch"] }' slider.csv >slider.dat
+awk -F, -v t0="$SL_T0" 'NR > 1 { print $2 - t0, $5, $6, $7 }' slider.drops.csv >slider_drops.dat
+# N(> size): drops (size = the fall of mu_top) and events (energy), ranked.
+awk -F, 'NR > 1 { print $7 }' slider.drops.csv | sort -g -r | awk '{ print $1, NR }' >slider_drop_ccdf.dat
+awk -F, 'NR > 1 && $9 == 0 { print $5 }' slider.events.csv | sort -g -r | awk '{ print $1, NR }' >slider_event_ccdf.dat
+gp fig_slider.gp "series='slider.dat'; drops='slider_drops.dat'; dccdf='slider_drop_ccdf.dat'; eccdf='slider_event_ccdf.dat'; from='$SL_FROM'; duration='$(key slider.csv.run shear_time)'; out='fig_slider.png'"
+
 # ---- the numbers -----------------------------------------------------------------------------
 {
   echo "# make figures: the numbers behind the figures (tools/figures/figures.sh)"
+  echo "Figs 5-7, friction_law=rate_capped (exp=paper-u*):"
   for r in u5 u0.5 u0.05; do awk -v U="${U[$r]}" -f "$HERE/summary_series.awk" "$r.dat"; done
+  echo "Figs 5-7, the sign reading (exp=paper-sign-u*):"
+  for r in s5 s0.5 s0.05; do awk -v U="${U[$r]}" -f "$HERE/summary_series.awk" "$r.dat"; done
+  for r in u5 u0.5 u0.05 s5 s0.5 s0.05; do
+    "$DEMSIM" analyze "$r.csv" | awk -F, -v r="$r" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+      { printf "demsim analyze %s.csv: quiet_fraction %.3f, window_cv %.2f, wall_share %.2f, mean_quiet %.2f s, longest_quiet %.2f s, n_events %d, jam_time %s\n",
+               r, $c["quiet_fraction"], $c["window_cv"], $c["wall_share"], $c["mean_quiet"], $c["longest_quiet"], $c["n_events"], $c["jam_time"] }'
+  done
+  echo "U = ${U[s0.05]}, sign reading, where the friction goes:"
+  awk -F, -v t0="${T0[s0.05]}" -f "$HERE/summary_contacts.awk" s0.05.contacts.csv
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    { printf "spring-slider (from %s s of shear): %d mu_top drops (>= 0.01), mean %.4f, largest %.4f, exponent of N(>drop) %.2f, mean recurrence %.2f s (cv %.2f); quiet_fraction %.3f, %d events, b %.2f +- %.2f, wall_share %s, multi-zone events %s, mean hot-contact share %.2f\n",
+             from, $c["n_drops"], $c["mean_drop"], $c["max_drop"], $c["drop_beta"], $c["mean_recurrence"], $c["cv_recurrence"],
+             $c["quiet_fraction"], $c["n_events"], $c["b_value"], $c["b_error"], $c["wall_share"], $c["n_multizone"], $c["mean_hot_share"] }' from="$SL_FROM" slider.summary.csv
   echo "Fig 8 (U = ${U[u5]}): mean vx/U by height (bin centre: mean vx/U, mean |vx|/U, mean |v|/U)"
   for a in 0 1.5; do
     printf '  from %s s:' "$a"
@@ -219,8 +259,8 @@ cat "$OUT/summary.txt"
 mv ./*.png "$OUT/"
 if [ -n "$DOCS" ]; then
   mkdir -p "$DOCS"
-  cp "$OUT"/fig3_stress.png "$OUT"/fig4_compression.png "$OUT"/fig5_7_dissipation.png \
-     "$OUT"/fig8_motion.png "$OUT"/energy_ledger.png "$OUT"/fig_poly.png "$DOCS/"
+  cp "$OUT"/fig3_stress.png "$OUT"/fig4_compression.png "$OUT"/fig5_7_dissipation.png "$OUT"/fig5_7_dissipation_sign.png \
+     "$OUT"/fig8_motion.png "$OUT"/energy_ledger.png "$OUT"/fig_poly.png "$OUT"/fig_slider.png "$DOCS/"
 fi
 echo "figures: $(cd "$OUT" && ls ./*.png | sed 's|^\./||' | tr '\n' ' ')in $OUT${DOCS:+ (copied to $DOCS)}"
 ls -l "$OUT"/*.png | awk '{ printf "  %s %d KB\n", $NF, ($5 + 512) / 1024 }'
