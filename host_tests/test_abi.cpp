@@ -59,7 +59,7 @@ TEST(Abi, DefaultsAreThePapersSet) {
 
 TEST(Abi, WorldSizeAndAlignment) {
   const size_t a = dem_world_align();
-  EXPECT_EQ(a, 8u);
+  EXPECT_EQ(a, 64u);  // a cache line; memory aligned to 8 is accepted (the next test)
   EXPECT_EQ(a & (a - 1), 0u);
   EXPECT_GT(dem_world_size(), 0u);
   EXPECT_LE(dem_world_size(), size_t(DEM_WORLD_BYTES));

@@ -488,7 +488,8 @@ const dem_param_info* dem_param_get(uint32_t k) {
 }
 
 size_t dem_world_size(void) { return kWorldBytes; }
-size_t dem_world_align(void) { return alignof(WorldD); }  // the same for every type (world.h)
+// Memory aligned to 8 (alignof the world) is accepted; 64 puts every Body on one cache line.
+size_t dem_world_align(void) { return 64; }
 
 dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem_world** out) {
   if (!mem || !out) return DEM_ERR_NULL;

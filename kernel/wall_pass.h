@@ -78,17 +78,16 @@ inline bool near_side_wall(const World<R>& w, const Body<R>& b) {
 
 // Only the discs the last rebuild found near a wall (neighbor.cpp) are visited, in
 // increasing id: every other disc has no wall contact and no wall history.
-template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction>
+template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kGlued>
 void wall_pass_t(World<R>& w, PassCounts<R>* pc) {
   const LawConst<R> c = law_const<R>(w.p.wall, w.p.dt);
   const R wl = w.walls[DEM_WALL_LEFT].pos, wr = w.walls[DEM_WALL_RIGHT].pos;
   const R wb = w.walls[DEM_WALL_BOTTOM].pos, wt = w.walls[DEM_WALL_TOP].pos;
-  const bool glued = any_glued(w);
   for (uint32_t q = 0, nq = w.n_near_wall; q < nq; ++q) {
     const uint32_t i = w.near_wall[q];
     const Body<R>& b = w.body[i];
     bool released = false;
-    if (glued && w.glued[i]) {
+    if (kGlued && w.glued[i]) {
       // A glued disc is part of its belt: no wall contact of its own. Near a side wall it
       // is released: once the room between it and the wall is less than the largest
       // disc's diameter (the belt would crush a disc there against the wall, or drive
@@ -125,7 +124,7 @@ void wall_pass_t(World<R>& w, PassCounts<R>* pc) {
         }
     }
     w.wall_mask[i] = mask;
-    if (released) {  // its wall contacts, frozen in the belt, now store energy of the discs
+    if (kGlued && released) {  // its wall contacts, frozen in the belt, now store energy of the discs
       for (int k = 0; k < kWalls; ++k) {
         if (!(mask & (1u << k))) continue;
         const R h = wall_overlap(b, k, w.walls[k].pos);
@@ -138,8 +137,14 @@ void wall_pass_t(World<R>& w, PassCounts<R>* pc) {
 // The coulomb law compiled alone (the default), or the material's law at run time.
 template <class R, bool kPeriodic, int kLaw, int kLever>
 void wall_pass(World<R>& w, PassCounts<R>* pc) {
-  if (w.p.wall.friction == DEM_FRICTION_COULOMB) wall_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb>(w, pc);
-  else wall_pass_t<R, kPeriodic, kLaw, kLever, kAnyLaw>(w, pc);
+  const bool coulomb = w.p.wall.friction == DEM_FRICTION_COULOMB;
+  if (any_glued(w)) {
+    if (coulomb) wall_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb, true>(w, pc);
+    else wall_pass_t<R, kPeriodic, kLaw, kLever, kAnyLaw, true>(w, pc);
+  } else {
+    if (coulomb) wall_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb, false>(w, pc);
+    else wall_pass_t<R, kPeriodic, kLaw, kLever, kAnyLaw, false>(w, pc);
+  }
 }
 
 }  // namespace

@@ -131,6 +131,13 @@ template <class R>
 struct World {
   uint64_t magic;               // kWorldMagic once initialised
   int32_t number;              // dem_number: first fields, same offset for every R
+  uint8_t head_pad[52];        // the per-disc arrays start at offset 64: in memory aligned
+                               // to dem_world_align() every Body is one cache line
+  // Per disc, the hot arrays of every pass (streamed by integrate and the finishing pass,
+  // gathered by the contact passes).
+  Body<R> body[kMaxDiscs];
+  Vec3<R> acc[kMaxDiscs];
+
   uint64_t epoch;              // bumped by every change (contact cursors check it)
   Params<R> p;
   dem_params def;              // the definition as given, returned by get_params
@@ -176,9 +183,7 @@ struct World {
   Ledger<R> ledger;
   Drive<R> drive;
 
-  // Per disc.
-  Body<R> body[kMaxDiscs];
-  Vec3<R> acc[kMaxDiscs];
+  // Per disc (body and acc above).
   R mass[kMaxDiscs], inertia[kMaxDiscs];
   R rsa_x[kMaxDiscs], rsa_y[kMaxDiscs];    // dem_fill_rsa's scratch (centres not yet added)
   R wall_fs[kMaxDiscs][kWalls];            // tangential history of disc-wall contacts
@@ -209,6 +214,9 @@ inline R disc_speed2(const Body<R>& b) {
 static_assert(sizeof(World<double>) <= DEM_WORLD_BYTES, "DEM_WORLD_BYTES formula too small");
 static_assert(sizeof(World<Fixed>) <= DEM_WORLD_BYTES, "DEM_WORLD_BYTES formula too small");
 static_assert(alignof(World<Fixed>) == alignof(World<double>), "one alignment for every number type");
+static_assert(offsetof(World<double>, body) == 64 && offsetof(World<Fixed>, body) == 64,
+              "the Body array starts on a cache line of 64-byte aligned memory");
+static_assert(sizeof(Body<double>) == 64 && sizeof(Vec3<double>) == 32, "a Body per cache line");
 static_assert(offsetof(World<Fixed>, number) == offsetof(World<double>, number),
               "magic and number at the same offsets: the ABI reads them before the type is known");
 

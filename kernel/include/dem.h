@@ -2,7 +2,7 @@
  *
  * Valid C99 and C++. This is the only header a program includes. The world lives in
  * memory the caller owns (dem_world_size() bytes, aligned to dem_world_align());
- * the kernel never allocates. Every call checks its arguments and returns a
+ * the kernel never allocates (memory aligned to 8 is accepted). Every call checks its arguments and returns a
  * dem_status; a call that returns an error has changed nothing.
  *
  * Conventions (see ../shared/MODEL.md): angles and angular velocities are
@@ -217,10 +217,18 @@ const dem_param_info* dem_param_get(uint32_t k);
 typedef struct dem_world dem_world; /* opaque; lives in caller memory */
 
 size_t dem_world_size(void);  /* bytes a world needs (<= DEM_WORLD_BYTES) */
-size_t dem_world_align(void); /* required alignment of that memory (8) */
+/* The alignment to allocate world memory with (64: each disc's hot data then sits in one
+ * cache line). Memory aligned to 8 is accepted too, at some cost in speed. */
+size_t dem_world_align(void);
 
-/* A static buffer type that fits a world: `static dem_world_storage mem;`. */
-typedef union dem_world_storage {
+#if defined(__GNUC__) || defined(__clang__)
+#define DEM_ALIGN_64 __attribute__((aligned(64)))
+#else
+#define DEM_ALIGN_64
+#endif
+
+/* A static buffer type that fits a world, aligned to 64: `static dem_world_storage mem;`. */
+typedef union DEM_ALIGN_64 dem_world_storage {
   unsigned char bytes[DEM_WORLD_BYTES];
   double align_double;
   uint64_t align_u64;
