@@ -13,6 +13,7 @@
 
 #include "../port/host/analyze_events.h"
 #include "../port/host/analyze_rate.h"
+#include "../port/host/analyze_regime.h"
 #include "../port/host/analyze_stats.h"
 #include "../port/host/analyze_zones.h"
 
@@ -336,3 +337,85 @@ TEST(AnalyzeZones, SingleLinkageCountsChainsAsOne) {
 }
 
 }  // namespace
+
+// ---- the regime statistics (analyze_regime.h) ----------------------------------------------
+
+namespace {
+std::vector<demsim::analyze::Interval> steps_of(const std::vector<double>& rates, double dt) {
+  std::vector<demsim::analyze::Interval> iv;
+  for (size_t k = 0; k < rates.size(); ++k) iv.push_back({k * dt, (k + 1) * dt, rates[k]});
+  return iv;
+}
+}  // namespace
+
+TEST(AnalyzeRegime, WindowCvOfAKnownSignal) {
+  using namespace demsim::analyze;
+  // 0.1 s intervals; windows of 0.5 s: means 1, 3, 1, 3 -> mean 2, population sd 1: cv 0.5.
+  std::vector<double> r;
+  for (int w = 0; w < 4; ++w)
+    for (int k = 0; k < 5; ++k) r.push_back(w % 2 ? 3.0 : 1.0);
+  EXPECT_NEAR(window_cv(steps_of(r, 0.1), 0.5), 0.5, 1e-12);
+  // A constant signal: 0; one window only: nan.
+  EXPECT_NEAR(window_cv(steps_of(std::vector<double>(20, 7.0), 0.1), 0.5), 0.0, 1e-12);
+  EXPECT_TRUE(std::isnan(window_cv(steps_of(std::vector<double>(5, 7.0), 0.1), 0.5)));
+  // Windows that cut intervals: 0.25 s windows over 0.1 s intervals of 1, 3, 1, 3, ...
+  std::vector<double> a;
+  for (int k = 0; k < 40; ++k) a.push_back(k % 2 ? 3.0 : 1.0);
+  const double cv = window_cv(steps_of(a, 0.1), 0.25);  // means 1.8, 2.2, 1.8, ...: cv 0.1
+  EXPECT_NEAR(cv, 0.1, 1e-9);
+}
+
+TEST(AnalyzeRegime, QuietStretchesCountMaximalRuns) {
+  using namespace demsim::analyze;
+  // quiet (<= 0.5): runs of 3, 1 and 2 intervals of 0.1 s.
+  const std::vector<double> r = {0, 0, 0, 9, 0, 9, 9, 0.5, 0.2, 9};
+  const QuietStretches q = quiet_stretches(steps_of(r, 0.1), 0.5);
+  EXPECT_EQ(q.n, 3u);
+  EXPECT_NEAR(q.mean, 0.2, 1e-12);
+  EXPECT_NEAR(q.longest, 0.3, 1e-12);
+  const QuietStretches none = quiet_stretches(steps_of({9, 9}, 0.1), 0.5);
+  EXPECT_EQ(none.n, 0u);
+  EXPECT_TRUE(std::isnan(none.mean));
+}
+
+TEST(AnalyzeRegime, JamTimeIsTheStartOfTheFinalStillStretch) {
+  using namespace demsim::analyze;
+  std::vector<double> t, v;
+  for (int k = 0; k <= 100; ++k) {
+    t.push_back(0.1 * k);
+    v.push_back(k < 40 ? 1.0 : k == 55 ? 0.5 : 1e-4);  // still from t = 5.6 on (a twitch at 5.5)
+  }
+  EXPECT_NEAR(jam_time(t, v, 1e-3, 2.0), 5.6, 1e-12);
+  EXPECT_TRUE(std::isnan(jam_time(t, v, 1e-3, 5.0)));  // 4.4 s still: shorter than asked
+  v.back() = 1.0;
+  EXPECT_TRUE(std::isnan(jam_time(t, v, 1e-3, 2.0)));  // moving at the end: no jam
+}
+
+TEST(AnalyzeRegime, MuDropsFromPeakToTroughWithHysteresis) {
+  using namespace demsim::analyze;
+  // A sawtooth: rises of 0.1 over 10 rows, then a drop of 0.08 over 3 rows, whose middle
+  // row rises by 0.002 (noise below the rebound of 0.005): one drop each, not two.
+  std::vector<double> t, mu;
+  double m = 0.2;
+  for (int c = 0; c < 5; ++c) {
+    for (int k = 0; k < 10; ++k) {
+      mu.push_back(m);
+      m += 0.01;
+    }
+    mu.push_back(m);
+    mu.push_back(m - 0.05);
+    mu.push_back(m - 0.048);
+    mu.push_back(m - 0.09);
+    m -= 0.09;
+  }
+  for (size_t k = 0; k < mu.size(); ++k) t.push_back(0.1 * k);
+  const std::vector<Drop> d = mu_drops(t, mu, 0.01, 0.005);
+  ASSERT_EQ(d.size(), 5u);
+  for (const Drop& x : d) {
+    EXPECT_NEAR(x.size(), 0.09, 1e-12);
+    EXPECT_NEAR(x.duration(), 0.3, 1e-12);
+  }
+  EXPECT_NEAR(d[1].start - d[0].start, 1.4, 1e-12);  // the recurrence
+  // Below min_drop: none.
+  EXPECT_TRUE(mu_drops(t, mu, 0.1, 0.005).empty());
+}

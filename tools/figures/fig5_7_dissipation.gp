@@ -25,7 +25,7 @@ set multiplot layout 3, 1 margins 0.09, 0.97, 0.07, 0.91 spacing 0, 0.07 \
     title sprintf("Figs 5-7: friction dissipation rate per unit wall speed (friction\\_rate / U), same scale for the three U\n%s; time from the start of shear", exists("reading") ? reading : "") font "sans,10"
 do for [k = 1:3] {
   f = word(files, k)
-  set title sprintf("U = %s", word(speeds, k)) offset 0, -0.6
+  set title sprintf("U = %s (the first %s s of shear)", word(speeds, k), word(durations, k)) offset 0, -0.6
   set xrange [0 : real(word(durations, k))]
   if (k == 3) { set xlabel "time since the start of shear" } else { unset xlabel }
   plot f using 1:($3 > ymin ? $3 : ymin) with lines lw 1 lc rgb "#d6604d" title "disc-disc contacts", \

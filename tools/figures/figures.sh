@@ -98,8 +98,8 @@ gp fig3_stress.gp "frames='${frames# }'; chains='${chains# }'; labels='$labels';
 gp fig4_compression.gp "frames='frame_0.dat frame_10.dat'; labels='$(echo "$labels" | cut -d'|' -f1)|$(echo "$labels" | cut -d'|' -f3)'; box='$BOX'; U='${U[u5]}'; out='fig4_compression.png'"
 
 # ---- Figs 5-7: dissipation rate per unit U ------------------------------------------------
-gp fig5_7_dissipation.gp "files='u5.dat u0.5.dat u0.05.dat'; speeds='${U[u5]} ${U[u0.5]} ${U[u0.05]}'; durations='${DUR[u5]} ${DUR[u0.5]} ${DUR[u0.05]}'; reading='eq (9) as printed, capped at the Coulomb limit (friction\\_law=rate\\_capped: exp=paper-u*)'; out='fig5_7_dissipation.png'"
-gp fig5_7_dissipation.gp "files='s5.dat s0.5.dat s0.05.dat'; speeds='${U[s5]} ${U[s0.5]} ${U[s0.05]}'; durations='${DUR[s5]} ${DUR[s0.5]} ${DUR[s0.05]}'; reading='the sign reading of eq (9), static = kinetic friction (friction\\_law=coulomb: exp=paper-sign-u*)'; out='fig5_7_dissipation_sign.png'"
+gp fig5_7_dissipation.gp "files='u5.dat u0.5.dat u0.05.dat'; speeds='${U[u5]} ${U[u0.5]} ${U[u0.05]}'; durations='${DUR[u5]} ${DUR[u0.5]} 20'; reading='eq (9) as printed, capped at the Coulomb limit (friction\\_law=rate\\_capped: exp=paper-u*)'; out='fig5_7_dissipation.png'"
+gp fig5_7_dissipation.gp "files='s5.dat s0.5.dat s0.05.dat'; speeds='${U[s5]} ${U[s0.5]} ${U[s0.05]}'; durations='${DUR[s5]} ${DUR[s0.5]} 20'; reading='the sign reading of eq (9), static = kinetic friction (friction\\_law=coulomb: exp=paper-sign-u*)'; out='fig5_7_dissipation_sign.png'"
 
 # ---- Fig 8 (U = 5): displacements, velocity profile, corners ----------------------------------
 OE=$(key u5.csv.run output_every)
