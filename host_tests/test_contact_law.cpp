@@ -1,4 +1,4 @@
-// test_contact_law.cpp - the normal and tangential contact law (MODEL.md eqs 4-9),
+// test_contact_law.cpp - the normal and tangential contact law (docs/model.md eqs 4-9),
 // disc-disc and disc-wall, one step at a time, against the formulas.
 //
 // Tolerances. The test recomputes the kernel's intermediate quantities from the same
@@ -168,7 +168,7 @@ TEST(ContactLaw, WallNormalForceAndWallReading) {
   }
 }
 
-// MODEL.md: a wall is a half-plane. A disc whose centre has crossed the wall line has
+// docs/model.md: a wall is a half-plane. A disc whose centre has crossed the wall line has
 // h > r and is pushed back inward (and the deep overlap is reported).
 TEST(ContactLaw, WallIsAHalfPlane) {
   dem_params p = undamped_params();
@@ -459,7 +459,7 @@ TEST(Coulomb, SpinningDiscDrivesItsNeighbourLikeAGear) {
   EXPECT_NEAR(cs[0].fs, -p.disc.cs * p.dt * 1.0 * 1.0, 8 * kEps * 10);
 }
 
-// ---- Rotation sign (MODEL.md) ------------------------------------------------------------------
+// ---- Rotation sign (docs/model.md) ------------------------------------------------------------------
 // A disc squeezed between the bottom wall moving +x at U and the top wall moving -x at U
 // must end up turning counter-clockwise at U/r with no sustained slip: with both contacts
 // stuck, zero slip at the bottom, (vx - U) + omega r = 0, and at the top,

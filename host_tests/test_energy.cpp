@@ -1,4 +1,4 @@
-// test_energy.cpp - the energy ledger (MODEL.md eq 23 and "Energy"; dem.h dem_ledger):
+// test_energy.cpp - the energy ledger (docs/model.md eq 23 and "Energy"; dem.h dem_ledger):
 // friction work of a disc dragged by a belt = Coulomb force x slip, per-contact
 // dissipation and its reset, non-negative plastic work, the elastic energy as the sum
 // over contacts (linear and Hertz), the energy balance of the paper's sheared packing
@@ -258,7 +258,7 @@ void check_balance(double U) {
 
 }  // namespace
 
-// MODEL.md "Energy": the residual is the integrator's error and must stay small: below 1%
+// docs/model.md "Energy": the residual is the integrator's error and must stay small: below 1%
 // of the wall work, at the end and at every step once the wall work is above the floor.
 TEST(EnergyBalance, PaperCaseUEquals5ResidualBelowOnePercent) { check_balance(5.0); }
 

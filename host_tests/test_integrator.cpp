@@ -1,4 +1,4 @@
-// test_integrator.cpp - the time integration cycle (MODEL.md "The cycle"), energy
+// test_integrator.cpp - the time integration cycle (docs/model.md "The cycle"), energy
 // behaviour of central difference vs the literal Euler scheme, wall motion, and the
 // conservation laws of collisions without walls or damping.
 #include <random>

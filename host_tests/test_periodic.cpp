@@ -1,4 +1,4 @@
-// test_periodic.cpp - periodic x (MODEL.md, "Periodic x"): no left/right walls, x kept in
+// test_periodic.cpp - periodic x (docs/model.md, "Periodic x"): no left/right walls, x kept in
 // [box_left, box_right), contacts across the seam.
 #include "test_world.h"
 

@@ -1,4 +1,4 @@
-// test_preparation.cpp - random sequential addition (MODEL.md experiment 1) and the
+// test_preparation.cpp - random sequential addition (docs/model.md experiment 1) and the
 // consolidation protocol (experiments 2-3: compact, rest, shear).
 #include <algorithm>
 #include <set>
@@ -54,7 +54,7 @@ void check_rsa_result(const dem_world* w, uint32_t first, const dem_rsa_def& def
 
 }  // namespace
 
-// MODEL.md: over 200 seeds the procedure gives 58.4 discs on average (sd 2.4). The mean
+// docs/model.md: over 200 seeds the procedure gives 58.4 discs on average (sd 2.4). The mean
 // of 50 seeds has a standard error 2.4/sqrt(50) = 0.34; [56, 61] is about +-7 of them.
 TEST(Rsa, FiftySeedsInThePapersBox) {
   TestWorld& tw = shared_world();

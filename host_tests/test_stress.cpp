@@ -1,4 +1,4 @@
-// test_stress.cpp - identities of the disc stresses (MODEL.md "Stress per disc, eqs
+// test_stress.cpp - identities of the disc stresses (docs/model.md "Stress per disc, eqs
 // (16)-(22)") in sheared and resting packings of the paper's box: the antisymmetric part
 // is the viscous torque, the global virial identity (exact with the contact lever, with
 // an overlap term with the radius lever), and the static mean disc stress = box stress.
@@ -30,7 +30,7 @@ std::vector<double> contact_term_magnitude(const dem_params& p, const std::vecto
   return m;
 }
 
-// The global virial identity of MODEL.md at the current state of w:
+// The global virial identity of docs/model.md at the current state of w:
 //   L = sum_j V_j sigma_j + sum_j (m_j a_j - f_v,j) (x) x_j + sum_j M_j,
 //   R = sum_w F_w (x) x_w  [+ sum_pairs F_i (x) (h n) when with_overlap_term],
 // with f_v = -cv v. Derivation: summing the definition over discs, sum_c F^c (x) x^c
@@ -86,7 +86,7 @@ Virial virial(const dem_world* w, bool with_overlap_term) {
 
 }  // namespace
 
-// MODEL.md: sigma_12 - sigma_21 = (viscous torque)/V = -cv_rot omega / V for every disc.
+// docs/model.md: sigma_12 - sigma_21 = (viscous torque)/V = -cv_rot omega / V for every disc.
 // From the definition: V (s12 - s21) = -(torque of the contact forces) - (M12 - M21)
 // = -tau_c + I alpha = tau_viscous. Checked for every disc at every one of 2000 shear
 // steps. Tolerance 1e-9 of the disc's stress scale (the magnitudes of its terms: sum_c

@@ -1,6 +1,6 @@
-// test_stress_energy.cpp - disc stresses (MODEL.md eqs 16-22), the box stress, and the
+// test_stress_energy.cpp - disc stresses (docs/model.md eqs 16-22), the box stress, and the
 // energy ledger (eq 23 and "Energy"), against the definitions in dem.h recomputed from
-// the contacts and disc states, and against the exact identities of MODEL.md.
+// the contacts and disc states, and against the exact identities of docs/model.md.
 #include "test_world.h"
 
 using namespace demtest;
@@ -85,7 +85,7 @@ void check_disc_stresses(const dem_world* w) {
         EXPECT_NEAR(g[a][b], t.t[a][b] / V, (16 * kEps * t.mag[a][b] + 1e-300) / V) << a << b;
         scale += t.mag[a][b] / V;
       }
-    // MODEL.md: sigma_12 - sigma_21 = (viscous torque) / V = -cv_rot omega / V.
+    // docs/model.md: sigma_12 - sigma_21 = (viscous torque) / V = -cv_rot omega / V.
     const double anti = -p.cv_rot * d.omega / V;
     EXPECT_NEAR(s.s12 - s.s21, anti, 32 * kEps * (scale + std::fabs(anti)));
     // Principal values of the symmetric part and the direction of p2.
@@ -187,7 +187,7 @@ TEST(Stress, BoxStressFollowsTheDefinition) {
   }
 }
 
-// MODEL.md: summed over all discs, with F_w the forces that walls exert on discs at the
+// docs/model.md: summed over all discs, with F_w the forces that walls exert on discs at the
 // contact points x_w,
 //   sum_j V_j sigma_j + sum_j (m_j a_j - f_v,j) (x) x_j + sum_j M_j = sum_w F_w (x) x_w
 // at every step to round-off. The pair terms cancel because both discs of a pair share

@@ -353,7 +353,7 @@ inline std::string diff(const Snapshot& a, const Snapshot& b, bool pair_bookkeep
 }
 
 // ---- Geometry helpers ---------------------------------------------------------------------
-// Unit normal from a disc toward a wall, and the tangent t = (-ny, nx) (MODEL.md).
+// Unit normal from a disc toward a wall, and the tangent t = (-ny, nx) (docs/model.md).
 inline void wall_normal(dem_wall k, double* nx, double* ny) {
   switch (k) {
     case DEM_WALL_LEFT: *nx = -1; *ny = 0; break;

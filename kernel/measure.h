@@ -1,5 +1,5 @@
 // measure.h - what is measured from the state, not needed to advance it: contact
-// geometry for readers, energies, disc and box stresses (MODEL.md eqs 16-23).
+// geometry for readers, energies, disc and box stresses (docs/model.md eqs 16-23).
 //
 // Everything here is recomputed from the stored state (positions, velocities, the
 // tangential histories and the touching flags of the last force pass), with the same

@@ -1,4 +1,4 @@
-// step.cpp - one step of MODEL.md: move (integrate.h), forces (pair_pass.h for the
+// step.cpp - one step of docs/model.md: move (integrate.h), forces (pair_pass.h for the
 // disc-disc contacts, wall_pass.h for the walls; the law itself is contact_law.h), then
 // the protocol's phase transitions; and when the near-pair list is rebuilt.
 //

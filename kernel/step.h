@@ -1,4 +1,4 @@
-// step.h - one cycle of MODEL.md: move (eqs 1-3), then forces (eqs 4-14), then the
+// step.h - one cycle of docs/model.md: move (eqs 1-3), then forces (eqs 4-14), then the
 // protocol's phase transitions.
 #ifndef DEM_STEP_H
 #define DEM_STEP_H

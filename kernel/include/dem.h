@@ -5,7 +5,7 @@
  * the kernel never allocates (memory aligned to 8 is accepted). Every call checks its arguments and returns a
  * dem_status; a call that returns an error has changed nothing.
  *
- * Conventions (see ../shared/MODEL.md): angles and angular velocities are
+ * Conventions (see docs/model.md): angles and angular velocities are
  * counter-clockwise positive; walls are half-planes; forces reported for a wall are
  * the forces the discs exert ON the wall (a load cell's reading).
  *
@@ -78,7 +78,7 @@ typedef enum dem_normal_law {
 /* Lever arm of the tangential force, used both for the torque and for the rotational
  * part of the slip increment (so that the contact's work is consistent). */
 typedef enum dem_lever {
-  DEM_LEVER_RADIUS = 0, /* r_i (MODEL.md, eq 7; LAMMPS gran/hooke/history) */
+  DEM_LEVER_RADIUS = 0, /* r_i (docs/model.md, eq 7; LAMMPS gran/hooke/history) */
   DEM_LEVER_CONTACT = 1 /* r_i - h/2: both discs use one contact point, so the pair
                            conserves angular momentum */
 } dem_lever;
@@ -291,7 +291,7 @@ dem_status dem_get_wall(const dem_world* w, dem_wall wall, dem_wall_state* out);
 dem_status dem_set_wall_velocity(dem_world* w, dem_wall wall, double ux, double uy);
 
 /* ---- Preparation ------------------------------------------------------------------- */
-/* Random sequential addition (MODEL.md, experiment 1): centres uniform in the current
+/* Random sequential addition (docs/model.md, experiment 1): centres uniform in the current
  * box; a throw is accepted when the disc overlaps no disc and no wall; stop after
  * max_failures consecutive failures or when max_discs discs were added. The accepted
  * discs are then numbered in space order (bands of height 2r from the bottom, left to
@@ -481,7 +481,7 @@ dem_status dem_contact_next(const dem_world* w, dem_contact_cursor* cursor, dem_
 /* Zero every contact's dissipation counter (e.g. after writing them out). */
 dem_status dem_reset_contact_dissipation(dem_world* w);
 
-/* ---- Stress (MODEL.md eqs 16-22) ------------------------------------------------------ */
+/* ---- Stress (docs/model.md eqs 16-22) ------------------------------------------------------ */
 /* Mean stress over a disc, tension positive:
  *   sigma_ik = (1/V) [ sum_c F_i^c (x_k^c - x_k) - M_ik ],   V = pi r^2,
  * with F^c the contact forces on the disc at its contact points x^c = x + lever n, and
@@ -503,7 +503,7 @@ dem_status dem_get_stresses(const dem_world* w, dem_stress* out, uint32_t count)
  * periodic world only bottom and top walls contribute (s11 then lacks the side walls). */
 dem_status dem_get_box_stress(const dem_world* w, double out[4]);
 
-/* ---- Energy ledger (MODEL.md eq 23 and "Energy") ------------------------------------ */
+/* ---- Energy ledger (docs/model.md eq 23 and "Energy") ------------------------------------ */
 /* Cumulative since the ledger started: at the first step, and again whenever discs are
  * added or changed (dem_add_disc, dem_set_disc, dem_move_disc, dem_fill_rsa), when it
  * restarts at zero.
