@@ -46,7 +46,7 @@ TEST(Abi, DefaultsAreThePapersSet) {
   EXPECT_EQ(r.m, 1.0);
   EXPECT_EQ(r.inertia, 0.0);
   EXPECT_EQ(r.max_failures, 1000u);
-  EXPECT_EQ(r.max_discs, uint32_t(DEM_MAX_DISCS));
+  EXPECT_EQ(r.max_discs, 0xffffffffu);  // no limit but the capacity
 
   dem_protocol_def q = dem_default_protocol_def();
   EXPECT_EQ(q.target_width, 14.0);
@@ -62,7 +62,7 @@ TEST(Abi, WorldSizeAndAlignment) {
   EXPECT_EQ(a, 64u);  // a cache line; memory aligned to 8 is accepted (the next test)
   EXPECT_EQ(a & (a - 1), 0u);
   EXPECT_GT(dem_world_size(), 0u);
-  EXPECT_LE(dem_world_size(), size_t(DEM_WORLD_BYTES));
+  EXPECT_EQ(dem_world_size(), size_t(DEM_WORLD_BYTES_DEFAULT));
   EXPECT_GE(alignof(dem_world_storage), a);
 }
 

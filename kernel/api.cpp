@@ -269,11 +269,34 @@ void reset_caches(World<R>& w) {
   }
 }
 
-// One size for every number type (dem_world_size), so a caller need not know the
-// type to provide the memory.
-constexpr size_t kWorldBytes = sizeof(WorldD) > sizeof(WorldF) ? sizeof(WorldD) : sizeof(WorldF);
-inline bool memory_fits(const void* mem, size_t bytes) {
-  return bytes >= kWorldBytes && reinterpret_cast<uintptr_t>(mem) % alignof(WorldD) == 0;
+// Capacities in range, and the block they need (the same for every number type: the
+// element sizes do not depend on R, so a caller need not know the type to provide the
+// memory). 0 when out of range.
+inline bool caps_in(const dem_capacities* c, Caps* out) {
+  if (!c) return false;
+  if (c->max_discs < 1 || c->max_discs > kCapLimit || c->max_pairs < 1 || c->max_pairs > kCapLimit ||
+      c->max_cells < 1 || c->max_cells > kCapLimit)
+    return false;
+  *out = Caps{c->max_discs, c->max_pairs, c->max_cells};
+  return true;
+}
+inline uint64_t caps_bytes(const Caps& c) {
+  return DEM_WORLD_BYTES(uint64_t(c.discs), uint64_t(c.pairs), uint64_t(c.cells));
+}
+inline dem_capacities default_caps() {
+  dem_capacities c;
+  c.max_discs = DEM_MAX_DISCS;
+  c.max_pairs = DEM_MAX_PAIRS;
+  c.max_cells = DEM_MAX_CELLS;
+  return c;
+}
+static_assert(uint64_t(DEM_MAX_DISCS) >= 1 && uint64_t(DEM_MAX_DISCS) <= kCapLimit && uint64_t(DEM_MAX_PAIRS) >= 1 &&
+                  uint64_t(DEM_MAX_PAIRS) <= kCapLimit && uint64_t(DEM_MAX_CELLS) >= 1 &&
+                  uint64_t(DEM_MAX_CELLS) <= kCapLimit,
+              "default capacities (dem_config.h) out of range");
+inline bool memory_fits(const void* mem, size_t bytes, const Caps& c) {
+  const uint64_t need = caps_bytes(c);
+  return need <= SIZE_MAX && bytes >= need && reinterpret_cast<uintptr_t>(mem) % alignof(WorldD) == 0;
 }
 
 // MXCSR's flush-to-zero (bit 15), denormals-are-zero (bit 6) and rounding control
@@ -332,8 +355,9 @@ void world_init(World<R>& w, const dem_params& def, const Params<R>& p) {
 }
 
 template <class R>
-dem_status init_as(void* mem, size_t bytes, const dem_params& def, dem_world** out, dem_refusal* why) {
-  if (!memory_fits(mem, bytes)) return DEM_ERR_BUFFER;
+dem_status init_as(void* mem, size_t bytes, const dem_params& def, const Caps& caps, dem_world** out,
+                   dem_refusal* why) {
+  if (!memory_fits(mem, bytes, caps)) return DEM_ERR_BUFFER;
   Params<R> p;
   const dem_status s = params_convert(def, &p, why);
   if (s != DEM_OK) return s;
@@ -346,20 +370,37 @@ dem_status init_as(void* mem, size_t bytes, const dem_params& def, dem_world** o
     return DEM_ERR_RANGE;
   }
   World<R>& w = *static_cast<World<R>*>(mem);
+  w.magic = 0;  // not a world until fully written
+  w.cap = caps;
+  w.bytes = world_layout(w, caps);
   world_init(w, def, p);
   *out = reinterpret_cast<dem_world*>(&w);
   return DEM_OK;
 }
 
 template <class R>
-dem_status load_as(void* mem, const uint8_t* in, size_t len, const dem_params& def, dem_world** out) {
+dem_status load_as(void* mem, size_t bytes, const uint8_t* in, size_t len, const dem_params& def, const Caps* want,
+                   dem_world** out) {
   Params<R> p;
   if (params_convert(def, &p, nullptr) != DEM_OK) return DEM_ERR_CORRUPT;  // checksummed, but not a definition of R
-  World<R>& w = *static_cast<World<R>*>(mem);
-  dem_status s = snapshot_read(w, in, len, false);  // checks everything, writes nothing
+  // Every check first, on a header of our own laid out for the capacities (the caller's
+  // memory is not touched): the snapshot's own capacities unless others were asked for.
+  World<R> scratch;
+  SnapshotCaps sc;
+  dem_status s = snapshot_caps_of<R>(in, len, &sc);
   if (s != DEM_OK) return s;
+  const Caps caps = want ? *want : sc.saved;
+  if (sc.needed.discs > caps.discs || sc.needed.pairs > caps.pairs) return DEM_ERR_CAPACITY;
+  if (!memory_fits(mem, bytes, caps)) return DEM_ERR_BUFFER;
+  scratch.cap = caps;
+  world_layout(scratch, caps);
+  s = snapshot_read(scratch, in, len, false);  // checks everything, writes nothing
+  if (s != DEM_OK) return s;
+  World<R>& w = *static_cast<World<R>*>(mem);
   w.magic = 0;
   w.number = enum_int(def.number);
+  w.cap = caps;
+  w.bytes = world_layout(w, caps);
   s = snapshot_read(w, in, len, true);
   if (s != DEM_OK) return s;  // cannot happen after the same pass succeeded
   w.p = p;
@@ -369,6 +410,28 @@ dem_status load_as(void* mem, const uint8_t* in, size_t len, const dem_params& d
   w.magic = kWorldMagic;
   *out = reinterpret_cast<dem_world*>(&w);
   return DEM_OK;
+}
+
+// The checks of a snapshot before its payload is read: header, definition, number type.
+dem_status snapshot_definition(const uint8_t* in, size_t len, dem_params* def) {
+  dem_status s = snapshot_header(in, len);
+  if (s != DEM_OK) return s;
+  s = snapshot_params(in, len, def);
+  if (s != DEM_OK) return s;
+  if (params_check(def, nullptr) != DEM_OK) return DEM_ERR_CORRUPT;  // a checksummed snapshot with a bad definition
+  if (static_cast<uint32_t>(enum_int(def->number)) != snapshot_number(in)) return DEM_ERR_CORRUPT;  // header and payload disagree
+  return DEM_OK;
+}
+
+dem_status snapshot_load_any(void* mem, size_t bytes, const Caps* want, const void* snap, size_t len,
+                             dem_world** out) {
+  if (!mem || !snap || !out) return DEM_ERR_NULL;
+  const uint8_t* in = static_cast<const uint8_t*>(snap);
+  dem_params def;
+  const dem_status s = snapshot_definition(in, len, &def);
+  if (s != DEM_OK) return s;
+  if (enum_int(def.number) == DEM_NUMBER_FIXED) return load_as<Fixed>(mem, bytes, in, len, def, want, out);
+  return load_as<double>(mem, bytes, in, len, def, want, out);
 }
 
 // A dem_rsa_def checked and converted (every size it can draw a valid disc).
@@ -430,7 +493,7 @@ const char* dem_status_str(dem_status s) {
     case DEM_ERR_NULL: return "a required pointer is null";
     case DEM_ERR_NOT_FINITE: return "a number is NaN or infinite";
     case DEM_ERR_RANGE: return "a value is outside its allowed range";
-    case DEM_ERR_CAPACITY: return "a compile-time capacity (DEM_MAX_DISCS, DEM_MAX_PAIRS) would be exceeded";
+    case DEM_ERR_CAPACITY: return "a capacity of the world (dem_capacities: discs, near pairs) would be exceeded";
     case DEM_ERR_BUFFER: return "the memory given is too small or misaligned";
     case DEM_ERR_NOT_WORLD: return "the pointer does not hold an initialised world";
     case DEM_ERR_INDEX: return "disc or wall index out of range";
@@ -487,16 +550,51 @@ const dem_param_info* dem_param_get(uint32_t k) {
   return k < n ? &rows[k].info : nullptr;
 }
 
-size_t dem_world_size(void) { return kWorldBytes; }
+dem_capacities dem_default_capacities(uint32_t max_discs) {
+  dem_capacities c;
+  c.max_discs = max_discs < 1 ? 1 : max_discs > kCapLimit ? kCapLimit : max_discs;
+  const uint64_t pairs = 6ull * c.max_discs, cells = 4ull * c.max_discs;
+  c.max_pairs = static_cast<uint32_t>(pairs > kCapLimit ? kCapLimit : pairs);
+  c.max_cells = static_cast<uint32_t>(cells < 64 ? 64 : cells > kCapLimit ? kCapLimit : cells);
+  return c;
+}
+
+size_t dem_world_bytes(const dem_capacities* caps) {
+  Caps c;
+  if (!caps_in(caps, &c)) return 0;
+  const uint64_t b = caps_bytes(c);
+  return b <= SIZE_MAX ? static_cast<size_t>(b) : 0;
+}
+
+size_t dem_world_size(void) {
+  const dem_capacities c = default_caps();
+  return dem_world_bytes(&c);
+}
 // Memory aligned to 8 (alignof the world) is accepted; 64 puts every Body on one cache line.
 size_t dem_world_align(void) { return 64; }
 
-dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem_world** out) {
-  if (!mem || !out) return DEM_ERR_NULL;
+dem_status dem_world_init_caps(void* mem, size_t bytes, const dem_params* params, const dem_capacities* caps,
+                               dem_world** out) {
+  if (!mem || !out || !caps) return DEM_ERR_NULL;
+  Caps c;
+  if (!caps_in(caps, &c)) return DEM_ERR_RANGE;
   const dem_status s = params_check(params, nullptr);
   if (s != DEM_OK) return s;
-  if (enum_int(params->number) == DEM_NUMBER_FIXED) return init_as<Fixed>(mem, bytes, *params, out, nullptr);
-  return init_as<double>(mem, bytes, *params, out, nullptr);
+  if (enum_int(params->number) == DEM_NUMBER_FIXED) return init_as<Fixed>(mem, bytes, *params, c, out, nullptr);
+  return init_as<double>(mem, bytes, *params, c, out, nullptr);
+}
+
+dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem_world** out) {
+  const dem_capacities c = default_caps();
+  return dem_world_init_caps(mem, bytes, params, &c, out);
+}
+
+dem_status dem_world_get_capacities(const dem_world* h, dem_capacities* out) {
+  return with_world(h, [&](const auto& w) {
+    if (!out) return DEM_ERR_NULL;
+    *out = dem_capacities{w.cap.discs, w.cap.pairs, w.cap.cells};
+    return DEM_OK;
+  });
 }
 
 dem_status dem_world_get_params(const dem_world* h, dem_params* out) {
@@ -529,7 +627,7 @@ dem_status dem_add_disc(dem_world* h, const dem_disc_def* def, uint32_t* out_id)
       w.refusal = why;
       return s;
     }
-    if (w.n >= kMaxDiscs) return DEM_ERR_CAPACITY;
+    if (w.n >= w.cap.discs) return DEM_ERR_CAPACITY;
     const uint32_t id = w.n;
     write_disc(w, id, d);
     w.n = id + 1;
@@ -644,7 +742,7 @@ dem_rsa_def dem_default_rsa_def(void) {
   d.m = 1.0;
   d.inertia = 0.0;
   d.max_failures = 1000;
-  d.max_discs = DEM_MAX_DISCS;
+  d.max_discs = 0xffffffffu;  // no limit but the world's capacity
   d.radii = nullptr;
   d.n_radii = 0;
   d.density = 0.0;
@@ -887,20 +985,29 @@ dem_status dem_snapshot_save(const dem_world* h, void* buf, size_t cap, size_t* 
 }
 
 dem_status dem_snapshot_load(void* mem, size_t bytes, const void* snap, size_t len, dem_world** out) {
-  if (!mem || !snap || !out) return DEM_ERR_NULL;
-  if (!memory_fits(mem, bytes)) return DEM_ERR_BUFFER;
+  return snapshot_load_any(mem, bytes, nullptr, snap, len, out);
+}
+
+dem_status dem_snapshot_load_caps(void* mem, size_t bytes, const dem_capacities* caps, const void* snap, size_t len,
+                                  dem_world** out) {
+  Caps c;
+  if (!caps) return DEM_ERR_NULL;
+  if (!caps_in(caps, &c)) return DEM_ERR_RANGE;
+  return snapshot_load_any(mem, bytes, &c, snap, len, out);
+}
+
+dem_status dem_snapshot_capacities(const void* snap, size_t len, dem_capacities* saved, dem_capacities* needed) {
+  if (!snap) return DEM_ERR_NULL;
   const uint8_t* in = static_cast<const uint8_t*>(snap);
-  dem_status s = snapshot_header(in, len);
-  if (s != DEM_OK) return s;
   dem_params def;
-  s = snapshot_params(in, len, &def);
+  dem_status s = snapshot_definition(in, len, &def);
   if (s != DEM_OK) return s;
-  s = params_check(&def, nullptr);
-  if (s != DEM_OK) return DEM_ERR_CORRUPT;  // a checksummed snapshot with a bad definition
-  const int number = enum_int(def.number);
-  if (static_cast<uint32_t>(number) != snapshot_number(in)) return DEM_ERR_CORRUPT;  // header and payload disagree
-  if (number == DEM_NUMBER_FIXED) return load_as<Fixed>(mem, in, len, def, out);
-  return load_as<double>(mem, in, len, def, out);
+  SnapshotCaps sc;
+  s = enum_int(def.number) == DEM_NUMBER_FIXED ? snapshot_caps_of<Fixed>(in, len, &sc) : snapshot_caps_of<double>(in, len, &sc);
+  if (s != DEM_OK) return s;
+  if (saved) *saved = dem_capacities{sc.saved.discs, sc.saved.pairs, sc.saved.cells};
+  if (needed) *needed = dem_capacities{sc.needed.discs, sc.needed.pairs, sc.needed.cells};
+  return DEM_OK;
 }
 
 dem_status dem_get_drive(const dem_world* h, dem_drive_state* out) {

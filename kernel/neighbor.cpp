@@ -48,7 +48,7 @@ bool make_grid(const World<R>& w, R cutoff, Grid<R>* g) {
       ncx = Num<R>::to_int(q) + 1;
     }
     ncy = Num<R>::to_int(ly / c) + 1;
-    if (ncx * ncy <= static_cast<int64_t>(kMaxCells) && ncx < 0x40000000 && ncy < 0x40000000) {
+    if (ncx * ncy <= static_cast<int64_t>(w.cap.cells) && ncx < 0x40000000 && ncy < 0x40000000) {
       g->ncx = static_cast<int32_t>(ncx);
       g->ncy = static_cast<int32_t>(ncy);
       break;
@@ -111,7 +111,7 @@ void carry_history(World<R>& w, uint8_t nb, uint32_t count) {
 // unsorted in `tmp` (the new buffer's force column, free until the history is carried),
 // then counting-sorted by i into `out` (the counts in cell_of, free once the cells are
 // sorted) and each row by j: the same list as the full stencil's, with half the
-// distance tests and none of its j > i tests. Returns false when kMaxPairs is exceeded.
+// distance tests and none of its j > i tests. Returns false when w.cap.pairs is exceeded.
 template <class R>
 bool half_stencil_pairs(World<R>& w, const Grid<R>& g, R skin, R period, R half, PairIJ* out, R* tmp_storage,
                         uint32_t* out_count) {
@@ -171,11 +171,11 @@ bool half_stencil_pairs(World<R>& w, const Grid<R>& g, R skin, R period, R half,
           return dx * dx + dy * dy < cut * cut;
         };
         auto scan = [&](uint32_t s0, uint32_t s1) -> bool {
-          if (s1 - s0 > kMaxPairs - count) {  // the capacity checked pair by pair
+          if (s1 - s0 > w.cap.pairs - count) {  // the capacity checked pair by pair
             for (uint32_t t = s0; t < s1; ++t) {
               const uint32_t b = cell_disc[t];
               if (near(b)) {
-                if (count >= kMaxPairs) return false;
+                if (count >= w.cap.pairs) return false;
                 const PairIJ pr{a < b ? a : b, a < b ? b : a};
                 __builtin_memcpy(tmp + sizeof(PairIJ) * count++, &pr, sizeof pr);
               }
@@ -278,7 +278,7 @@ dem_status rebuild_pairs(World<R>& w) {
     start[0] = 0;
 
     if (!per || g.ncx >= 3) {
-      if (!half_stencil_pairs(w, g, skin, period, half, out, w.pair_fs[nb], &count)) return DEM_ERR_CAPACITY;
+      if (!half_stencil_pairs(w, g, skin, period, half, out, w.pair_fs[nb].ptr(), &count)) return DEM_ERR_CAPACITY;
     } else {
       // A periodic grid 1 or 2 cells wide: each disc scans its whole 3x3 stencil for
       // j > i, its row built in place. The x offsets are reduced where the wrapped ones
@@ -305,7 +305,7 @@ dem_status rebuild_pairs(World<R>& w) {
         // are coin flips a predictor gets wrong half the time); else with the capacity
         // checked pair by pair.
         auto scan = [&](uint32_t s0, uint32_t s1) -> bool {
-          if (s1 - s0 <= kMaxPairs - count) {
+          if (s1 - s0 <= w.cap.pairs - count) {
             for (uint32_t s = s0; s < s1; ++s) {
               const uint32_t j = w.cell_disc[s];
               const Body<R>& bj = w.body[j];
@@ -328,7 +328,7 @@ dem_status rebuild_pairs(World<R>& w) {
             const R dy2 = bj.y - bi.y;
             const R cut = bi.r + bj.r + skin;
             if (dx * dx + dy2 * dy2 < cut * cut) {
-              if (count >= kMaxPairs) return false;
+              if (count >= w.cap.pairs) return false;
               out[count].i = i;
               out[count].j = j;
               ++count;

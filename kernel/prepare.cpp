@@ -66,7 +66,7 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
   for (;;) {
     const int64_t gx = per ? num_max<int64_t>(1, Num<R>::to_int(lx / c)) : Num<R>::to_int(lx / c) + 1;
     const int64_t gy = Num<R>::to_int(ly / c) + 1;
-    if (gx * gy <= static_cast<int64_t>(kMaxCells)) {
+    if (gx * gy <= static_cast<int64_t>(w.cap.cells)) {
       ncx = static_cast<int32_t>(gx);
       ncy = static_cast<int32_t>(gy);
       break;
@@ -146,7 +146,7 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
       ++failures;
       continue;
     }
-    if (n0 + added >= kMaxDiscs) return DEM_ERR_CAPACITY;  // nothing committed yet
+    if (n0 + added >= w.cap.discs) return DEM_ERR_CAPACITY;  // nothing committed yet
     const uint32_t id = n0 + added;
     w.rsa_x[id] = x;
     w.rsa_y[id] = y;
@@ -161,7 +161,7 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
   // This keeps neighbours close in memory; RSA acceptance order has no meaning.
   const R inv_band = Num<R>::from_int(1) / (r_new + r_new);
   int64_t nbands64 = Num<R>::to_int(ly * inv_band) + 1;
-  if (nbands64 > static_cast<int64_t>(kMaxCells)) nbands64 = kMaxCells;
+  if (nbands64 > static_cast<int64_t>(w.cap.cells)) nbands64 = w.cap.cells;
   const int32_t nbands = static_cast<int32_t>(nbands64);
   uint32_t* count = w.cell_start;  // nbands + 1 entries
   uint32_t* order = w.cell_of;     // order[k]: index (offset from n0) of the k-th disc

@@ -5,7 +5,9 @@
 //   8   version (1)           u32
 //   12  number type           u32 (dem_number)
 //   16  payload length L      u64
-//   24  payload               L bytes: the fields of visit_state in order; reals as
+//   24  payload               L bytes: the fields of visit_state in order (first the
+//                             saving world's capacities and the state's disc and pair
+//                             counts, visit_caps); reals as
 //                             their 64-bit patterns, u8/u32/i32/u64 at their widths
 //   24+L checksum             u64: state_hash64 of bytes [0, 24+L)
 // GCC 12 at -O3 with an AVX-512 target (-march=znver3/native) spends over 30 minutes
@@ -23,7 +25,8 @@ namespace dem {
 namespace {
 
 constexpr uint8_t kMagic[8] = {'D', 'E', 'M', 'S', 'N', 'A', 'P', '1'};
-// 2: the extension block of the definition (friction laws, wall material, vector level).
+// 2: the capacities and counts ahead, the extension blocks (friction laws, wall material,
+// vector level; the drives), where the halt happened.
 constexpr uint32_t kVersion = 2;
 constexpr uint64_t kHeader = 24, kTrailer = 8;
 
@@ -69,7 +72,8 @@ struct HashVisitor {
   void measure(R&) {}
   void cache_param(double&) {}
   void cache_i32(int32_t&) {}
-  void count(uint32_t& n, uint32_t) { h.word(n); }
+  void count(uint32_t& n, int) { h.word(n); }
+  void cache_u32(uint32_t&) {}
   void contact(uint32_t& i, uint32_t& j, uint32_t) {
     h.word(i);
     h.word(j);
@@ -92,7 +96,8 @@ struct SizeVisitor {
   void measure(R&) { bytes += 8; }
   void cache_param(double&) { bytes += 8; }
   void cache_i32(int32_t&) { bytes += 4; }
-  void count(uint32_t&, uint32_t) { bytes += 4; }
+  void count(uint32_t&, int) { bytes += 4; }
+  void cache_u32(uint32_t&) { bytes += 4; }
   void contact(uint32_t&, uint32_t&, uint32_t) { bytes += 8; }
 };
 
@@ -125,7 +130,8 @@ struct WriteVisitor {
   void measure(R& v) { put(real_bits(v), 8); }
   void cache_param(double& v) { put(f64_bits(v), 8); }
   void cache_i32(int32_t& v) { put(static_cast<uint32_t>(v), 4); }
-  void count(uint32_t& n, uint32_t) { put(n, 4); }
+  void count(uint32_t& n, int) { put(n, 4); }
+  void cache_u32(uint32_t& v) { put(v, 4); }
   void contact(uint32_t& i, uint32_t& j, uint32_t) {
     put(i, 4);
     put(j, 4);
@@ -183,9 +189,18 @@ struct ReadVisitor {
   void measure(R& v) { set(v, real_of(get(8))); }
   void cache_param(double& v) { f64(v); }
   void cache_i32(int32_t& v) { i32(v); }
-  void count(uint32_t& n, uint32_t max) {  // n is the caller's local
+  // The capacities of the target and the counts the payload announced at its start.
+  uint32_t cap[2] = {0xffffffffu, 0xffffffffu};
+  uint32_t ahead[5] = {0, 0, 0, 0, 0};
+  int n_ahead = 0;
+  void cache_u32(uint32_t& v) {  // the caller's local
+    v = static_cast<uint32_t>(get(4));
+    if (n_ahead < 5) ahead[n_ahead++] = v;
+  }
+  void count(uint32_t& n, int what) {  // n is the caller's local
     n = static_cast<uint32_t>(get(4));
-    if (n > max) fail(DEM_ERR_CAPACITY);
+    if (n_ahead == 5 && n != ahead[3 + what]) fail(DEM_ERR_CORRUPT);  // not the count announced
+    if (n > cap[what]) fail(DEM_ERR_CAPACITY);
   }
   void contact(uint32_t& i, uint32_t& j, uint32_t n) {
     const uint32_t a = static_cast<uint32_t>(get(4)), b = static_cast<uint32_t>(get(4));
@@ -250,13 +265,31 @@ uint32_t snapshot_number(const uint8_t* in) { return static_cast<uint32_t>(get_l
 
 dem_status snapshot_params(const uint8_t* in, uint64_t len, dem_params* out) {
   ReadVisitor<double> v{in + kHeader, in + len - kTrailer, true};
+  uint32_t c;
+  for (int k = 0; k < 5; ++k) v.cache_u32(c);
   visit_params(*out, v);  // out is the caller's local
   return v.status;
 }
 
 template <class R>
+dem_status snapshot_caps_of(const uint8_t* in, uint64_t len, SnapshotCaps* out) {
+  ReadVisitor<R> v{in + kHeader, in + len - kTrailer, false};
+  uint32_t c[5];
+  for (uint32_t& x : c) v.cache_u32(x);
+  if (v.status != DEM_OK) return v.status;
+  if (c[0] < 1 || c[0] > kCapLimit || c[1] < 1 || c[1] > kCapLimit || c[2] < 1 || c[2] > kCapLimit || c[3] > c[0] ||
+      c[4] > c[1])
+    return DEM_ERR_CORRUPT;
+  out->saved = Caps{c[0], c[1], c[2]};
+  out->needed = Caps{c[3] > 0 ? c[3] : 1, c[4] > 0 ? c[4] : 1, 1};
+  return DEM_OK;
+}
+
+template <class R>
 dem_status snapshot_read(World<R>& w, const uint8_t* in, uint64_t len, bool store) {
   ReadVisitor<R> v{in + kHeader, in + len - kTrailer, store};
+  v.cap[0] = w.cap.discs;
+  v.cap[1] = w.cap.pairs;
   visit_state(w, v);
   if (v.status == DEM_OK && v.p != v.end) return DEM_ERR_CORRUPT;  // bytes left over
   return v.status;
@@ -270,5 +303,7 @@ template uint64_t state_hash<Fixed>(const World<Fixed>&);
 template uint64_t snapshot_size<Fixed>(const World<Fixed>&);
 template void snapshot_write<Fixed>(const World<Fixed>&, uint8_t*, uint64_t);
 template dem_status snapshot_read<Fixed>(World<Fixed>&, const uint8_t*, uint64_t, bool);
+template dem_status snapshot_caps_of<double>(const uint8_t*, uint64_t, SnapshotCaps*);
+template dem_status snapshot_caps_of<Fixed>(const uint8_t*, uint64_t, SnapshotCaps*);
 
 }  // namespace dem

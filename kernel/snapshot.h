@@ -22,6 +22,14 @@ dem_status snapshot_header(const uint8_t* in, uint64_t len);
 // The number type the header names (after snapshot_header accepted it).
 uint32_t snapshot_number(const uint8_t* in);
 
+// The capacities of the world that saved a snapshot, and the least its state needs
+// (its discs and near pairs with history).
+struct SnapshotCaps {
+  Caps saved, needed;
+};
+template <class R>
+dem_status snapshot_caps_of(const uint8_t* in, uint64_t len, SnapshotCaps* out);
+
 // The definition stored in a snapshot whose header checked out.
 dem_status snapshot_params(const uint8_t* in, uint64_t len, dem_params* out);
 

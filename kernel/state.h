@@ -32,7 +32,10 @@ namespace dem {
 //   void measure(R&);                   // a measurement counter (not hashed)
 //   void cache_param(double&);          // a setting of the caches only (not hashed)
 //   void cache_i32(int32_t&);           // the same, an enum
-//   void count(uint32_t& n, uint32_t max);  // loaders check n <= max
+//   void count(uint32_t& n, int what);  // loaders check n against their target's
+//                                       // capacity (what 0: discs, 1: near pairs) and
+//                                       // the count announced at the payload's start
+//   void cache_u32(uint32_t&);          // a capacity or a count ahead (not hashed)
 //   void contact(uint32_t& i, uint32_t& j, uint32_t n);  // loaders check i < j < n, order
 //   bool ok() const;                    // false once the input was found invalid
 
@@ -136,12 +139,37 @@ void visit_params(dem_params& d, V& v) {
   DEM_PARAMS_TABLE(DEM_VISIT_ROW)
 }
 
+// The near pairs with state (see the file comment).
+template <class R>
+inline uint32_t pairs_with_state(const World<R>& w) {
+  uint32_t m = 0;
+  for (uint32_t k = 0; k < w.np; ++k) m += pair_has_state(w, k);
+  return m;
+}
+
+// The payload's start: the capacities of the world that saved it and the discs and
+// near pairs its state holds (a loader reads them before anything else: what memory
+// it needs). Not hashed: the hash does not depend on the capacities.
+template <class R, class V>
+void visit_caps(World<R>& w, V& v) {
+  uint32_t c[5] = {0, 0, 0, 0, 0};
+  if (!V::kLoads) {
+    c[0] = w.cap.discs;
+    c[1] = w.cap.pairs;
+    c[2] = w.cap.cells;
+    c[3] = w.n;
+    c[4] = pairs_with_state(w);
+  }
+  for (uint32_t& x : c) v.cache_u32(x);
+}
+
 template <class R, class V>
 void visit_state(World<R>& w, V& v) {
+  visit_caps(w, v);
   visit_params(w.def, v);
 
   uint32_t n = V::kLoads ? 0 : w.n;
-  v.count(n, kMaxDiscs);
+  v.count(n, 0);
   v.u64(w.step);
   for (int k = 0; k < 4; ++k) v.u64(w.rng.s[k]);
   v.real(w.r_bound);
@@ -241,10 +269,8 @@ void visit_state(World<R>& w, V& v) {
 
   // Contacts with history, in (i, j) order. A loader puts them in the current buffer
   // as the whole list (np = m); the next step's rebuild carries their history over.
-  uint32_t m = 0;
-  if (!V::kLoads)
-    for (uint32_t k = 0; k < w.np; ++k) m += pair_has_state(w, k);
-  v.count(m, kMaxPairs);
+  uint32_t m = V::kLoads ? 0 : pairs_with_state(w);
+  v.count(m, 1);
   const uint8_t buf = V::kLoads ? 0 : w.cur;  // a loader fills buffer 0
   uint32_t q_out = 0;
   for (uint32_t k = 0; (V::kLoads ? q_out < m : k < w.np) && v.ok(); ++k) {

@@ -1,8 +1,11 @@
-// world.h - the complete state of a world, in fixed arrays (private to the kernel).
+// world.h - the complete state of a world, in caller memory (private to the kernel).
 //
-// Everything a step reads or writes is here, nothing is global, and nothing points
-// into itself (buffers are selected by index), so a world is plain data: it can be
-// hashed field by field, snapshotted, or copied with memcpy.
+// A world is a header (the World struct) followed, in the same block, by its arrays,
+// sized by the capacities chosen at init (dem_capacities). Everything a step reads or
+// writes is there, nothing is global, and nothing points into itself: an array is
+// reached through an Arr, which holds its distance from the Arr itself, so a world is
+// plain data that can be hashed field by field, snapshotted, or copied with memcpy to
+// another address.
 //
 // Hot data is laid out for the passes of a step: what a contact reads of a disc, and
 // the inverse mass and inertia the finishing reads, in one 64-byte Body; the force
@@ -21,15 +24,31 @@
 
 namespace dem {
 
-constexpr uint64_t kWorldMagic = 0x444953434B524E31ull;  // "DISCKRN1"
-constexpr uint32_t kMaxDiscs = DEM_MAX_DISCS;
-constexpr uint32_t kMaxPairs = DEM_MAX_PAIRS;
-constexpr uint32_t kMaxCells = DEM_MAX_CELLS;
+constexpr uint64_t kWorldMagic = 0x444953434B524E32ull;  // "DISCKRN2"
 constexpr int kWalls = DEM_WALL_COUNT;
+// Capacities are below 2^31 (indices and counts are uint32, differences int64).
+constexpr uint32_t kCapLimit = 0x7fffffffu;
 
-static_assert(kMaxDiscs >= 1 && kMaxDiscs < 0x7fffffffu, "DEM_MAX_DISCS out of range");
-static_assert(kMaxPairs >= 1 && kMaxPairs < 0x7fffffffu, "DEM_MAX_PAIRS out of range");
-static_assert(kMaxCells >= 1 && kMaxCells < 0x7fffffffu, "DEM_MAX_CELLS out of range");
+// An array of the world's block: T elements at a distance from this member, so it
+// moves with the block (memcpy). Indexed like a built-in array; converts to a pointer.
+template <class T>
+struct Arr {
+  static constexpr uint64_t kElem = sizeof(T);
+  uint64_t off;  // from this member's own address to element 0
+  __attribute__((always_inline)) T* ptr() { return reinterpret_cast<T*>(reinterpret_cast<unsigned char*>(this) + off); }
+  __attribute__((always_inline)) const T* ptr() const {
+    return reinterpret_cast<const T*>(reinterpret_cast<const unsigned char*>(this) + off);
+  }
+  __attribute__((always_inline)) T& operator[](size_t i) { return ptr()[i]; }
+  __attribute__((always_inline)) const T& operator[](size_t i) const { return ptr()[i]; }
+  __attribute__((always_inline)) operator T*() { return ptr(); }
+  __attribute__((always_inline)) operator const T*() const { return ptr(); }
+};
+
+// The capacities of a world (dem_capacities, checked).
+struct Caps {
+  uint32_t discs, pairs, cells;
+};
 
 template <class R>
 struct Body {        // 64 bytes: one cache line, and indexing by a shift
@@ -131,36 +150,55 @@ template <class R>
 struct World {
   uint64_t magic;               // kWorldMagic once initialised
   int32_t number;              // dem_number: first fields, same offset for every R
-  uint8_t head_pad[52];        // the per-disc arrays start at offset 64: in memory aligned
-                               // to dem_world_align() every Body is one cache line
-  // Per disc, the hot arrays of every pass (streamed by integrate and the finishing pass,
-  // gathered by the contact passes).
-  Body<R> body[kMaxDiscs];
-  Vec3<R> acc[kMaxDiscs];
+  Caps cap;                    // the capacities the arrays were laid out for
+  uint64_t bytes;              // the block's size: this header and the arrays
 
-  uint64_t epoch;              // bumped by every change (contact cursors check it)
+  // ---- State: what the hash and the snapshots enumerate (state.h) --------------------
   Params<R> p;
   dem_params def;              // the definition as given, returned by get_params
-
   uint32_t n;                  // discs
   R r_bound;                   // >= every radius (raised on add/set, never lowered)
   uint64_t step;               // steps taken
   Rng rng;
   Wall<R> walls[kWalls];
-
-  // Protocol state machine.
-  Protocol<R> proto;
+  Protocol<R> proto;           // the protocol state machine
   int phase;                   // dem_phase
   uint64_t phase_start;        // step at which the phase began
-
-  // Near-pair list. Active buffer is pairs[cur]/pair_fs[cur]; the other one is
-  // written by a rebuild and swapped in only when the rebuild succeeds.
-  uint32_t np;
-  uint8_t cur;
-  uint8_t list_valid;          // 0: rebuild before the next step
   uint8_t any_unforced;        // some disc has unforced[i] = 1
-  uint8_t simd;                // vector level of the disc-disc pass (kSimd*; a cache,
-                               // resolved from def.simd and the processor, cpu.h)
+  uint32_t n_contacts, n_wall_contacts, n_sliding;  // results of the last force pass
+  uint32_t warnings;
+  uint64_t first_warning_step;
+  uint64_t warning_step[2];    // step each DEM_WARN_* bit (1 << k) was first raised
+  dem_status halted;           // DEM_OK, or the error that stopped the world
+  Halt<R> halt;                // where it stopped (DEM_ERR_TIMESTEP)
+  Ledger<R> ledger;
+  Drive<R> drive;
+  // Per disc: the hot data of every pass (what a contact reads of a disc, the inverse
+  // mass and inertia the finishing pass reads) in one 64-byte Body; the force
+  // accumulator (then the acceleration) and the angle, which integrate updates together,
+  // in one 32-byte Vec3: each pass over the discs streams two arrays.
+  Arr<Body<R>> body;
+  Arr<Vec3<R>> acc;
+  Arr<R> mass, inertia;
+  Arr<R[kWalls]> wall_fs;      // tangential history of disc-wall contacts
+  Arr<R[kWalls]> wall_diss;    // their plastic work (dem_contact.dissipation; not hashed)
+  Arr<uint8_t> wall_mask;      // bit k: touching wall k; bit 4+k: sliding on it
+  Arr<uint8_t> unforced;       // 1: a was set by add/set (0), not by a force pass
+  Arr<uint8_t> glued;          // 0 free; 1, 2: glued to the bottom, top belt
+  // Per near pair (double-buffered for the history merge at rebuild): the state is the
+  // pairs that touch or carry history; the rest of the list is a cache.
+  uint32_t np;
+  uint8_t cur;                 // the active buffer; a rebuild writes the other one and
+                               // swaps it in only when it succeeds
+  Arr<PairIJ> pairs[2];
+  Arr<R> pair_fs[2];           // tangential force on i along t, with memory
+  Arr<R> pair_diss[2];         // plastic work of the contact (dem_contact.dissipation)
+  Arr<uint8_t> pair_flags[2];  // kTouching | kSliding at the last force pass
+
+  // ---- Caches: derived from the state, rebuilt when stale; results never depend on them
+  uint64_t epoch;              // bumped by every change (contact cursors check it)
+  uint8_t list_valid;          // 0: rebuild the near-pair list before the next step
+  uint8_t simd;                // vector level of the disc-disc pass (kSimd*, cpu.h)
   R skin_used;                 // skin of the current list (>= p.skin)
   R rebuild_limit;             // rebuild before travel + next_move reaches this
   R travel;                    // >= every disc's displacement since the last rebuild: the
@@ -168,41 +206,59 @@ struct World {
   R next_move;                 // largest move of any disc in the coming step
   R wall_at_build[kWalls];     // wall positions at the last rebuild
   uint32_t n_near_wall;        // discs that may touch a wall before the next rebuild:
-  uint32_t near_wall[kMaxDiscs];  // their ids, increasing
+  Arr<uint32_t> near_wall;     // their ids, increasing
   uint64_t n_rebuilds;
-
-  // Results of the last force pass.
-  uint32_t n_contacts, n_wall_contacts, n_sliding;
   R max_speed2;                // max over discs of disc_speed2, last step of the rest phase
-  uint32_t warnings;
-  uint64_t first_warning_step;
-  uint64_t warning_step[2];    // step each DEM_WARN_* bit (1 << k) was first raised
-  dem_status halted;           // DEM_OK, or the error that stopped the world
-  Halt<R> halt;                // where it stopped (DEM_ERR_TIMESTEP)
-  dem_refusal refusal;         // the field the last refused call named (not state)
-  Ledger<R> ledger;
-  Drive<R> drive;
+  dem_refusal refusal;         // the field the last refused call named
 
-  // Per disc (body and acc above).
-  R mass[kMaxDiscs], inertia[kMaxDiscs];
-  R rsa_x[kMaxDiscs], rsa_y[kMaxDiscs];    // dem_fill_rsa's scratch (centres not yet added)
-  R wall_fs[kMaxDiscs][kWalls];            // tangential history of disc-wall contacts
-  R wall_diss[kMaxDiscs][kWalls];          // their plastic work (dem_contact.dissipation)
-  uint8_t wall_mask[kMaxDiscs];            // bit k: touching wall k; bit 4+k: sliding on it
-  uint8_t unforced[kMaxDiscs];             // 1: a was set by add/set (0), not by a force pass
-  uint8_t glued[kMaxDiscs];                // 0 free; 1, 2: glued to the bottom, top belt
-
-  // Per near pair (double-buffered for the history merge at rebuild).
-  PairIJ pairs[2][kMaxPairs];
-  R pair_fs[2][kMaxPairs];     // tangential force on i along t, with memory
-  R pair_diss[2][kMaxPairs];   // plastic work of the contact (dem_contact.dissipation)
-  uint8_t pair_flags[2][kMaxPairs];  // kTouching | kSliding at the last force pass
-
-  // Uniform grid scratch (rebuilt from positions; also used by dem_fill_rsa).
-  uint32_t cell_start[kMaxCells + 1];
-  uint32_t cell_disc[kMaxDiscs];
-  uint32_t cell_of[kMaxDiscs];
+  // ---- Scratch: written and read within one call ------------------------------------
+  Arr<R> rsa_x, rsa_y;         // dem_fill_rsa's centres not yet added
+  Arr<uint32_t> cell_start;    // the uniform grid (cells + 1), rebuilt from positions,
+  Arr<uint32_t> cell_disc;     // also used by dem_fill_rsa
+  Arr<uint32_t> cell_of;
 };
+
+// The arrays of a world of capacities c, in order, each at a 64-byte boundary of the
+// block (the block itself 64-aligned: dem_world_align()). The element sizes do not
+// depend on R (8-byte reals). World_arrays calls f(arr, count) for each.
+template <class R, class F>
+inline void world_arrays(World<R>& w, const Caps& c, F&& f) {
+  f(w.body, c.discs);
+  f(w.acc, c.discs);
+  f(w.mass, c.discs);
+  f(w.inertia, c.discs);
+  f(w.wall_fs, c.discs);
+  f(w.wall_diss, c.discs);
+  f(w.wall_mask, c.discs);
+  f(w.unforced, c.discs);
+  f(w.glued, c.discs);
+  for (int b = 0; b < 2; ++b) {
+    f(w.pairs[b], c.pairs);
+    f(w.pair_fs[b], c.pairs);
+    f(w.pair_diss[b], c.pairs);
+    f(w.pair_flags[b], c.pairs);
+  }
+  f(w.near_wall, c.discs);
+  f(w.rsa_x, c.discs);
+  f(w.rsa_y, c.discs);
+  f(w.cell_start, c.cells + 1);
+  f(w.cell_disc, c.discs);
+  f(w.cell_of, c.discs);
+}
+
+constexpr uint64_t round64(uint64_t v) { return (v + 63u) & ~uint64_t(63u); }
+
+// Lays the arrays of capacities c out after the header of w (their offsets into the Arr
+// members) and returns the block's size: the arithmetic of DEM_WORLD_BYTES.
+template <class R>
+inline uint64_t world_layout(World<R>& w, const Caps& c) {
+  uint64_t at = DEM_WORLD_HEADER_BYTES;
+  world_arrays(w, c, [&](auto& arr, uint64_t count) {
+    arr.off = at - static_cast<uint64_t>(reinterpret_cast<unsigned char*>(&arr) - reinterpret_cast<unsigned char*>(&w));
+    at = round64(at + count * arr.kElem);
+  });
+  return at;
+}
 
 // max(|v|^2, (omega r)^2): the rest criterion's measure of a disc's motion.
 template <class R>
@@ -211,11 +267,9 @@ inline R disc_speed2(const Body<R>& b) {
   return num_max(b.vx * b.vx + b.vy * b.vy, rw * rw);
 }
 
-static_assert(sizeof(World<double>) <= DEM_WORLD_BYTES, "DEM_WORLD_BYTES formula too small");
-static_assert(sizeof(World<Fixed>) <= DEM_WORLD_BYTES, "DEM_WORLD_BYTES formula too small");
+static_assert(sizeof(World<double>) <= DEM_WORLD_HEADER_BYTES && sizeof(World<Fixed>) <= DEM_WORLD_HEADER_BYTES,
+              "DEM_WORLD_HEADER_BYTES (dem_config.h) too small for the world's header");
 static_assert(alignof(World<Fixed>) == alignof(World<double>), "one alignment for every number type");
-static_assert(offsetof(World<double>, body) == 64 && offsetof(World<Fixed>, body) == 64,
-              "the Body array starts on a cache line of 64-byte aligned memory");
 static_assert(sizeof(Body<double>) == 64 && sizeof(Vec3<double>) == 32, "a Body per cache line");
 static_assert(offsetof(World<Fixed>, number) == offsetof(World<double>, number),
               "magic and number at the same offsets: the ABI reads them before the type is known");

@@ -39,7 +39,7 @@ typedef enum dem_status {
   DEM_ERR_NULL,         /* a required pointer is null */
   DEM_ERR_NOT_FINITE,   /* a number is NaN or infinite */
   DEM_ERR_RANGE,        /* a number or enum value is outside its allowed range */
-  DEM_ERR_CAPACITY,     /* a compile-time capacity (DEM_MAX_*) would be exceeded */
+  DEM_ERR_CAPACITY,     /* a capacity of the world (dem_capacities) would be exceeded */
   DEM_ERR_BUFFER,       /* caller memory too small or misaligned */
   DEM_ERR_NOT_WORLD,    /* the pointer does not hold an initialised world */
   DEM_ERR_INDEX,        /* disc or wall index out of range */
@@ -216,7 +216,23 @@ const dem_param_info* dem_param_get(uint32_t k);
 /* ---- World memory ------------------------------------------------------------------ */
 typedef struct dem_world dem_world; /* opaque; lives in caller memory */
 
-size_t dem_world_size(void);  /* bytes a world needs (<= DEM_WORLD_BYTES) */
+/* What a world can hold; its arrays are sized by it, and a full one refuses (nothing
+ * changed) with DEM_ERR_CAPACITY. None of them changes the results. */
+typedef struct dem_capacities {
+  uint32_t max_discs;  /* discs                                           [1, 2^31) */
+  uint32_t max_pairs;  /* near pairs (contacts and pairs within the skin)   [1, 2^31) */
+  uint32_t max_cells;  /* cells of the search grid (larger cells when short) [1, 2^31) */
+} dem_capacities;
+
+/* max_discs, 6 near pairs per disc (a dense packing uses about 3), 4 cells per disc (at
+ * least 64). */
+dem_capacities dem_default_capacities(uint32_t max_discs);
+
+/* Bytes a world of these capacities needs (DEM_WORLD_BYTES gives the same at compile
+ * time); 0 for capacities out of range (or a size that does not fit size_t). */
+size_t dem_world_bytes(const dem_capacities* caps);
+
+size_t dem_world_size(void);  /* dem_world_bytes of the default capacities (dem_config.h) */
 /* The alignment to allocate world memory with (64: each disc's hot data then sits in one
  * cache line). Memory aligned to 8 is accepted too, at some cost in speed. */
 size_t dem_world_align(void);
@@ -227,16 +243,25 @@ size_t dem_world_align(void);
 #define DEM_ALIGN_64
 #endif
 
-/* A static buffer type that fits a world, aligned to 64: `static dem_world_storage mem;`. */
+/* A static buffer type that fits a world of the default capacities, aligned to 64:
+ * `static dem_world_storage mem;`. For other capacities, a buffer of
+ * DEM_WORLD_BYTES(discs, pairs, cells) bytes: `static unsigned char mem[DEM_WORLD_BYTES(64,
+ * 384, 256)] DEM_ALIGN_64;`. */
 typedef union DEM_ALIGN_64 dem_world_storage {
-  unsigned char bytes[DEM_WORLD_BYTES];
+  unsigned char bytes[DEM_WORLD_BYTES_DEFAULT];
   double align_double;
   uint64_t align_u64;
 } dem_world_storage;
 
-/* Initialise a world in mem (bytes long). On success *out points into mem. */
+/* Initialise a world of the default capacities in mem (bytes long). On success *out
+ * points into mem. */
 dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem_world** out);
+/* The same with the capacities given (bytes >= dem_world_bytes(caps), else
+ * DEM_ERR_BUFFER; capacities out of range: DEM_ERR_RANGE). */
+dem_status dem_world_init_caps(void* mem, size_t bytes, const dem_params* params, const dem_capacities* caps,
+                               dem_world** out);
 dem_status dem_world_get_params(const dem_world* w, dem_params* out);
+dem_status dem_world_get_capacities(const dem_world* w, dem_capacities* out);
 
 /* ---- Discs ------------------------------------------------------------------------- */
 /* Every number must be finite and of magnitude below 1e150 (DEM_ERR_RANGE beyond). */
@@ -308,7 +333,8 @@ typedef struct dem_rsa_def {
   double r, m, inertia;   /* as in dem_disc_def (inertia 0: uniform disc); r unused
                              with a radius table */
   uint32_t max_failures;  /* 1000 (the paper)                    [>= 1] */
-  uint32_t max_discs;     /* stop after this many accepted discs (DEM_MAX_DISCS) */
+  uint32_t max_discs;     /* stop after this many accepted discs (default: no limit but
+                             the world's capacity; a fill beyond it is refused) */
   const double* radii;    /* NULL (one radius r), or a table of n_radii radii [> 0] */
   uint32_t n_radii;       /* entries of radii                    [>= 1 with a table] */
   double density;         /* 0: every disc has mass m; > 0: mass density pi r^2 [>= 0] */
@@ -545,11 +571,20 @@ dem_status dem_state_hash(const dem_world* w, uint64_t* out);
 dem_status dem_snapshot_size(const dem_world* w, size_t* out_bytes);
 /* Refused with DEM_ERR_BUFFER (nothing written) when cap < the size. */
 dem_status dem_snapshot_save(const dem_world* w, void* buf, size_t cap, size_t* out_written);
-/* A world in mem (as dem_world_init) from a snapshot of len bytes. Continuing from it
- * gives exactly the steps, hashes and outputs of the uninterrupted run. A truncated,
- * corrupted or wrong-version snapshot is refused (DEM_ERR_CORRUPT, DEM_ERR_VERSION; its
- * definition is checked like dem_world_init's) and mem is not written. */
+/* A world in mem (as dem_world_init_caps, with the capacities of the world that saved
+ * it: dem_snapshot_capacities; mem too small for them is DEM_ERR_BUFFER) from a snapshot
+ * of len bytes. Continuing from it gives exactly the steps, hashes and outputs of the
+ * uninterrupted run. A truncated, corrupted or wrong-version snapshot is refused
+ * (DEM_ERR_CORRUPT, DEM_ERR_VERSION; its definition is checked like dem_world_init's) and
+ * mem is not written. */
 dem_status dem_snapshot_load(void* mem, size_t bytes, const void* snap, size_t len, dem_world** out);
+/* The same into a world of other capacities: any that hold the snapshot's discs and
+ * near pairs with history (else DEM_ERR_CAPACITY, nothing written). */
+dem_status dem_snapshot_load_caps(void* mem, size_t bytes, const dem_capacities* caps, const void* snap, size_t len,
+                                  dem_world** out);
+/* The capacities of the world that saved the snapshot, and the least it needs (its discs
+ * and near pairs with history; cells 1): either may be null. */
+dem_status dem_snapshot_capacities(const void* snap, size_t len, dem_capacities* saved, dem_capacities* needed);
 
 /* DEM_WARN_FP_ENV's test, for the caller: 1 when the floating-point environment is the
  * one the determinism contract needs (no flush-to-zero, no denormals-are-zero,

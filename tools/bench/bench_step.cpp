@@ -144,7 +144,7 @@ void print_memory() {
                 "DEM_MAX_DISCS %u, DEM_MAX_PAIRS %u, DEM_MAX_CELLS %u; "
                 "whole world per disc slot %.1f bytes, per pair slot %.1f bytes",
                 dem_world_size(), human_bytes(size).c_str(),
-                (unsigned long long)DEM_WORLD_BYTES, dem_world_align(),
+                (unsigned long long)DEM_WORLD_BYTES_DEFAULT, dem_world_align(),
                 (unsigned)DEM_MAX_DISCS, (unsigned)DEM_MAX_PAIRS, (unsigned)DEM_MAX_CELLS,
                 size / DEM_MAX_DISCS, size / DEM_MAX_PAIRS);
   std::fprintf(stderr, "memory: %s\n", buf);
