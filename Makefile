@@ -42,9 +42,10 @@ BENCH_SRC := $(wildcard tools/bench/*.cpp)
 BENCH     := $(BUILD)/bench
 
 CEXAMPLE  := $(BUILD)/c_example
+CTINY     := $(BUILD)/c_tiny
 
 .PHONY: all run test check-freestanding c-example bench clean help deps compare-lammps
-all: $(LIB) $(DEMSIM) $(TESTS) $(CEXAMPLE)
+all: $(LIB) $(DEMSIM) $(TESTS) $(CEXAMPLE) $(CTINY)
 
 help:
 	@echo "make            build everything into $(BUILD)/"
@@ -95,6 +96,11 @@ $(CEXAMPLE): port/c_example/main.c kernel/include/dem.h kernel/include/dem_confi
 	@mkdir -p $(dir $@)
 	$(CC) $(C_FLAGS) port/c_example/main.c $(LIB) -lstdc++ -o $@
 
+# A 64-disc world in a static DEM_WORLD_BYTES buffer, from dem.h alone.
+$(CTINY): port/c_tiny/main.c kernel/include/dem.h kernel/include/dem_config.h $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(C_FLAGS) port/c_tiny/main.c $(LIB) -lstdc++ -o $@
+
 $(BENCH): $(BENCH_SRC) $(LIB) $(KERNEL_HDR)
 	@mkdir -p $(dir $@)
 	$(CXX) $(HOST_FLAGS) -Ikernel $(BENCH_SRC) $(LIB) -lbenchmark -pthread -o $@
@@ -113,15 +119,17 @@ check-freestanding: $(LIB)
 c-example: $(CEXAMPLE)
 	./$(CEXAMPLE)
 
-test: $(LIB) $(TESTS) $(CEXAMPLE) $(DEMSIM)
+test: $(LIB) $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM)
 	$(MAKE) --no-print-directory check-freestanding
 	$(MAKE) --no-print-directory test-suites
 
 # Every test of make test but the symbol check (make sanitize runs these too).
-test-suites: $(TESTS) $(CEXAMPLE) $(DEMSIM)
+test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM)
 	./$(CEXAMPLE) host_tests/golden/paper_u5.txt 5
 	./$(CEXAMPLE) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
 	./$(CEXAMPLE) host_tests/golden/paper_rate_capped_u005.txt 0.05 double rate_capped
+	./$(CTINY) host_tests/golden/paper_u5.txt 5
+	./$(CTINY) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
 	./$(TESTS) --gtest_brief=1
 	bash host_tests/cli_test.sh ./$(DEMSIM)
 	bash host_tests/cli_exp_test.sh ./$(DEMSIM)

@@ -159,12 +159,48 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
   // Number the new discs in space order: bands of height 2 r_max from the bottom, left
   // to right within a band (a counting sort on the band, then insertion sort on x).
   // This keeps neighbours close in memory; RSA acceptance order has no meaning.
+  // The order is (band, x, acceptance index); the grid's capacity only decides how it is
+  // computed: a counting sort on the bands when their counters fit the cell scratch,
+  // else a heapsort on the same total order (the same numbering either way).
   const R inv_band = Num<R>::from_int(1) / (r_new + r_new);
-  int64_t nbands64 = Num<R>::to_int(ly * inv_band) + 1;
-  if (nbands64 > static_cast<int64_t>(w.cap.cells)) nbands64 = w.cap.cells;
+  const int64_t nbands64 = Num<R>::to_int(ly * inv_band) + 1;
+  uint32_t* order = w.cell_of;  // order[k]: index (offset from n0) of the k-th disc
+  if (nbands64 > static_cast<int64_t>(w.cap.cells)) {
+    const int32_t nb = nbands64 > 0x7fffffff ? 0x7fffffff : static_cast<int32_t>(nbands64);
+    for (uint32_t k = 0; k < added; ++k) {
+      w.cell_disc[n0 + k] = static_cast<uint32_t>(rsa_cell(w.rsa_y[n0 + k], y0, inv_band, nb));
+      order[k] = k;
+    }
+    auto before = [&](uint32_t a, uint32_t b) {  // (band, x, index) of a < that of b
+      const uint32_t ba = w.cell_disc[n0 + a], bb = w.cell_disc[n0 + b];
+      if (ba != bb) return ba < bb;
+      const R xa = w.rsa_x[n0 + a], xb = w.rsa_x[n0 + b];
+      if (xa < xb) return true;
+      if (xb < xa) return false;
+      return a < b;
+    };
+    auto sift = [&](uint32_t root, uint32_t end) {
+      for (;;) {
+        uint32_t child = 2 * root + 1;
+        if (child >= end) return;
+        if (child + 1 < end && before(order[child], order[child + 1])) ++child;
+        if (!before(order[root], order[child])) return;
+        const uint32_t t = order[root];
+        order[root] = order[child];
+        order[child] = t;
+        root = child;
+      }
+    };
+    for (uint32_t k = added / 2; k-- > 0;) sift(k, added);
+    for (uint32_t end = added; end > 1; --end) {
+      const uint32_t t = order[0];
+      order[0] = order[end - 1];
+      order[end - 1] = t;
+      sift(0, end - 1);
+    }
+  } else {
   const int32_t nbands = static_cast<int32_t>(nbands64);
   uint32_t* count = w.cell_start;  // nbands + 1 entries
-  uint32_t* order = w.cell_of;     // order[k]: index (offset from n0) of the k-th disc
   for (int32_t b = 0; b <= nbands; ++b) count[b] = 0;
   for (uint32_t k = 0; k < added; ++k) {
     const int32_t b = rsa_cell(w.rsa_y[n0 + k], y0, inv_band, nbands);
@@ -187,6 +223,7 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
       order[q] = key;
     }
     lo = hi;
+  }
   }
 
   // Commit (every scratch value is read before disc_init overwrites mass[]).
