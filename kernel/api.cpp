@@ -228,7 +228,7 @@ void write_disc(World<R>& w, uint32_t id, const DiscIn<R>& d) {
   w.acc[id].theta = d.theta;
   w.body[id].vx = d.vx;
   w.body[id].vy = d.vy;
-  w.body[id].w = d.omega;
+  w.body[id].omega = d.omega;
   w.list_valid = 0;
   w.ledger.started = 0;
   ++w.epoch;
@@ -694,7 +694,7 @@ dem_status dem_get_disc(const dem_world* h, uint32_t id, dem_disc_state* out) {
     out->theta = to_d(w.acc[id].theta);
     out->vx = to_d(b.vx);
     out->vy = to_d(b.vy);
-    out->omega = to_d(b.w);
+    out->omega = to_d(b.omega);
     out->ax = to_d(w.acc[id].x);
     out->ay = to_d(w.acc[id].y);
     out->alpha = to_d(w.acc[id].z);

@@ -45,7 +45,7 @@ void integrate(World<R>& w) {
         const Wall<R>& wall = w.walls[w.glued[i] == 1 ? DEM_WALL_BOTTOM : DEM_WALL_TOP];
         b.vx = wall.ux;
         b.vy = wall.uy;
-        b.w = R(0);
+        b.omega = R(0);
         acc[i] = Vec3<R>{R(0), R(0), R(0), acc[i].theta};
         if constexpr (kUnforced) w.unforced[i] = 0;
         b.x += b.vx * dt;
@@ -56,7 +56,7 @@ void integrate(World<R>& w) {
     }
     const Vec3<R> a = acc[i];
     R theta = a.theta;
-    const R vx0 = b.vx, vy0 = b.vy, w0 = b.w;
+    const R vx0 = b.vx, vy0 = b.vy, w0 = b.omega;
     R mx, my;
 #if DEM_PAIR_SIMD
     if constexpr (Num<R>::kFloatingPoint && kLanes) {  // (x, y) in two lanes: the same operations
@@ -65,21 +65,21 @@ void integrate(World<R>& w) {
       v2d v, m;
       if constexpr (kEuler) {
         m = v0 * dtv;
-        theta += b.w * dt;
+        theta += b.omega * dt;
         v = v0 + axy * dtv;
-        b.w += a.z * dt;
+        b.omega += a.z * dt;
       } else {
         v = v0 + axy * dtv;
-        b.w += a.z * dt;
+        b.omega += a.z * dt;
         m = v * dtv;
-        theta += b.w * dt;
+        theta += b.omega * dt;
       }
       acc[i] = Vec3<R>{R(0), R(0), R(0), theta};  // x, y, z: the force accumulator of step 2
       store2(&b.vx, v);
       if (!kUnforced || !w.unforced[i]) {
         const v2d t = v0 * (v0 + v);
         lin = lin + (t[0] + t[1]);
-        rot = rot + w0 * (w0 + b.w);
+        rot = rot + w0 * (w0 + b.omega);
       }
       if constexpr (kUnforced) w.unforced[i] = 0;
       store2(&b.x, load2(&b.x) + m);
@@ -90,22 +90,22 @@ void integrate(World<R>& w) {
     if constexpr (kEuler) {  // eq (2) as printed: positions move with the old velocity
       mx = b.vx * dt;
       my = b.vy * dt;
-      theta += b.w * dt;
+      theta += b.omega * dt;
       b.vx += a.x * dt;
       b.vy += a.y * dt;
-      b.w += a.z * dt;
+      b.omega += a.z * dt;
     } else {                 // central difference: v at half steps, x moves with the new v
       b.vx += a.x * dt;
       b.vy += a.y * dt;
-      b.w += a.z * dt;
+      b.omega += a.z * dt;
       mx = b.vx * dt;
       my = b.vy * dt;
-      theta += b.w * dt;
+      theta += b.omega * dt;
     }
     acc[i] = Vec3<R>{R(0), R(0), R(0), theta};  // x, y, z: the force accumulator of step 2
     if (!kUnforced || !w.unforced[i]) {  // a disc added since the last force pass had no
       lin = lin + (vx0 * (vx0 + b.vx) + vy0 * (vy0 + b.vy));  // viscous force in its a
-      rot = rot + w0 * (w0 + b.w);
+      rot = rot + w0 * (w0 + b.omega);
     }
     if constexpr (kUnforced) w.unforced[i] = 0;
     b.x += mx;
@@ -165,7 +165,7 @@ bool finish_pass(World<R>& w) {
     if constexpr (Num<R>::kFloatingPoint && kLanes) {  // (x, y) in two lanes: the same operations
       const v2d vxy = load2(&b.vx);
       const v2d axy = (load2(&a.x) - v2d{cv, cv} * vxy) * v2d{b.inv_mass, b.inv_mass};
-      a.z = (a.z - cvr * b.w) * b.inv_inertia;
+      a.z = (a.z - cvr * b.omega) * b.inv_inertia;
       store2(&a.x, axy);
       const v2d dtv = v2d{dt, dt};
       v2d m;
@@ -173,7 +173,7 @@ bool finish_pass(World<R>& w) {
       else m = (vxy + axy * dtv) * dtv;
       const v2d q = m * m;
       const R p2 = q[0] + q[1];
-      ok &= static_cast<int>(p2 < huge) & static_cast<int>(Num<R>::abs(b.w) < huge);
+      ok &= static_cast<int>(p2 < huge) & static_cast<int>(Num<R>::abs(b.omega) < huge);
       pred = num_max(pred, p2);
       if constexpr (kRest) speed2 = num_max(speed2, disc_speed2(b));
       continue;
@@ -181,7 +181,7 @@ bool finish_pass(World<R>& w) {
 #endif
     const R fx = a.x - cv * b.vx;
     const R fy = a.y - cv * b.vy;
-    const R tq = a.z - cvr * b.w;
+    const R tq = a.z - cvr * b.omega;
     a.x = fx * b.inv_mass;
     a.y = fy * b.inv_mass;
     a.z = tq * b.inv_inertia;
@@ -195,7 +195,7 @@ bool finish_pass(World<R>& w) {
     }
     const R p2 = mx * mx + my * my;
     // NaN and infinities fail the bounds (p2 carries v and a; a.z reaches w next step).
-    ok &= static_cast<int>(p2 < huge) & static_cast<int>(Num<R>::abs(b.w) < huge);
+    ok &= static_cast<int>(p2 < huge) & static_cast<int>(Num<R>::abs(b.omega) < huge);
     pred = num_max(pred, p2);
     if constexpr (kRest) speed2 = num_max(speed2, disc_speed2(b));
   }

@@ -82,7 +82,7 @@ R kinetic_energy(const World<R>& w) {
   for (uint32_t i = 0; i < w.n; ++i) {
     if (w.glued[i]) continue;  // glued discs are part of their belt
     const Body<R>& b = w.body[i];
-    ke = ke + half * w.mass[i] * (b.vx * b.vx + b.vy * b.vy) + half * w.inertia[i] * (b.w * b.w);
+    ke = ke + half * w.mass[i] * (b.vx * b.vx + b.vy * b.vy) + half * w.inertia[i] * (b.omega * b.omega);
   }
   return ke;
 }
@@ -152,7 +152,7 @@ void disc_stresses(const World<R>& w, dem_stress* out) {
       s.s22 += Num<R>::to_double(sw[3]);
     }
     // Inertial term M = (I/2) [[-omega^2, -alpha], [alpha, -omega^2]], subtracted.
-    const double r = Num<R>::to_double(w.body[i].r), om = Num<R>::to_double(w.body[i].w);
+    const double r = Num<R>::to_double(w.body[i].r), om = Num<R>::to_double(w.body[i].omega);
     const double al = Num<R>::to_double(w.acc[i].z), hI = 0.5 * Num<R>::to_double(w.inertia[i]);
     const double inv_v = 1.0 / (pi * r * r);
     s.s11 = (s.s11 + hI * om * om) * inv_v;

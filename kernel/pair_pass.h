@@ -119,7 +119,7 @@ struct PairPass {
       inv_ij = T::make([&](int l) { return b(l).inv_inertia; });
     }
     const LawOut<L> o = contact_law<L, kLaw, kLever, kFriction, true>(
-        cl, h, vt_lin, T::make([&](int l) { return a(l).w; }), ar, T::make([&](int l) { return b(l).w; }), br,
+        cl, h, vt_lin, T::make([&](int l) { return a(l).omega; }), ar, T::make([&](int l) { return b(l).omega; }), br,
         T::load(pfs + k), was_sliding, inv_m, inv_ii, inv_ij);
     if constexpr (kFriction != kCoulomb) acc.stiff = T::or_(acc.stiff, T::and_(o.stiff, touch));
     // Force on j: fn n - fs t; on i the opposite, -fn n + fs t.

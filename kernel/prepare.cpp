@@ -31,7 +31,7 @@ void disc_init(World<R>& w, uint32_t i, R x, R y, R r, R m, R inertia) {
   b.y = y;
   b.vx = R(0);
   b.vy = R(0);
-  b.w = R(0);
+  b.omega = R(0);
   b.r = r;
   b.inv_mass = Num<R>::from_int(1) / m;
   b.inv_inertia = Num<R>::from_int(1) / inertia;

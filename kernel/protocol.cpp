@@ -43,7 +43,7 @@ void glue_discs(World<R>& w) {
     Body<R>& b = w.body[i];
     b.vx = wall.ux;
     b.vy = wall.uy;
-    b.w = R(0);
+    b.omega = R(0);
     w.acc[i].x = w.acc[i].y = w.acc[i].z = R(0);
   }
   if (any_glued(w)) w.ledger.started = 0;

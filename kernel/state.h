@@ -250,7 +250,7 @@ void visit_state(World<R>& w, V& v) {
     v.real(b.y);
     v.real(b.vx);
     v.real(b.vy);
-    v.real(b.w);
+    v.real(b.omega);
     v.real(b.r);
     v.real(w.acc[i].x);
     v.real(w.acc[i].y);

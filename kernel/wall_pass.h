@@ -36,7 +36,7 @@ __attribute__((always_inline)) inline void wall_contact(World<R>& w, const LawCo
     inv_m = b.inv_mass;
     inv_i = b.inv_inertia;
   }
-  const LawOut<R> o = contact_law<R, kLaw, kLever, kFriction, false>(c, h, vt_lin, b.w, b.r, R(0), R(0),
+  const LawOut<R> o = contact_law<R, kLaw, kLever, kFriction, false>(c, h, vt_lin, b.omega, b.r, R(0), R(0),
                                                                    w.wall_fs[i][kWall], was_sliding, inv_m, inv_i,
                                                                    R(0));
   const R fn = o.fn, fs = o.fs;

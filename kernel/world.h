@@ -53,7 +53,7 @@ struct Caps {
 template <class R>
 struct Body {        // 64 bytes: one cache line, and indexing by a shift
   R x, y;            // centre
-  R vx, vy, w;       // velocity (half step for central difference), angular velocity
+  R vx, vy, omega;   // velocity (half step for central difference), angular velocity
   R r;               // radius
   R inv_mass, inv_inertia;
 };
@@ -263,7 +263,7 @@ inline uint64_t world_layout(World<R>& w, const Caps& c) {
 // max(|v|^2, (omega r)^2): the rest criterion's measure of a disc's motion.
 template <class R>
 inline R disc_speed2(const Body<R>& b) {
-  const R rw = b.w * b.r;
+  const R rw = b.omega * b.r;
   return num_max(b.vx * b.vx + b.vy * b.vy, rw * rw);
 }
 

@@ -13,8 +13,8 @@
 #   - runs demsim's default case (the U = 5 paper case) with the golden state hashes
 #     in its state_hash column, and with the same output, byte for byte, as the first
 #     build (time series, discs, stress and contacts files).
-# The "caps" build has other capacities and runs with another cell size and skin, the
-# "tiny" one has capacities just large enough (the hashes must not depend on them); the
+# Cell size, skin and capacities are run-time cases of make test (Invariance.*,
+# Capacities.*, c_tiny: the hashes do not depend on them); the
 # "scalar" one compiles no vector lanes at all (DEM_PAIR_SIMD=0, kernel/simd.h: what a
 # target without SSE2 builds). The run-time vector levels (scalar, SSE2, AVX2) of every
 # other build are compared with each other by make test (VectorLevels.*). Rows marked "must differ" are controls built with
@@ -30,9 +30,6 @@ cd "$(dirname "$0")/.." || exit 2
 unset MAKEFLAGS MFLAGS MAKELEVEL  # called from make: do not inherit its jobserver
 JOBS=${JOBS:-2}
 ROOT=${DET_ROOT:-build-det}
-CAPS='-DDEM_MAX_DISCS=2048 -DDEM_MAX_PAIRS=8192 -DDEM_MAX_CELLS=1024'
-# Just room for the paper's 58 discs; 16 cells force the automatic cell size up.
-TINY='-DDEM_MAX_DISCS=64 -DDEM_MAX_PAIRS=1024 -DDEM_MAX_CELLS=16'
 
 # name | CXX | CC | OPT | EXTRA | run-time environment | kind (full: every check;
 # differ: a control that must not reproduce the goldens)
@@ -44,8 +41,6 @@ CONFIGS=(
   "clang-O2|clang++|clang|-O2|||full"
   "clang-O3|clang++|clang|-O3|||full"
   "gcc-O3-native|g++|gcc|-O3 -march=native|||full"
-  "caps|g++|gcc|-O2|$CAPS|DEM_GOLDEN_CELL_SIZE=5.0 DEM_GOLDEN_SKIN=0.5|full"
-  "tiny|clang++|clang|-O2|$TINY||full"
   "scalar|g++|gcc|-O2|-DDEM_PAIR_SIMD=0||full"
   "gcc-fma|g++|gcc|-O2|-mfma -ffp-contract=fast||differ"
   "gcc-fast-math|g++|gcc|-O2|-ffast-math||differ"

@@ -2,7 +2,9 @@
 #include "experiment.h"
 #include "radius_dist.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -80,6 +82,26 @@ void check_protocol(const dem_protocol_def& q) {
   if (s != DEM_OK) refused("dem_protocol_def", why, s);
 }
 
+// The capacities of the run's world: its init discs, or the most discs RSA can place in
+// the initial box (area box0^2 in either geometry): a hexagonal packing of the smallest
+// radius, A / (2 sqrt(3) r_min^2), plus a margin; never fewer than 16.
+dem_capacities run_capacities(const RunPlan& p, double box0) {
+  double discs = 0.0;
+  if (!p.init_path.empty()) {
+    discs = static_cast<double>(p.init.size());
+  } else {
+    double r_min = p.rsa.r;
+    for (double r : p.radii) r_min = std::min(r_min, r);
+    discs = box0 * box0 / (2.0 * std::sqrt(3.0) * r_min * r_min) + 16.0;
+  }
+  discs = std::max(16.0, discs);
+  if (!(discs < 2147483647.0)) {
+    throw UsageError("the run needs room for " + format_double(discs) +
+                     " discs, more than a world can hold (2^31 - 1): a smaller box0 or a larger radius");
+  }
+  return dem_default_capacities(static_cast<uint32_t>(discs));
+}
+
 }  // namespace
 
 std::string halt_detail(const dem_world* w) {
@@ -113,10 +135,11 @@ void print_warnings(const dem_world* w) {
   }
 }
 
-WorldMemory::WorldMemory() {
+WorldMemory::WorldMemory(const dem_capacities& caps) : caps_(caps) {
   align_ = dem_world_align();
   if (align_ < alignof(std::max_align_t)) align_ = alignof(std::max_align_t);
-  bytes_ = dem_world_size();
+  bytes_ = dem_world_bytes(&caps);
+  if (bytes_ == 0) throw RunError("the world's capacities are out of range");
   size_t rounded = (bytes_ + align_ - 1) / align_ * align_;  // aligned_alloc's rule
   mem_ = std::aligned_alloc(align_, rounded);
   if (!mem_) throw RunError("cannot allocate " + std::to_string(rounded) + " bytes for a world");
@@ -126,7 +149,7 @@ WorldMemory::~WorldMemory() { std::free(mem_); }
 // Builds the world in mem: discs from init or RSA, then the protocol.
 dem_world* build_plan_world(const RunPlan& plan, void* mem, size_t bytes) {
   dem_world* w = nullptr;
-  check(dem_world_init(mem, bytes, &plan.params, &w), "dem_world_init", 0);
+  check(dem_world_init_caps(mem, bytes, &plan.params, &plan.caps, &w), "dem_world_init_caps", 0);
   if (!plan.init_path.empty()) {
     for (const InitDisc& d : plan.init) {
       dem_status s = dem_add_disc(w, &d.def, nullptr);
@@ -492,11 +515,12 @@ RunPlan plan_run(const Settings& k, bool read_init) {
   if (read_init && !p.init_path.empty()) {
     p.init = read_init_csv(p.init_path, k.real("mass"), k.real("inertia"));
   }
+  p.caps = run_capacities(p, box0);
   return p;
 }
 
 int execute_run(const RunPlan& plan) {
-  WorldMemory mem;
+  WorldMemory mem(plan.caps);
   dem_world* w = build_world(plan, mem);
   warn_fp_env(w);
 
@@ -556,7 +580,7 @@ int execute_verify(const std::string& csv_path) {
   plan.series_path.clear();
   plan.checkpoint_path.clear();
 
-  WorldMemory mem;
+  WorldMemory mem(plan.caps);
   dem_world* w = nullptr;
   try {
     w = build_world(plan, mem);
@@ -634,7 +658,10 @@ int execute_resume(const std::string& checkpoint_path, const std::vector<std::st
   for (const std::string& s : c.settings) lines.emplace_back(s, "checkpoint " + checkpoint_path);
   const RunPlan plan = plan_run(settings_from(lines, overrides), /*read_init=*/false);
 
-  WorldMemory mem;
+  dem_capacities saved;
+  const dem_status sc = dem_snapshot_capacities(c.snapshot.data(), c.snapshot.size(), &saved, nullptr);
+  if (sc != DEM_OK) throw UsageError("checkpoint " + checkpoint_path + ": " + dem_status_str(sc));
+  WorldMemory mem(saved);
   dem_world* w = nullptr;
   const dem_status s = dem_snapshot_load(mem.data(), mem.bytes(), c.snapshot.data(), c.snapshot.size(), &w);
   if (s != DEM_OK) throw UsageError("checkpoint " + checkpoint_path + ": " + dem_status_str(s));

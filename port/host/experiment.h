@@ -13,20 +13,22 @@
 
 namespace demsim {
 
-// dem_world_size() bytes aligned to dem_world_align() (at least max_align_t), owned:
+// dem_world_bytes(caps) bytes aligned to dem_world_align() (at least max_align_t), owned:
 // the memory of one world in the host port. Throws RunError when it cannot be had.
 class WorldMemory {
  public:
-  WorldMemory();
+  explicit WorldMemory(const dem_capacities& caps);
   ~WorldMemory();
   WorldMemory(const WorldMemory&) = delete;
   WorldMemory& operator=(const WorldMemory&) = delete;
   void* data() const { return mem_; }
   size_t bytes() const { return bytes_; }
+  const dem_capacities& caps() const { return caps_; }
 
  private:
   void* mem_ = nullptr;
   size_t bytes_ = 0, align_ = 8;
+  dem_capacities caps_;
 };
 
 // Everything a run needs, derived from the settings and checked.
@@ -52,13 +54,18 @@ struct RunPlan {
   // given, and kept by verify (which writes no contacts) so it makes the same calls.
   bool reset_dissipation = false;
   std::vector<std::string> assignments;  // every effective key=value (sidecar, checkpoint)
+  // The world's capacities, sized from the run: the init file's discs, or the most discs
+  // random sequential addition can place in the box (a hexagonal packing of the smallest
+  // radius); 6 near pairs and 4 grid cells per disc (dem_default_capacities).
+  dem_capacities caps;
 };
 
 // Checks cross-key constraints and reads init=FILE (unless read_init is false: resume
 // takes the discs from the checkpoint). Throws UsageError.
 RunPlan plan_run(const Settings& settings, bool read_init = true);
 
-// The world of plan in mem (bytes long, aligned to dem_world_align()): dem_world_init,
+// The world of plan in mem (bytes long, aligned to dem_world_align(); at least
+// dem_world_bytes(&plan.caps)): dem_world_init_caps,
 // the discs of init= (or random sequential addition), then the protocol started; not
 // stepped. Throws UsageError for an init disc the kernel refuses, RunError for another
 // kernel failure. (run and verify; demsim lyapunov builds its reference world so.)

@@ -271,7 +271,7 @@ int execute_lyapunov(const std::vector<std::string>& args) {
   CsvSink summary;  // opened first, so an unwritable file is a usage error; removed on one
   if (!opt.summary_path.empty()) summary.open(opt.summary_path, "summary");
   try {
-    WorldMemory mem_ref, mem_twin;
+    WorldMemory mem_ref(plan.caps), mem_twin(plan.caps);
     dem_world* ref = build_plan_world(plan, mem_ref.data(), mem_ref.bytes());
     warn_fp_env();
 

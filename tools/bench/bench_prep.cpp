@@ -89,12 +89,12 @@ Scaled scaled_box(uint32_t n) {
 // `warmup` steps into the shear phase. For the scaled periodic route the box is
 // [0, box1 / tiles] x [0, box0^2 / box1] (the area of box0 x box0 when tiles = 1) and
 // the RSA stops at DEM_MAX_DISCS / tiles discs.
-std::string build_route(void* mem, const CaseDef& def, uint32_t tiles, uint32_t warmup,
-                        dem_world** out, PrepInfo* info) {
+std::string build_route(void* mem, size_t bytes, const dem_capacities& caps, const CaseDef& def, uint32_t tiles,
+                        uint32_t warmup, dem_world** out, PrepInfo* info) {
   dem_params p = dem_default_params();
   dem_rsa_def rsa = dem_default_rsa_def();
   dem_protocol_def q = dem_default_protocol_def();
-  rsa.max_discs = DEM_MAX_DISCS / tiles;
+  rsa.max_discs = caps.max_discs / tiles;
   if (def.skin >= 0) p.skin = def.skin;
   p.number = def.number;
   q.rest_max_time = def.rest_max_time;
@@ -113,8 +113,8 @@ std::string build_route(void* mem, const CaseDef& def, uint32_t tiles, uint32_t 
     q.target_width = def.periodic_x ? p.box_right - p.box_left : g.box1;
     q.target_height = g.box1;
   }
-  dem_status st = dem_world_init(mem, sizeof(dem_world_storage), &p, out);
-  if (st != DEM_OK) return status_error("dem_world_init", st);
+  dem_status st = dem_world_init_caps(mem, bytes, &p, &caps, out);
+  if (st != DEM_OK) return status_error("dem_world_init_caps", st);
   const double t = now_s();
   uint32_t added = 0;
   st = dem_fill_rsa(*out, &rsa, &added);
@@ -128,8 +128,8 @@ std::string build_route(void* mem, const CaseDef& def, uint32_t tiles, uint32_t 
 
 // Copy `tiles` side-by-side images of the periodic strip `src` into a new periodic
 // world in mem (velocities kept, contact histories lost), then rest and shear it.
-std::string build_tiled(void* mem, const dem_world* src, const CaseDef& def, dem_world** out,
-                        PrepInfo* info) {
+std::string build_tiled(void* mem, size_t bytes, const dem_capacities& caps, const dem_world* src,
+                        const CaseDef& def, dem_world** out, PrepInfo* info) {
   dem_params p;
   dem_world_get_params(src, &p);
   dem_wall_state wb, wt;
@@ -139,8 +139,8 @@ std::string build_tiled(void* mem, const dem_world* src, const CaseDef& def, dem
   p.box_right = p.box_left + w0 * def.tiles;
   p.box_bottom = wb.position;
   p.box_top = wt.position;
-  dem_status st = dem_world_init(mem, sizeof(dem_world_storage), &p, out);
-  if (st != DEM_OK) return status_error("dem_world_init (tiled)", st);
+  dem_status st = dem_world_init_caps(mem, bytes, &p, &caps, out);
+  if (st != DEM_OK) return status_error("dem_world_init_caps (tiled)", st);
   const double t = now_s();
   const uint32_t n = dem_disc_count(src);
   dem_disc_state s;
@@ -168,22 +168,87 @@ std::string build_tiled(void* mem, const dem_world* src, const CaseDef& def, dem
   return run_protocol(*out, def.warmup_steps, info);
 }
 
+// The lattice of tools/lammps_compare/speed.py: cols x rows unit discs, spacing 1.98
+// along x (overlap 0.02), the rows spaced so that the bottom and top rows press on the
+// walls with overlap 0.01, jittered by +-0.005 (a fixed generator); x periodic with
+// period 1.98 cols, a square box. Shear at U = 5 from the first step (no compaction, no
+// rest).
+std::string build_lattice(void* mem, size_t bytes, const dem_capacities& caps, const CaseDef& def, dem_world** out,
+                          PrepInfo* info) {
+  // Rows 1.72 apart (every disc touching its six neighbours) in a square: rows = cols
+  // 2 / sqrt(3), cols rows = target_discs.
+  const uint32_t cols = static_cast<uint32_t>(std::lround(std::sqrt(double(def.target_discs) * std::sqrt(3.0) / 2.0)));
+  const uint32_t rows = static_cast<uint32_t>(std::lround(cols * 2.0 / std::sqrt(3.0)));
+  const double sp = 1.98, r = 1.0, W = sp * cols, y0 = r - 0.01, dy = (W - 2 * y0) / (rows - 1);
+  dem_params p = dem_default_params();
+  if (def.skin >= 0) p.skin = def.skin;
+  p.number = def.number;
+  p.periodic_x = 1;
+  p.box_left = 0;
+  p.box_right = W;
+  p.box_bottom = 0;
+  p.box_top = W;
+  dem_status st = dem_world_init_caps(mem, bytes, &p, &caps, out);
+  if (st != DEM_OK) return status_error("dem_world_init_caps (lattice)", st);
+  const double t = now_s();
+  uint64_t g = 7;  // splitmix64: the jitter, the same on every machine
+  auto jitter = [&g]() {
+    uint64_t z = (g += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return (double(z >> 11) / 9007199254740992.0 - 0.5) * 0.01;
+  };
+  for (uint32_t j = 0; j < rows; ++j) {
+    for (uint32_t i = 0; i < cols; ++i) {
+      dem_disc_def d = dem_default_disc_def();
+      d.x = std::fmod((i + 0.5 * (j % 2) + 0.25) * sp + jitter() + W, W);
+      d.y = y0 + j * dy + ((j > 0 && j + 1 < rows) ? jitter() : 0.0);
+      st = dem_add_disc(*out, &d, nullptr);
+      if (st != DEM_OK) return status_error("dem_add_disc (lattice)", st);
+    }
+  }
+  info->seconds_rsa = now_s() - t;
+  dem_protocol_def q = dem_default_protocol_def();
+  q.target_width = W;
+  q.target_height = W;
+  q.rest_max_time = 0.0;
+  st = dem_protocol_start(*out, &q);
+  if (st != DEM_OK) return status_error("dem_protocol_start (lattice)", st);
+  return run_protocol(*out, def.warmup_steps, info);
+}
+
 }  // namespace
 
-Prepared::Prepared(const CaseDef& def) : def_(def), mem_(new dem_world_storage) {
+void* aligned_block(size_t bytes) {
+  void* m = std::aligned_alloc(64, (bytes + 63) / 64 * 64);
+  if (!m) {
+    std::fprintf(stderr, "cannot allocate %zu bytes\n", bytes);
+    std::exit(1);
+  }
+  return m;
+}
+
+Prepared::Prepared(const CaseDef& def) : def_(def) {
+  caps_ = dem_default_capacities(def.max_discs ? def.max_discs : DEM_MAX_DISCS);
+  if (!def.max_discs) caps_ = dem_capacities{DEM_MAX_DISCS, DEM_MAX_PAIRS, DEM_MAX_CELLS};
+  bytes_ = dem_world_bytes(&caps_);
+  mem_.reset(static_cast<unsigned char*>(aligned_block(bytes_)));
   const double t0 = now_s();
   if (def.route == Route::kTiled) {
     // The strip stops as soon as it reaches the shear phase; the tiled world rests
     // again (the histories are lost in the copy) and then shears.
-    std::unique_ptr<dem_world_storage> strip_mem(new dem_world_storage);
+    std::unique_ptr<unsigned char, Free> strip_mem(static_cast<unsigned char*>(aligned_block(bytes_)));
     dem_world* strip = nullptr;
-    error_ = build_route(strip_mem.get(), def, def.tiles, 0, &strip, &info_);
+    error_ = build_route(strip_mem.get(), bytes_, caps_, def, def.tiles, 0, &strip, &info_);
     if (!error_.empty()) return;
     dem_get_stats(strip, &info_.strip_stats);
     info_.strip_discs = info_.strip_stats.n_discs;
-    error_ = build_tiled(mem_.get(), strip, def, &world_, &info_);
+    error_ = build_tiled(mem_.get(), bytes_, caps_, strip, def, &world_, &info_);
+  } else if (def.route == Route::kLattice) {
+    error_ = build_lattice(mem_.get(), bytes_, caps_, def, &world_, &info_);
   } else {
-    error_ = build_route(mem_.get(), def, 1, def.warmup_steps, &world_, &info_);
+    error_ = build_route(mem_.get(), bytes_, caps_, def, 1, def.warmup_steps, &world_, &info_);
   }
   if (!error_.empty()) return;
 
@@ -206,7 +271,7 @@ Prepared::Prepared(const CaseDef& def) : def_(def), mem_(new dem_world_storage) 
 dem_world* Prepared::copy_to(void* mem) const {
   const size_t offset = reinterpret_cast<const unsigned char*>(world_) -
                         reinterpret_cast<const unsigned char*>(mem_.get());
-  std::memcpy(mem, mem_.get(), offset + dem_world_size());
+  std::memcpy(mem, mem_.get(), offset + bytes_);
   return reinterpret_cast<dem_world*>(static_cast<unsigned char*>(mem) + offset);
 }
 

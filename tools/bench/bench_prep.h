@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -24,6 +25,9 @@ enum class Route {
   kTiled,     // fallback for 1e5: the kProtocol route in a strip 1/tiles of the final
               // width (same height, same compaction), then `tiles` copies of it side
               // by side in one periodic world, rest, shear
+  kLattice,   // a near-hexagonal lattice of unit discs in a periodic square (every disc
+              // touching its six neighbours, tools/lammps_compare/speed.py's packing),
+              // target_discs = cols^2, sheared at once: the route for 1e6 discs
 };
 
 struct CaseDef {
@@ -37,6 +41,8 @@ struct CaseDef {
   uint32_t tiles;           // kTiled only
   double skin = -1;         // near-pair skin; < 0: the kernel's default (0.2)
   dem_number number = DEM_NUMBER_DOUBLE;  // the world's number type
+  uint32_t max_discs = 0;   // the world's disc capacity (0: DEM_MAX_DISCS); pairs and
+                            // cells from dem_default_capacities
 };
 
 // Timings and counts of one preparation, for the report.
@@ -62,17 +68,26 @@ class Prepared {
   const std::string& error() const { return error_; }
   const PrepInfo& info() const { return info_; }
   const CaseDef& def() const { return def_; }
-  // Copy the prepared world into mem (at least dem_world_size() bytes, 8-aligned)
-  // and return the world pointer inside mem.
+  // Copy the prepared world into mem (at least bytes(), 64-aligned) and return the world
+  // pointer inside mem.
   dem_world* copy_to(void* mem) const;
+  size_t bytes() const { return bytes_; }
 
  private:
+  struct Free {
+    void operator()(void* p) const { std::free(p); }
+  };
   CaseDef def_;
-  std::unique_ptr<dem_world_storage> mem_;
+  dem_capacities caps_;
+  size_t bytes_ = 0;
+  std::unique_ptr<unsigned char, Free> mem_;
   dem_world* world_ = nullptr;
   std::string error_;
   PrepInfo info_;
 };
+
+// 64-aligned memory of at least `bytes` (freed with std::free).
+void* aligned_block(size_t bytes);
 
 // One-line human summary of a preparation (for stderr).
 std::string describe(const CaseDef& def, const PrepInfo& info);

@@ -38,10 +38,16 @@ std::map<std::string, std::unique_ptr<Prepared>>& cache() {
   return c;
 }
 
-// The working copy every timed run steps.
-dem_world_storage* work_buffer() {
-  static std::unique_ptr<dem_world_storage> w(new dem_world_storage);
-  return w.get();
+// The working copy every timed run steps, grown to the largest prepared world.
+void* work_buffer(size_t bytes) {
+  static void* w = nullptr;
+  static size_t have = 0;
+  if (bytes > have) {
+    std::free(w);
+    w = dem_bench::aligned_block(bytes);
+    have = bytes;
+  }
+  return w;
 }
 
 const Prepared& prepared(const CaseDef& def) {
@@ -70,7 +76,7 @@ std::string check_copy(const Prepared& p) {
   const uint32_t n = p.info().n_discs;
   const uint32_t probe[3] = {0, n / 2, n - 1};
   for (int pass = 0; pass < 2 && err.empty(); ++pass) {
-    dem_world* w = p.copy_to(work_buffer());
+    dem_world* w = p.copy_to(work_buffer(p.bytes()));
     if (dem_disc_count(w) != n) { err = "copied world has a different disc count"; break; }
     uint32_t k = 0;
     dem_status st = dem_step(w, steps, &k);
@@ -89,7 +95,7 @@ void bm_step(benchmark::State& state, CaseDef def, uint32_t k) {
   const std::string copy_err = check_copy(p);
   if (!copy_err.empty()) { state.SkipWithError(copy_err.c_str()); return; }
 
-  dem_world* w = p.copy_to(work_buffer());
+  dem_world* w = p.copy_to(work_buffer(p.bytes()));
   dem_stats s0{};
   dem_get_stats(w, &s0);
   const double n = s0.n_discs;
@@ -125,6 +131,8 @@ void bm_step(benchmark::State& state, CaseDef def, uint32_t k) {
   state.counters["rebuilds_per_1k_steps"] =
       C(sd > 0 ? 1000.0 * double(s1.n_rebuilds - s0.n_rebuilds) / sd : 0.0);
   state.counters["prep_s"] = C(p.info().seconds_total);
+  // The world's memory per disc it holds (its capacities sized to the case).
+  state.counters["bytes_per_disc"] = C(double(p.bytes()) / n);
   if (s1.warnings != s0.warnings)
     state.SetLabel("warnings raised during the run: " + std::to_string(s1.warnings));
 }
@@ -210,6 +218,11 @@ int main(int argc, char** argv) {
   cases.push_back({"paper_60_fixed", Route::kPaper, 0, 0, 1.0, 20.0, 500, 1});
   cases.push_back({"walls_1e3_fixed", Route::kProtocol, 1000, 0, 1.0, 20.0, 500, 1});
   cases[4].number = cases[5].number = DEM_NUMBER_FIXED;
+  // 1e6 discs: the lattice, in a world sized for it (capacities per world).
+  cases.push_back({"lattice_1e6", Route::kLattice, 1000000, 1, 0.0, 0.0, 20, 1});
+  cases[6].max_discs = 1002000;  // 931 x 1075 discs
+  // The small cases in worlds sized to them: the memory a caller would give.
+  for (int k : {0, 1, 4, 5}) cases[k].max_discs = cases[k].route == Route::kPaper ? 64 : 1400;
   for (CaseDef& c : cases) c.skin = opt.skin;
 
   struct Reg { CaseDef def; uint32_t k; benchmark::TimeUnit unit; };
@@ -221,6 +234,7 @@ int main(int argc, char** argv) {
   regs.push_back({cases[3], 1, benchmark::kMillisecond});
   regs.push_back({cases[4], 1, benchmark::kMicrosecond});
   regs.push_back({cases[5], 1, benchmark::kMicrosecond});
+  regs.push_back({cases[6], 1, benchmark::kMillisecond});
 
   if (opt.prep_only) {
     std::string f = benchmark::GetBenchmarkFilter();
