@@ -15,6 +15,7 @@
 #include "analyze_stats.h"
 #include "analyze_zones.h"
 #include "errors.h"
+#include "keys.h"
 #include "numfmt.h"
 
 namespace demsim {
@@ -63,131 +64,53 @@ struct Options {
 };
 
 // ---- keys ---------------------------------------------------------------------------------
+// The same key system as demsim run (keys.h): one table, parsed by Settings.
 
-// Parses v into o; returns "" or the reason it is bad.
-using KeyParser = std::string (*)(Options& o, std::string_view v);
-
-struct AnalyzeKey {
-  const char* name;
-  const char* def;  // as shown by help
-  const char* meaning;
-  KeyParser parse;
-};
-
-std::string real_at_least(std::string_view v, double min, bool open, double& out) {
-  double x = 0.0;
-  if (const char* why = parse_real(v, x)) return why;
-  if (open ? !(x > min) : !(x >= min)) {
-    return std::string(open ? "must be > " : "must be >= ") + format_double(min);
-  }
-  out = x;
-  return "";
-}
-
-// A finite time, or the defaults as help shows them (-inf, inf: no bound).
-std::string time_bound(std::string_view v, double& out) {
-  if (v == "-inf" || v == "inf") {
-    out = v == "inf" ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
-    return "";
-  }
-  const char* why = parse_real(v, out);
-  return why ? why : "";
-}
-
-std::string path_value(std::string_view v, std::string& out) {
-  if (v.empty()) return "empty file name";
-  out.assign(v);
-  return "";
-}
-
-const std::vector<AnalyzeKey>& analyze_keys() {
-  static const std::vector<AnalyzeKey> keys = {
-      {"contacts", "FILE", "contacts file of the same run: where each event dissipates",
-       [](Options& o, std::string_view v) { return path_value(v, o.contacts); }},
-      {"output", "summary", "summary|events|drops: one summary row, one row per event, or per mu drop",
-       [](Options& o, std::string_view v) -> std::string {
-         if (v != "summary" && v != "events" && v != "drops") return "not summary, events or drops";
-         o.print_events = v == "events";
-         o.print_drops = v == "drops";
-         return "";
-       }},
-      {"signal", "friction_rate", "friction_rate|kinetic_energy|mu|mu_top: the column of the quiet and event statistics",
-       [](Options& o, std::string_view v) -> std::string {
-         if (v != "friction_rate" && v != "kinetic_energy" && v != "mu" && v != "mu_top")
-           return "not friction_rate, kinetic_energy, mu or mu_top";
-         o.rows.signal = std::string(v);
-         return "";
-       }},
-      {"drop_signal", "mu", "mu|mu_top: the macroscopic friction whose drops are catalogued",
-       [](Options& o, std::string_view v) -> std::string {
-         if (v != "mu" && v != "mu_top") return "not mu or mu_top";
-         o.rows.drop_signal = std::string(v);
-         return "";
-       }},
-      {"drop_min", "0.005", "smallest drop of mu catalogued (from a peak to the lowest value before a rise of drop_min/2)",
-       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, false, o.drop_min); }},
-      {"window", "0.5", "window_cv: coefficient of variation of the signal over windows this long",
-       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, true, o.window); }},
-      {"jam_speed", "0.01", "jammed: max_speed below jam_speed x |U| (the sidecar's) to the end ...",
-       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, true, o.jam_speed); }},
-      {"jam_min", "2", "... for at least jam_min (jam_time: the start of that stretch)",
-       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, false, o.jam_min); }},
-      {"events", "FILE", "also write the event catalogue (output=events columns) to FILE",
-       [](Options& o, std::string_view v) { return path_value(v, o.events_file); }},
-      {"phase", "shear", "shear|all: the rows of the shear phase only, or every row",
-       [](Options& o, std::string_view v) -> std::string {
-         if (v != "shear" && v != "all") return "not shear or all";
-         o.rows.shear_only = v == "shear";
-         return "";
-       }},
-      {"t_from", "-inf", "use rows with t >= t_from only (e.g. to skip the start of shear)",
-       [](Options& o, std::string_view v) { return time_bound(v, o.rows.t_from); }},
-      {"t_to", "inf", "use rows with t <= t_to only",
-       [](Options& o, std::string_view v) { return time_bound(v, o.rows.t_to); }},
-      {"ref", "mean", "reference rate of every threshold: mean|median (time-weighted) or a rate",
-       [](Options& o, std::string_view v) -> std::string {
-         if (v == "mean") o.ref = RefRule::Mean;
-         if (v == "median") o.ref = RefRule::Median;
-         if (v == "mean" || v == "median") return "";
-         o.ref = RefRule::Fixed;
-         const std::string why = real_at_least(v, 0.0, true, o.ref_fixed);
-         return why.empty() ? "" : "not mean or median, and as a rate: " + why;
-       }},
-      {"quiet", "0.1", "quiet: friction_rate <= quiet x ref",
-       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, false, o.quiet); }},
-      {"event_on", "2", "an event exceeds event_on x ref somewhere",
-       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, true, o.event_on); }},
-      {"event_off", "1", "and lasts while above event_off x ref (<= event_on)",
-       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, false, o.event_off); }},
-      {"merge_gap", "0", "events less than this time apart merge into one",
-       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, false, o.merge_gap); }},
-      {"min_duration", "0", "events shorter than this (after merging) are dropped",
-       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, false, o.min_duration); }},
-      {"size", "energy", "energy|excess: the event size of the b-value",
-       [](Options& o, std::string_view v) -> std::string {
-         if (v != "energy" && v != "excess") return "not energy or excess";
-         o.size_excess = v == "excess";
-         return "";
-       }},
-      {"emin", "min", "completeness: b-value of sizes >= emin (default: the smallest size)",
-       [](Options& o, std::string_view v) {
-         o.emin_given = true;
-         return real_at_least(v, 0.0, true, o.emin);
-       }},
-      {"zone_share", "0.05", "a hot contact dissipated > zone_share of the event (contacts=)",
-       [](Options& o, std::string_view v) -> std::string {
-         std::string why = real_at_least(v, 0.0, true, o.zones.share);
-         if (why.empty() && !(o.zones.share < 1.0)) why = "must be < 1";
-         return why;
-       }},
-      {"zone_dist", "4", "hot contacts at most this far apart share a zone (single linkage)",
-       [](Options& o, std::string_view v) { return real_at_least(v, 0.0, false, o.zones.distance); }},
-      {"period_x", "sidecar", "x period for zone distances (default: box1 if FILE.csv.run says periodic_x=1, else 0)",
-       [](Options& o, std::string_view v) {
-         o.period_given = true;
-         return real_at_least(v, 0.0, false, o.zones.period_x);
-       }},
-  };
+const std::vector<KeySpec>& analyze_keys() {
+  static const std::vector<KeySpec> keys = [] {
+    const double inf = std::numeric_limits<double>::infinity();
+    auto no_default = [](KeySpec k, const char* shown) {
+      k.def = nullptr;
+      k.shown = shown;
+      return k;
+    };
+    auto window = [inf](const char* name, const char* def, const char* meaning) {
+      KeySpec k = real_key(name, def, -inf, false, meaning);
+      k.infinite = true;
+      return k;
+    };
+    KeySpec ref = real_key("ref", "mean", 0.0, true, "reference rate of every threshold: mean|median (time-weighted) or a rate");
+    ref.choices = "mean|median";
+    return std::vector<KeySpec>{
+        path_key("contacts", "contacts file of the same run: where each event dissipates"),
+        choice_key("output", "summary", "summary|events|drops", "one summary row, one row per event, or per mu drop"),
+        path_key("events", "also write the event catalogue (output=events columns) to FILE"),
+        choice_key("signal", "friction_rate", "friction_rate|kinetic_energy|mu|mu_top",
+                   "the column of the quiet and event statistics"),
+        choice_key("drop_signal", "mu", "mu|mu_top", "the macroscopic friction whose drops are catalogued"),
+        real_key("drop_min", "0.005", 0.0, false,
+                 "smallest drop of mu catalogued (from a peak to the lowest value before a rise of drop_min/2)"),
+        real_key("window", "0.5", 0.0, true, "window_cv: coefficient of variation of the signal over windows this long"),
+        real_key("jam_speed", "0.01", 0.0, true, "jammed: max_speed below jam_speed x |U| (the sidecar's) to the end ..."),
+        real_key("jam_min", "2", 0.0, false, "... for at least jam_min (jam_time: the start of that stretch)"),
+        choice_key("phase", "shear", "shear|all", "the rows of the shear phase only, or every row"),
+        window("t_from", "-inf", "use rows with t >= t_from only (e.g. to skip the start of shear)"),
+        window("t_to", "inf", "use rows with t <= t_to only"),
+        ref,
+        real_key("quiet", "0.1", 0.0, false, "quiet: friction_rate <= quiet x ref"),
+        real_key("event_on", "2", 0.0, true, "an event exceeds event_on x ref somewhere"),
+        real_key("event_off", "1", 0.0, false, "and lasts while above event_off x ref (<= event_on)"),
+        real_key("merge_gap", "0", 0.0, false, "events less than this time apart merge into one"),
+        real_key("min_duration", "0", 0.0, false, "events shorter than this (after merging) are dropped"),
+        choice_key("size", "energy", "energy|excess", "the event size of the b-value"),
+        no_default(real_key("emin", "0", 0.0, true, "completeness: b-value of sizes >= emin (default: the smallest size)"), "min"),
+        real_key("zone_share", "0.05", 0.0, true, "a hot contact dissipated > zone_share of the event (contacts=)"),
+        real_key("zone_dist", "4", 0.0, false, "hot contacts at most this far apart share a zone (single linkage)"),
+        no_default(real_key("period_x", "0", 0.0, false,
+                            "x period for zone distances (default: box1 if FILE.csv.run says periodic_x=1, else 0)"),
+                   "sidecar"),
+    };
+  }();
   return keys;
 }
 
@@ -195,29 +118,43 @@ Options parse_options(const std::vector<std::string>& args) {
   if (args.empty() || args[0].find('=') != std::string::npos) {
     throw UsageError("usage: demsim analyze FILE.csv [contacts=FILE] [key=value ...]");
   }
+  Settings k(analyze_keys());
+  k.set_context(" for analyze");
+  k.apply_all(std::vector<std::string>(args.begin() + 1, args.end()));
   Options o;
   o.series = args[0];
-  std::vector<bool> given(analyze_keys().size(), false);
-  for (size_t a = 1; a < args.size(); ++a) {
-    const std::string_view arg = args[a];
-    const size_t eq = arg.find('=');
-    if (eq == std::string_view::npos || eq == 0) {
-      throw UsageError("malformed argument '" + std::string(arg) + "': expected key=value");
-    }
-    const std::string_view name = arg.substr(0, eq), value = arg.substr(eq + 1);
-    size_t k = 0;
-    while (k < analyze_keys().size() && name != analyze_keys()[k].name) ++k;
-    if (k == analyze_keys().size()) {
-      throw UsageError("unknown key '" + std::string(name) + "' for analyze (demsim help lists the keys)");
-    }
-    if (given[k]) throw UsageError("key '" + std::string(name) + "' given twice");
-    given[k] = true;
-    const std::string why = analyze_keys()[k].parse(o, value);
-    if (!why.empty()) {
-      throw UsageError("bad value for key '" + std::string(name) + "': '" + std::string(value) +
-                       "': " + why);
-    }
+  o.contacts = k.path("contacts");
+  o.events_file = k.path("events");
+  o.print_events = k.choice("output") == 1;
+  o.print_drops = k.choice("output") == 2;
+  const char* signals[] = {"friction_rate", "kinetic_energy", "mu", "mu_top"};
+  o.rows.signal = signals[k.choice("signal")];
+  o.rows.drop_signal = k.choice("drop_signal") == 1 ? "mu_top" : "mu";
+  o.drop_min = k.real("drop_min");
+  o.window = k.real("window");
+  o.jam_speed = k.real("jam_speed");
+  o.jam_min = k.real("jam_min");
+  o.rows.shear_only = k.choice("phase") == 0;
+  o.rows.t_from = k.real("t_from");
+  o.rows.t_to = k.real("t_to");
+  const int ref = k.word("ref");
+  o.ref = ref == 0 ? RefRule::Mean : ref == 1 ? RefRule::Median : RefRule::Fixed;
+  o.ref_fixed = ref < 0 ? k.real("ref") : 0.0;
+  o.quiet = k.real("quiet");
+  o.event_on = k.real("event_on");
+  o.event_off = k.real("event_off");
+  o.merge_gap = k.real("merge_gap");
+  o.min_duration = k.real("min_duration");
+  o.size_excess = k.choice("size") == 1;
+  o.emin_given = k.given("emin");
+  o.emin = k.real("emin");
+  o.zones.share = k.real("zone_share");
+  if (!(o.zones.share < 1.0)) {
+    throw UsageError("bad value for key 'zone_share': '" + format_double(o.zones.share) + "': must be < 1");
   }
+  o.zones.distance = k.real("zone_dist");
+  o.period_given = k.given("period_x");
+  if (o.period_given) o.zones.period_x = k.real("period_x");
   if (o.event_off > o.event_on) {
     throw UsageError("event_off (" + format_double(o.event_off) + ") must be <= event_on (" +
                      format_double(o.event_on) + ")");
@@ -444,10 +381,7 @@ void print_analyze_help(std::FILE* out) {
       "\n"
       "analyze keys (key=default  meaning):\n",
       out);
-  for (const AnalyzeKey& k : analyze_keys()) {
-    const std::string lhs = std::string(k.name) + "=" + k.def;
-    std::fprintf(out, "  %-22s %s\n", lhs.c_str(), k.meaning);
-  }
+  print_key_help(out, analyze_keys());
 }
 
 }  // namespace demsim

@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <memory>
 
 #include "errors.h"
@@ -14,8 +15,10 @@ namespace {
 constexpr uint64_t kU32 = 0xffffffffu;
 constexpr uint64_t kU64 = ~uint64_t{0};
 
+}  // namespace
+
 KeySpec real_key(const char* name, const char* def, double min, bool min_open,
-                 const char* meaning, const char* default_from = nullptr) {
+                 const char* meaning, const char* default_from) {
   KeySpec k{name, KeyKind::Real, def, meaning};
   k.min = min;
   k.min_open = min_open;
@@ -41,6 +44,8 @@ KeySpec choice_key(const char* name, const char* def, const char* choices,
 KeySpec path_key(const char* name, const char* meaning) {
   return KeySpec{name, KeyKind::Path, nullptr, meaning};
 }
+
+namespace {
 
 // Texts the generated rows point to (the table lives for the whole process).
 const char* keep(std::string text) {
@@ -144,7 +149,32 @@ std::string parse_value(const KeySpec& k, std::string_view text, KeyValue& v) {
   switch (k.kind) {
     case KeyKind::Real: {
       double x = 0.0;
-      if (const char* why = parse_real(text, x)) return why;
+      v.choice = -1;
+      if (k.choices && *k.choices) {  // a word instead of a number
+        std::string_view all(k.choices);
+        int i = 0;
+        for (size_t start = 0;; ++i) {
+          const size_t bar = all.find('|', start);
+          const std::string_view word = all.substr(start, bar == std::string_view::npos ? bar : bar - start);
+          if (word == text) {
+            v.choice = i;
+            v.real = 0.0;
+            v.text = std::string(word);
+            return "";
+          }
+          if (bar == std::string_view::npos) break;
+          start = bar + 1;
+        }
+      }
+      if (k.infinite && (text == "inf" || text == "-inf")) {
+        v.real = text == "inf" ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+        v.text = std::string(text);
+        return "";
+      }
+      if (const char* why = parse_real(text, x)) {
+        if (k.choices && *k.choices) return std::string("not one of ") + k.choices + ", and as a number: " + why;
+        return why;
+      }
       if (k.min_open ? !(x > k.min) : !(x >= k.min)) {
         return std::string("must be ") + (k.min_open ? "> " : ">= ") + format_double(k.min);
       }
@@ -211,14 +241,16 @@ const std::vector<KeySpec>& key_table() {
   return table;
 }
 
-void print_key_help(std::FILE* out) {
-  for (const KeySpec& k : key_table()) {
+void print_key_help(std::FILE* out, const std::vector<KeySpec>& table) {
+  for (const KeySpec& k : table) {
     std::string lhs = k.name;
     lhs += '=';
     if (k.def) {
       lhs += k.def;
     } else if (k.default_from) {
       lhs += k.default_from;
+    } else if (k.shown) {
+      lhs += k.shown;
     } else {
       lhs += std::strcmp(k.name, "exp") == 0 ? "NAME|FILE" : "FILE";
     }
@@ -228,8 +260,8 @@ void print_key_help(std::FILE* out) {
   }
 }
 
-Settings::Settings() : values_(key_table().size()) {
-  const std::vector<KeySpec>& t = key_table();
+Settings::Settings(const std::vector<KeySpec>& table) : table_(&table), values_(table.size()) {
+  const std::vector<KeySpec>& t = *table_;
   for (size_t i = 0; i < t.size(); ++i) {
     if (!t[i].def) continue;
     std::string why = parse_value(t[i], t[i].def, values_[i]);
@@ -246,7 +278,7 @@ void Settings::apply(std::string_view arg) {
     throw UsageError("malformed argument '" + std::string(arg) + "': expected key=value");
   }
   std::string_view name = arg.substr(0, eq), text = arg.substr(eq + 1);
-  const std::vector<KeySpec>& t = key_table();
+  const std::vector<KeySpec>& t = *table_;
   for (size_t i = 0; i < t.size(); ++i) {
     if (name != t[i].name) continue;
     if (values_[i].given) {
@@ -262,7 +294,7 @@ void Settings::apply(std::string_view arg) {
     values_[i] = v;
     return;
   }
-  throw UsageError("unknown key '" + std::string(name) + "' (demsim help lists the keys)");
+  throw UsageError("unknown key '" + std::string(name) + "'" + unknown_hint_ + " (demsim help lists the keys)");
 }
 
 void Settings::apply_all(const std::vector<std::string>& args) {
@@ -270,8 +302,14 @@ void Settings::apply_all(const std::vector<std::string>& args) {
   resolve_derived();
 }
 
+bool Settings::has(std::string_view name) const {
+  for (const KeySpec& k : *table_)
+    if (name == k.name) return true;
+  return false;
+}
+
 void Settings::resolve_derived() {
-  const std::vector<KeySpec>& t = key_table();
+  const std::vector<KeySpec>& t = *table_;
   for (size_t i = 0; i < t.size(); ++i) {
     if (!t[i].default_from || values_[i].given) continue;
     size_t from = index(t[i].default_from, t[i].kind);
@@ -282,7 +320,7 @@ void Settings::resolve_derived() {
 }
 
 size_t Settings::index(const char* key, KeyKind kind) const {
-  const std::vector<KeySpec>& t = key_table();
+  const std::vector<KeySpec>& t = *table_;
   for (size_t i = 0; i < t.size(); ++i) {
     if (std::strcmp(t[i].name, key) == 0) {
       if (t[i].kind != kind) bad_lookup(key);
@@ -293,7 +331,7 @@ size_t Settings::index(const char* key, KeyKind kind) const {
 }
 
 bool Settings::given(const char* key) const {
-  const std::vector<KeySpec>& t = key_table();
+  const std::vector<KeySpec>& t = *table_;
   for (size_t i = 0; i < t.size(); ++i) {
     if (std::strcmp(t[i].name, key) == 0) return values_[i].given;
   }
@@ -307,13 +345,14 @@ uint64_t Settings::whole(const char* key) const {
 int Settings::choice(const char* key) const {
   return values_[index(key, KeyKind::Choice)].choice;
 }
+int Settings::word(const char* key) const { return values_[index(key, KeyKind::Real)].choice; }
 const std::string& Settings::path(const char* key) const {
   return values_[index(key, KeyKind::Path)].path;
 }
 
 std::vector<std::string> Settings::assignments() const {
   std::vector<std::string> out;
-  const std::vector<KeySpec>& t = key_table();
+  const std::vector<KeySpec>& t = *table_;
   for (size_t i = 0; i < t.size(); ++i) {
     if (t[i].kind == KeyKind::Path && !values_[i].given) continue;
     out.push_back(std::string(t[i].name) + "=" + values_[i].text);
