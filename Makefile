@@ -141,7 +141,7 @@ test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM)
 # Distinct exit codes, so a report cannot pass for a test's expected exit 1 or 2;
 # verify_asan_link_order=0 for the test that preloads a library setting FTZ/DAZ.
 # About 6 minutes to build and 2 to run on 2 cores.
-SAN_OPT := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+SAN_OPT := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
 .PHONY: sanitize test-suites
 sanitize:
 	ASAN_OPTIONS=exitcode=86:verify_asan_link_order=0:detect_leaks=1 \

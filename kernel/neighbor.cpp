@@ -48,7 +48,8 @@ bool make_grid(const World<R>& w, R cutoff, Grid<R>* g) {
       ncx = Num<R>::to_int(q) + 1;
     }
     ncy = Num<R>::to_int(ly / c) + 1;
-    if (ncx * ncy <= static_cast<int64_t>(w.cap.cells) && ncx < 0x40000000 && ncy < 0x40000000) {
+    // Both below 2^30 before their product is taken (it then fits an int64).
+    if (ncx < 0x40000000 && ncy < 0x40000000 && ncx * ncy <= static_cast<int64_t>(w.cap.cells)) {
       g->ncx = static_cast<int32_t>(ncx);
       g->ncy = static_cast<int32_t>(ncy);
       break;

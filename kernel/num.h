@@ -26,8 +26,15 @@ struct Num<double> {
   static constexpr double from_ratio(int64_t n, int64_t d) {
     return static_cast<double>(n) / static_cast<double>(d);
   }
-  // Truncation toward zero, for cell indices and counts (finite, in range).
-  static inline int64_t to_int(double v) { return static_cast<int64_t>(v); }
+  // Truncation toward zero, for cell indices and counts; saturating at +-2^62 (and NaN to
+  // 0), so that a box of any size gives a defined number of cells, which the callers then
+  // bound (a cast of an out-of-range double is undefined behaviour).
+  static inline int64_t to_int(double v) {
+    constexpr double kLim = 4611686018427387904.0;  // 2^62
+    if (!(v < kLim)) return v == v ? int64_t(1) << 62 : 0;
+    if (!(v > -kLim)) return -(int64_t(1) << 62);
+    return static_cast<int64_t>(v);
+  }
   using Acc = double;  // accumulator of cumulative sums (the ledger)
   // Whether x * (1/c) may stand for x / c in measurements: for double it is within an
   // ulp or two; a fixed-point 1/c can be relatively far off (1e-4 in Q32.32: 6.3e-7).

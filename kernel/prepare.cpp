@@ -66,7 +66,9 @@ dem_status fill_rsa(World<R>& w, const RsaSizes<R>& sizes, uint32_t max_failures
   for (;;) {
     const int64_t gx = per ? num_max<int64_t>(1, Num<R>::to_int(lx / c)) : Num<R>::to_int(lx / c) + 1;
     const int64_t gy = Num<R>::to_int(ly / c) + 1;
-    if (gx * gy <= static_cast<int64_t>(w.cap.cells)) {
+    // Both below 2^30 before their product is taken (it then fits an int64): a box of any
+    // size grows the cells until they fit.
+    if (gx < 0x40000000 && gy < 0x40000000 && gx * gy <= static_cast<int64_t>(w.cap.cells)) {
       ncx = static_cast<int32_t>(gx);
       ncy = static_cast<int32_t>(gy);
       break;

@@ -28,7 +28,7 @@ constexpr uint8_t kMagic[8] = {'D', 'E', 'M', 'S', 'N', 'A', 'P', '1'};
 // 2: the capacities and counts ahead, the extension blocks (friction laws, wall material,
 // vector level; the drives), where the halt happened.
 constexpr uint32_t kVersion = 2;
-constexpr uint64_t kHeader = 24, kTrailer = 8;
+constexpr uint64_t kHeader = kSnapshotPayloadStart, kTrailer = kSnapshotTrailerBytes;
 
 inline uint64_t rotl(uint64_t v, int k) { return (v << k) | (v >> (64 - k)); }
 
@@ -56,8 +56,14 @@ inline uint64_t real_bits(R v) {
 
 inline uint64_t f64_bits(double v) { return real_bits(v); }
 
+// The visitors that only read the world: a loader's checks are nothing to them.
+struct NoChecks {
+  void local(bool) {}
+  void check(bool) {}
+};
+
 template <class R>
-struct HashVisitor {
+struct HashVisitor : NoChecks {
   static constexpr bool kLoads = false;
   static constexpr bool kHashOnly = true;
   bool store() const { return false; }
@@ -81,7 +87,7 @@ struct HashVisitor {
 };
 
 template <class R>
-struct SizeVisitor {
+struct SizeVisitor : NoChecks {
   static constexpr bool kLoads = false;
   static constexpr bool kHashOnly = false;
   bool store() const { return false; }
@@ -111,7 +117,7 @@ inline uint64_t get_le(const uint8_t* p, int nbytes) {
 }
 
 template <class R>
-struct WriteVisitor {
+struct WriteVisitor : NoChecks {
   static constexpr bool kLoads = false;
   static constexpr bool kHashOnly = false;
   bool store() const { return false; }
@@ -149,10 +155,17 @@ struct ReadVisitor {
   dem_status status = DEM_OK;
   uint32_t last_i = 0, last_j = 0;
   bool any_contact = false;
+  bool locals = false;  // values go to the caller's locals (keep_value), stored or not
   bool store() const { return storing; }
   bool ok() const { return status == DEM_OK; }
   void fail(dem_status s) {
     if (status == DEM_OK) status = s;  // the first error wins
+  }
+  void local(bool on) { locals = on; }
+  // A value read into a local that is not what a world can hold: checksummed, but not
+  // a state any world reaches (a crafted or buggy writer).
+  void check(bool valid) {
+    if (!valid) fail(DEM_ERR_CORRUPT);
   }
   uint64_t get(int nb) {
     if (end - p < nb) {
@@ -165,7 +178,7 @@ struct ReadVisitor {
   }
   template <class T>
   void set(T& field, T v) {
-    if (storing && ok()) field = v;
+    if ((storing || locals) && ok()) field = v;
   }
   void u64(uint64_t& v) { set(v, get(8)); }
   void u32(uint32_t& v) { set(v, static_cast<uint32_t>(get(4))); }
@@ -224,6 +237,10 @@ uint64_t bytes_hash(const uint8_t* p, uint64_t n) {
 
 }  // namespace
 
+void snapshot_seal(uint8_t* snap, uint64_t len) {
+  if (len >= kHeader + kTrailer) put_le(snap + len - kTrailer, bytes_hash(snap, len - kTrailer), 8);
+}
+
 template <class R>
 uint64_t state_hash(const World<R>& w) {
   HashVisitor<R> v;
@@ -244,7 +261,7 @@ void snapshot_write(const World<R>& w, uint8_t* out, uint64_t total) {
   put_le(out + 8, kVersion, 4);
   put_le(out + 12, static_cast<uint32_t>(w.number), 4);
   put_le(out + 16, total - kHeader - kTrailer, 8);
-  WriteVisitor<R> v{out + kHeader};
+  WriteVisitor<R> v{{}, out + kHeader};
   visit_state(const_cast<World<R>&>(w), v);
   put_le(out + total - kTrailer, bytes_hash(out, total - kTrailer), 8);
 }

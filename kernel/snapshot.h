@@ -17,6 +17,13 @@ uint64_t snapshot_size(const World<R>& w);
 template <class R>
 void snapshot_write(const World<R>& w, uint8_t* out, uint64_t total);
 
+// Rewrites the checksum of a snapshot of len bytes for its other bytes: for tests and
+// fuzzers that change the payload on purpose (a loader must then refuse what no world
+// could hold, not only what an accident garbled).
+void snapshot_seal(uint8_t* snap, uint64_t len);
+constexpr uint64_t kSnapshotPayloadStart = 24;  // header bytes before the payload
+constexpr uint64_t kSnapshotTrailerBytes = 8;   // the checksum after it
+
 // Magic, version, number type, length and checksum of a snapshot of len bytes.
 dem_status snapshot_header(const uint8_t* in, uint64_t len);
 // The number type the header names (after snapshot_header accepted it).

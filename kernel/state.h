@@ -38,6 +38,10 @@ namespace dem {
 //   void cache_u32(uint32_t&);          // a capacity or a count ahead (not hashed)
 //   void contact(uint32_t& i, uint32_t& j, uint32_t n);  // loaders check i < j < n, order
 //   bool ok() const;                    // false once the input was found invalid
+//   void local(bool on);                // loaders: while on, values go to the caller's
+//                                       // locals even in the checking pass (keep_value)
+//   void check(bool valid);             // loaders: a value read is not one a world can
+//                                       // hold (DEM_ERR_CORRUPT); others ignore it
 
 template <class E>
 inline int32_t enum_bits(const E& e) {
@@ -47,32 +51,49 @@ inline int32_t enum_bits(const E& e) {
   return v;
 }
 
+// Both return the value visited (a loader's, read even in its checking pass).
 template <class V, class E>
-inline void visit_enum(V& v, E& e) {
+inline int32_t visit_enum(V& v, E& e) {
   int32_t x = V::kLoads ? 0 : enum_bits(e);
   v.i32(x);
   if (v.store()) __builtin_memcpy(&e, &x, sizeof x);
+  return x;
 }
 
 // An int32 field through a local (the world's field has another type).
 template <class V, class T>
-inline void visit_int(V& v, T& field) {
+inline int32_t visit_int(V& v, T& field) {
   int32_t x = V::kLoads ? 0 : static_cast<int32_t>(field);
   v.i32(x);
   if (v.store()) field = static_cast<T>(x);
+  return x;
+}
+
+// A field visited through a local, whose value is returned: a loader's checking pass
+// writes nothing into the world, yet its checks need the values it read. visit is the
+// visitor's method for the type (e.g. [&](R& x) { v.real(x); }).
+template <class V, class T, class F>
+inline T keep_value(V& v, T& field, F visit) {
+  T x = V::kLoads ? T() : field;
+  v.local(true);
+  visit(x);
+  v.local(false);
+  if (V::kLoads && v.store() && v.ok()) field = x;
+  return x;
 }
 
 template <class V, class R>
-inline void visit_wall(V& v, Wall<R>& wl) {
-  v.real(wl.pos);
+inline R visit_wall(V& v, Wall<R>& wl) {
+  const R pos = keep_value(v, wl.pos, [&](R& x) { v.real(x); });
   v.real(wl.ux);
   v.real(wl.uy);
   v.real(wl.target);
   v.real(wl.fx);
   v.real(wl.fy);
   v.real(wl.moved);
-  v.u8(wl.has_target);
-  v.u8(wl.present);
+  v.check(keep_value(v, wl.has_target, [&](uint8_t& x) { v.u8(x); }) <= 1);
+  v.check(keep_value(v, wl.present, [&](uint8_t& x) { v.u8(x); }) <= 1);
+  return pos;
 }
 
 // A ledger accumulator: as a real when it is R itself (double), else (FixedWide) as its
@@ -168,12 +189,18 @@ void visit_state(World<R>& w, V& v) {
   visit_caps(w, v);
   visit_params(w.def, v);
 
+  // A loader checks every enum, flag, count and index against what a world can hold
+  // (v.check): a checksum guards against accidents, not against a crafted or buggy
+  // writer, and the kernel's loops trust these.
   uint32_t n = V::kLoads ? 0 : w.n;
   v.count(n, 0);
-  v.u64(w.step);
+  const uint64_t step = keep_value(v, w.step, [&](uint64_t& x) { v.u64(x); });
   for (int k = 0; k < 4; ++k) v.u64(w.rng.s[k]);
-  v.real(w.r_bound);
-  for (int k = 0; k < kWalls; ++k) visit_wall(v, w.walls[k]);
+  const R r_bound = keep_value(v, w.r_bound, [&](R& x) { v.real(x); });
+  v.check(r_bound > R(0));
+  R wall_pos[kWalls];
+  for (int k = 0; k < kWalls; ++k) wall_pos[k] = visit_wall(v, w.walls[k]);
+  v.check(wall_pos[DEM_WALL_LEFT] < wall_pos[DEM_WALL_RIGHT] && wall_pos[DEM_WALL_BOTTOM] < wall_pos[DEM_WALL_TOP]);
 
   Protocol<R>& q = w.proto;
   v.real(q.target_width);
@@ -182,20 +209,25 @@ void visit_state(World<R>& w, V& v) {
   v.real(q.rest_speed);
   v.real(q.rest_max_time);
   v.real(q.shear_speed);
-  visit_int(v, w.phase);
-  v.u64(w.phase_start);
+  const int32_t phase = visit_int(v, w.phase);
+  v.check(phase >= DEM_PHASE_IDLE && phase <= DEM_PHASE_SHEAR);
+  v.check(keep_value(v, w.phase_start, [&](uint64_t& x) { v.u64(x); }) <= step);
   // The drives beyond the paper's (extension block: hashed when the protocol uses them).
   const bool drives = !V::kHashOnly || q.drive != DEM_DRIVE_VELOCITY || q.confine != DEM_CONFINE_VOLUME ||
                       q.wall_rough != DEM_WALL_SMOOTH;
+  uint32_t n_glued[2] = {0, 0};
   if (drives) {
-    visit_int(v, q.drive);
+    const int32_t drive = visit_int(v, q.drive);
+    v.check(drive == DEM_DRIVE_VELOCITY || drive == DEM_DRIVE_SPRING);
     v.real(q.k_drive);
     v.real(q.c_drive);
     v.real(q.wall_mass);
-    visit_int(v, q.confine);
+    const int32_t confine = visit_int(v, q.confine);
+    v.check(confine == DEM_CONFINE_VOLUME || confine == DEM_CONFINE_STRESS);
     v.real(q.p_normal);
     v.real(q.c_normal);
-    visit_int(v, q.wall_rough);
+    const int32_t rough = visit_int(v, q.wall_rough);
+    v.check(rough == DEM_WALL_SMOOTH || rough == DEM_WALL_GLUED);
     Drive<R>& d = w.drive;
     v.real(d.x_belt);
     v.real(d.x_point);
@@ -203,37 +235,42 @@ void visit_state(World<R>& w, V& v) {
     v.real(d.f_spring);
     v.real(d.a_normal);
     v.real(d.mass);
-    v.u32(d.n_glued[0]);
-    v.u32(d.n_glued[1]);
+    for (int k = 0; k < 2; ++k) n_glued[k] = keep_value(v, d.n_glued[k], [&](uint32_t& x) { v.u32(x); });
     v.u32(d.n_released);
   }
 
-  v.u32(w.warnings);
+  const uint32_t warnings = keep_value(v, w.warnings, [&](uint32_t& x) { v.u32(x); });
+  v.check((warnings & ~uint32_t(DEM_WARN_DEEP_OVERLAP | DEM_WARN_REST_TIMEOUT | DEM_WARN_FP_ENV)) == 0);
   v.u64(w.first_warning_step);
   v.u64(w.warning_step[0]);
   v.u64(w.warning_step[1]);
-  visit_enum(v, w.halted);
+  const int32_t halted = visit_enum(v, w.halted);
+  v.check(halted == DEM_OK || halted == DEM_ERR_UNSTABLE || halted == DEM_ERR_TIMESTEP);
   // Where it halted: saved always, hashed for DEM_ERR_TIMESTEP (the paper's goldens
   // predate it and never halt so).
   if (!V::kHashOnly || w.halted == DEM_ERR_TIMESTEP) {
     Halt<R>& hl = w.halt;
     v.u64(hl.step);
-    v.u8(hl.wall);
-    v.u32(hl.i);
-    v.u32(hl.j);
+    const uint8_t on_wall = keep_value(v, hl.wall, [&](uint8_t& x) { v.u8(x); });
+    const uint32_t hi = keep_value(v, hl.i, [&](uint32_t& x) { v.u32(x); });
+    const uint32_t hj = keep_value(v, hl.j, [&](uint32_t& x) { v.u32(x); });
+    v.check(on_wall <= 1);
+    // The contact that halted the world is one of its own.
+    if (halted == DEM_ERR_TIMESTEP) v.check(hi < n && hj < (on_wall ? uint32_t(kWalls) : n));
     v.real(hl.overlap);
     v.real(hl.ratio);
     v.real(hl.dt_max);
     v.real(hl.dt_max_radius);
   }
-  v.u32(w.n_contacts);
-  v.u32(w.n_wall_contacts);
-  v.u32(w.n_sliding);
-  v.u8(w.any_unforced);
+  const uint64_t n_contacts = keep_value(v, w.n_contacts, [&](uint32_t& x) { v.u32(x); });
+  const uint64_t n_wall_contacts = keep_value(v, w.n_wall_contacts, [&](uint32_t& x) { v.u32(x); });
+  const uint64_t n_sliding = keep_value(v, w.n_sliding, [&](uint32_t& x) { v.u32(x); });
+  v.check(n_wall_contacts <= uint64_t{kWalls} * n && n_sliding <= n_contacts + n_wall_contacts);
+  v.check(keep_value(v, w.any_unforced, [&](uint8_t& x) { v.u8(x); }) <= 1);
 
   Ledger<R>& L = w.ledger;
-  v.u8(L.started);
-  v.u64(L.start_step);
+  v.check(keep_value(v, L.started, [&](uint8_t& x) { v.u8(x); }) <= 1);
+  v.check(keep_value(v, L.start_step, [&](uint64_t& x) { v.u64(x); }) <= step);
   v.real(L.e_initial);
   visit_acc(v, L.w_walls);
   visit_acc(v, L.d_dd);
@@ -244,6 +281,10 @@ void visit_state(World<R>& w, V& v) {
   v.real(L.step_d_dw);
   v.real(L.step_d_visc);
 
+  // Every disc has a positive size, mass and inertia, within the world's radius bound;
+  // the glued discs are those the belts count.
+  uint32_t glued_seen[2] = {0, 0};
+  auto positive = [&](R& f) { v.check(keep_value(v, f, [&](R& x) { v.real(x); }) > R(0)); };
   for (uint32_t i = 0; i < n && v.ok(); ++i) {
     Body<R>& b = w.body[i];
     v.real(b.x);
@@ -251,21 +292,27 @@ void visit_state(World<R>& w, V& v) {
     v.real(b.vx);
     v.real(b.vy);
     v.real(b.omega);
-    v.real(b.r);
+    const R r = keep_value(v, b.r, [&](R& x) { v.real(x); });
+    v.check(r > R(0) && !(r_bound < r));
     v.real(w.acc[i].x);
     v.real(w.acc[i].y);
     v.real(w.acc[i].z);
     v.real(w.acc[i].theta);
-    v.real(w.mass[i]);
-    v.real(w.inertia[i]);
-    v.real(b.inv_mass);
-    v.real(b.inv_inertia);
+    positive(w.mass[i]);
+    positive(w.inertia[i]);
+    positive(b.inv_mass);
+    positive(b.inv_inertia);
     for (int k = 0; k < kWalls; ++k) v.real(w.wall_fs[i][k]);
     for (int k = 0; k < kWalls; ++k) v.measure(w.wall_diss[i][k]);
-    v.u8(w.wall_mask[i]);
-    v.u8(w.unforced[i]);
-    if (drives) v.u8(w.glued[i]);
+    v.u8(w.wall_mask[i]);  // any byte: touching bits 0-3, sliding bits 4-7
+    v.check(keep_value(v, w.unforced[i], [&](uint8_t& x) { v.u8(x); }) <= 1);
+    if (drives) {
+      const uint8_t g = keep_value(v, w.glued[i], [&](uint8_t& x) { v.u8(x); });
+      v.check(g <= 2);  // 0 free, 1 the bottom belt's, 2 the top's
+      if (g != 0) ++glued_seen[g - 1];
+    }
   }
+  if (drives && V::kLoads) v.check(glued_seen[0] == n_glued[0] && glued_seen[1] == n_glued[1]);
 
   // Contacts with history, in (i, j) order. A loader puts them in the current buffer
   // as the whole list (np = m); the next step's rebuild carries their history over.
@@ -280,7 +327,7 @@ void visit_state(World<R>& w, V& v) {
     v.contact(pr.i, pr.j, n);
     v.real(w.pair_fs[buf][slot]);
     v.measure(w.pair_diss[buf][slot]);
-    v.u8(w.pair_flags[buf][slot]);
+    v.check(keep_value(v, w.pair_flags[buf][slot], [&](uint8_t& x) { v.u8(x); }) <= (kTouching | kSliding));
     ++q_out;
   }
   if (v.store() && v.ok()) {
