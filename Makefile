@@ -44,6 +44,9 @@ BENCH     := $(BUILD)/bench
 CEXAMPLE  := $(BUILD)/c_example
 CTINY     := $(BUILD)/c_tiny
 
+# A built program as a command: ./build/demsim, or /abs/demsim when BUILD is absolute.
+exe = $(if $(filter /%,$(1)),$(1),./$(1))
+
 .PHONY: all run test check-freestanding c-example bench clean help deps compare-lammps
 all: $(LIB) $(DEMSIM) $(TESTS) $(CEXAMPLE) $(CTINY)
 
@@ -106,7 +109,7 @@ $(BENCH): $(BENCH_SRC) $(LIB) $(KERNEL_HDR)
 	$(CXX) $(HOST_FLAGS) -Ikernel $(BENCH_SRC) $(LIB) -lbenchmark -pthread -o $@
 
 run: $(DEMSIM)
-	./$(DEMSIM) run
+	$(call exe,$(DEMSIM)) run
 
 # The kernel may call nothing outside itself but memcpy, memset and memmove.
 check-freestanding: $(LIB)
@@ -117,7 +120,7 @@ check-freestanding: $(LIB)
 	echo "check-freestanding: ok (nm -u $(LIB): nothing outside the kernel but memcpy/memset/memmove)"
 
 c-example: $(CEXAMPLE)
-	./$(CEXAMPLE)
+	$(call exe,$(CEXAMPLE))
 
 test: $(LIB) $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM)
 	$(MAKE) --no-print-directory check-freestanding
@@ -125,15 +128,16 @@ test: $(LIB) $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM)
 
 # Every test of make test but the symbol check (make sanitize runs these too).
 test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM)
-	./$(CEXAMPLE) host_tests/golden/paper_u5.txt 5
-	./$(CEXAMPLE) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
-	./$(CEXAMPLE) host_tests/golden/paper_rate_capped_u005.txt 0.05 double rate_capped
-	./$(CTINY) host_tests/golden/paper_u5.txt 5
-	./$(CTINY) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
-	./$(TESTS) --gtest_brief=1
-	bash host_tests/cli_test.sh ./$(DEMSIM)
-	bash host_tests/cli_exp_test.sh ./$(DEMSIM)
-	bash host_tests/cli_lyapunov_test.sh ./$(DEMSIM)
+	$(call exe,$(CEXAMPLE)) host_tests/golden/paper_u5.txt 5
+	$(call exe,$(CEXAMPLE)) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
+	$(call exe,$(CEXAMPLE)) host_tests/golden/paper_rate_capped_u005.txt 0.05 double rate_capped
+	$(call exe,$(CTINY)) host_tests/golden/paper_u5.txt 5
+	$(call exe,$(CTINY)) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
+	$(call exe,$(TESTS)) --gtest_brief=1
+	bash host_tests/cli_test.sh $(call exe,$(DEMSIM))
+	bash host_tests/cli_exp_test.sh $(call exe,$(DEMSIM))
+	bash host_tests/cli_lyapunov_test.sh $(call exe,$(DEMSIM))
+	bash host_tests/cli_hardening_test.sh $(call exe,$(DEMSIM))
 
 # AddressSanitizer and UndefinedBehaviorSanitizer over the tests of make test: the kernel
 # (instrumented too), demsim, the C example and the tests built into build-san/, any
@@ -149,7 +153,7 @@ sanitize:
 	$(MAKE) --no-print-directory BUILD=build-san OPT="$(SAN_OPT)" test-suites
 
 bench: $(BENCH)
-	./$(BENCH) --benchmark_counters_tabular=true
+	$(call exe,$(BENCH)) --benchmark_counters_tabular=true
 
 # Optional tools, not needed by make test: lammps (make compare-lammps), gnuplot-nox
 # (make figures). Run as root (or: sudo make deps).
@@ -162,14 +166,14 @@ deps:
 # (the numbers behind them in $(BUILD)/figures/summary.txt), copied to docs/figures/.
 .PHONY: figures
 figures: $(DEMSIM)
-	bash tools/figures/figures.sh ./$(DEMSIM) $(BUILD)/figures docs/figures
+	bash tools/figures/figures.sh $(call exe,$(DEMSIM)) $(BUILD)/figures docs/figures
 
 # The regime map (docs/paper.md "The regime map"): seeds 1-8 x 7 wall speeds x the four
 # friction laws, 60 s of shear each, 2 processes (about a minute); the CSV and the figure
 # into build/regime_map/, copied to docs/.
 .PHONY: regime-map
 regime-map: $(DEMSIM)
-	bash tools/regime_map/regime_map.sh ./$(DEMSIM) $(BUILD)/regime_map
+	bash tools/regime_map/regime_map.sh $(call exe,$(DEMSIM)) $(BUILD)/regime_map
 	cp $(BUILD)/regime_map/regime_map.csv docs/regime_map.csv
 	cp $(BUILD)/regime_map/summary.txt docs/regime_map.txt
 	if [ -f $(BUILD)/regime_map/regime_map.png ]; then cp $(BUILD)/regime_map/regime_map.png docs/figures/regime_map.png; fi

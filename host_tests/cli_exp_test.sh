@@ -51,12 +51,11 @@ else bad "paper-u5, -u0.5, -u0.05: the same consolidated packing (seed 1, 20 -> 
 "$DEMSIM" run exp=paper-u0.05 shear_time=0 series=s005.csv >/dev/null 2>&1
 u=$(for f in s5 s05 s005; do grep '^U=' $f.csv.run; done | tr '\n' ' ')
 if [ "$u" = "U=5 U=0.5 U=0.05 " ]; then ok "named experiments: U = 5, 0.5, 0.05"; else bad "named experiments: U = 5, 0.5, 0.05" "$u"; fi
-# Their shear durations: the sidecar of a run stopped by max_steps at step 1 (the sidecar is
-# written before the first step).
+# Their shear durations: a run with max_steps=1 is refused before it starts, naming its
+# shear_time (the shear alone takes more steps).
 durs=""
 for n in $NAMES; do
-  "$DEMSIM" run exp=$n max_steps=1 series=cap_$n.csv >/dev/null 2>&1
-  durs="$durs$(grep '^shear_time=' cap_$n.csv.run | cut -d= -f2) "
+  durs="$durs$("$DEMSIM" run exp=$n max_steps=1 series=cap_$n.csv 2>&1 >/dev/null | sed -n 's/.*shear_time=\([^ ]*\) at dt.*/\1/p') "
 done
 if [ "$durs" = "20 60 200 " ]; then ok "named experiments: shear_time 20, 60, 200 s"; else bad "named experiments: shear_time 20, 60, 200 s" "$durs"; fi
 # From an installed binary in another directory, with no repository around.

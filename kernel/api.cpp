@@ -807,6 +807,14 @@ uint64_t dem_phase_start_step(const dem_world* h) {
   return with_world_or(h, uint64_t(0), [](const auto& w) { return w.phase_start; });
 }
 
+uint64_t dem_world_step(const dem_world* h) {
+  return with_world_or(h, uint64_t(0), [](const auto& w) { return w.step; });
+}
+
+uint32_t dem_world_warnings(const dem_world* h) {
+  return with_world_or(h, uint32_t(0), [](const auto& w) { return w.warnings; });
+}
+
 dem_status dem_step(dem_world* h, uint32_t n, uint32_t* out_done) {
   if (out_done) *out_done = 0;
   return with_world(h, [&](auto& w) {

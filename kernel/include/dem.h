@@ -413,10 +413,14 @@ dem_status dem_get_drive(const dem_world* w, dem_drive_state* out);
 dem_phase dem_world_phase(const dem_world* w);
 /* Step at which the current phase began. */
 uint64_t dem_phase_start_step(const dem_world* w);
+/* The step count and the DEM_WARN_* bits raised so far (0 for a pointer that is no
+ * world): cheap, for a loop that checks them every step (dem_get_stats sums energies). */
+uint64_t dem_world_step(const dem_world* w);
+uint32_t dem_world_warnings(const dem_world* w);
 
 /* ---- Stepping ------------------------------------------------------------------------ */
 /* Advance n steps. *out_done (may be null) receives the steps completed. A step that
- * would overflow DEM_MAX_PAIRS is not taken (DEM_ERR_CAPACITY, world as after the
+ * would overflow the world's near pairs (dem_capacities) is not taken (DEM_ERR_CAPACITY, world as after the
  * previous step). A step whose state becomes non-finite halts the world
  * (DEM_ERR_UNSTABLE, kept for every later dem_step). */
 dem_status dem_step(dem_world* w, uint32_t n, uint32_t* out_done);

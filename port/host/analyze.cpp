@@ -15,6 +15,7 @@
 #include "analyze_stats.h"
 #include "analyze_zones.h"
 #include "errors.h"
+#include "files.h"
 #include "keys.h"
 #include "numfmt.h"
 
@@ -213,6 +214,8 @@ std::string events_csv(const std::vector<Event>& events, const std::vector<Event
 }
 
 void write_file(const std::string& path, const std::string& text) {
+  const std::string problem = stream_output_problem(path);
+  if (!problem.empty()) throw UsageError("events=" + path + ": cannot write: " + problem);
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) throw UsageError("events=" + path + ": cannot open for writing: " + std::strerror(errno));
   const bool bad = std::fwrite(text.data(), 1, text.size(), f) != text.size();

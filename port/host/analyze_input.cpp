@@ -6,6 +6,8 @@
 #include <cstring>
 #include <string_view>
 
+#include <sys/stat.h>
+
 #include "errors.h"
 #include "numfmt.h"
 #include "replay.h"
@@ -20,6 +22,11 @@ class LineReader {
  public:
   explicit LineReader(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "rb")) {
     if (!f_) throw UsageError(path + ": cannot read: " + std::strerror(errno));
+    struct stat st;
+    if (fstat(fileno(f_), &st) == 0 && S_ISDIR(st.st_mode)) {
+      std::fclose(f_);
+      throw UsageError(path + ": cannot read: is a directory");
+    }
   }
   ~LineReader() { std::fclose(f_); }
   LineReader(const LineReader&) = delete;
@@ -56,6 +63,7 @@ class LineReader {
     pos_ = 0;
     char block[1 << 16];
     const size_t got = std::fread(block, 1, sizeof block, f_);
+    if (std::memchr(block, 0, got)) throw UsageError(path_ + ": holds a NUL byte: not a text file");
     buf_.append(block, got);
     if (got < sizeof block) {
       if (std::ferror(f_)) throw UsageError(path_ + ": read error");
@@ -124,7 +132,7 @@ void check_field_count(const LineReader& in, const std::vector<std::string_view>
 double real_field(const LineReader& in, std::string_view text, const char* column) {
   double v = 0.0;
   if (const char* why = parse_real(text, v)) {
-    throw UsageError(in.where() + column + " '" + std::string(text) + "': " + why);
+    throw UsageError(in.where() + column + " " + quoted(text) + ": " + why);
   }
   return v;
 }
@@ -132,7 +140,7 @@ double real_field(const LineReader& in, std::string_view text, const char* colum
 uint32_t index_field(const LineReader& in, std::string_view text, const char* column) {
   uint64_t v = 0;
   if (const char* why = parse_whole(text, 0xffffffffu, v)) {
-    throw UsageError(in.where() + column + " '" + std::string(text) + "': " + why);
+    throw UsageError(in.where() + column + " " + quoted(text) + ": " + why);
   }
   return static_cast<uint32_t>(v);
 }
@@ -221,7 +229,7 @@ size_t read_contacts(const std::string& path, ZoneAccumulator& acc) {
     c.i = index_field(in, f[c_i], "i");
     c.j = index_field(in, f[c_j], "j");
     if (f[c_kind] != "disc" && f[c_kind] != "wall") {
-      throw UsageError(in.where() + "kind '" + std::string(f[c_kind]) + "': not disc or wall");
+      throw UsageError(in.where() + "kind " + quoted(f[c_kind]) + ": not disc or wall");
     }
     c.wall = f[c_kind] == "wall";
     c.cx = real_field(in, f[c_cx], "cx");
@@ -236,7 +244,7 @@ size_t read_contacts(const std::string& path, ZoneAccumulator& acc) {
 double sidecar_period_x(const std::string& series_path) {
   const std::string path = series_path + ".run";
   std::string text;
-  if (!read_whole_file(path, text).empty()) return 0.0;  // no sidecar: not known to be periodic
+  if (!read_input(path, text, InputKind::Text).empty()) return 0.0;  // no sidecar: not known to be periodic
   bool periodic = false;
   std::string box1;
   size_t start = 0;
@@ -258,7 +266,7 @@ double sidecar_period_x(const std::string& series_path) {
 
 double sidecar_shear_speed(const std::string& series_path) {
   std::string text;
-  if (!read_whole_file(series_path + ".run", text).empty()) return nan();
+  if (!read_input(series_path + ".run", text, InputKind::Text).empty()) return nan();
   size_t start = 0;
   while (start < text.size()) {
     size_t nl = text.find('\n', start);

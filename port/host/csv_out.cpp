@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "errors.h"
+#include "files.h"
 #include "kernel_check.h"
 #include "numfmt.h"
 
@@ -224,6 +225,8 @@ void CsvSink::use_stdout() {
 }
 
 void CsvSink::open(const std::string& path, const char* key) {
+  const std::string problem = stream_output_problem(path);
+  if (!problem.empty()) throw UsageError(std::string(key) + "=" + path + ": cannot write: " + problem);
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) {
     throw UsageError(std::string(key) + "=" + path + ": cannot open for writing: " +
@@ -231,6 +234,7 @@ void CsvSink::open(const std::string& path, const char* key) {
   }
   f_ = f;
   own_ = true;
+  regular_ = is_regular_fd(fileno(f));
   name_ = path;
   bytes_ = 0;
   fnv_ = kFnvInit;
@@ -241,6 +245,10 @@ void check_continuable(const std::string& path, const char* key, uint64_t length
   const std::string what = std::string(key) + "=" + path + ": ";
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw UsageError(what + "cannot open: " + std::strerror(errno));
+  if (!is_regular_fd(fileno(f))) {
+    std::fclose(f);
+    throw UsageError(what + "is no longer a regular file");
+  }
   std::vector<char> buf(1 << 16);
   uint64_t h = kFnvInit, left = length;
   while (left > 0) {
@@ -274,6 +282,7 @@ void CsvSink::open_at(const std::string& path, const char* key, uint64_t length,
   }
   f_ = f;
   own_ = true;
+  regular_ = true;  // check_continuable read it as one
   name_ = path;
   bytes_ = length;
   fnv_ = fnv;
@@ -301,7 +310,7 @@ void CsvSink::sync() {
 void CsvSink::discard() {
   if (!f_ || !own_) return;
   std::fclose(f_);
-  std::remove(name_.c_str());
+  if (regular_) std::remove(name_.c_str());  // never a pipe or a device
   f_ = nullptr;
 }
 

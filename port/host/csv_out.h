@@ -65,6 +65,9 @@ class CsvSink {
   void open_at(const std::string& path, const char* key, uint64_t length, uint64_t fnv);
   bool active() const { return f_ != nullptr; }
   bool is_file() const { return f_ != nullptr && own_; }
+  // A regular file (not a pipe or a device): it may have a sidecar, and a checkpoint may
+  // record it.
+  bool is_regular() const { return f_ != nullptr && own_ && regular_; }
   // Keep the FNV-1a of a file's bytes (checkpoints need it; off by default: it costs).
   void track_fnv() { track_ = true; }
 
@@ -73,12 +76,14 @@ class CsvSink {
   void finish();   // flush (and close a file); throws RunError on a write error
   void discard();  // close and remove a file opened by open() (nothing was written)
 
+  const std::string& name() const { return name_; }
   uint64_t bytes() const { return bytes_; }  // a file's length so far
   uint64_t fnv() const { return fnv_; }      // a file's FNV-1a so far
 
  private:
   std::FILE* f_ = nullptr;
   bool own_ = false;
+  bool regular_ = false;
   std::string name_;
   uint64_t bytes_ = 0;
   uint64_t fnv_ = kFnvInit;

@@ -64,7 +64,7 @@ std::vector<ExpLine> parse_lines(const std::string& text, const std::string& lab
     const std::string where = label + ":" + std::to_string(n);
     const size_t eq = line.find('=');
     if (eq == std::string_view::npos) {
-      throw UsageError(where + ": expected key=value, not '" + std::string(line) + "'");
+      throw UsageError(where + ": expected key=value, not " + quoted(line));
     }
     const std::string_view key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
     if (key.empty()) throw UsageError(where + ": no key before '='");
@@ -89,7 +89,7 @@ std::vector<ExpLine> read_experiment(const std::string& ref) {
     return parse_lines(e->text, std::string("exp=") + e->name + " (" + e->source + ")");
   }
   std::string text;
-  const std::string why = read_whole_file(ref, text);
+  const std::string why = read_input(ref, text, InputKind::Text);
   if (!why.empty()) throw UsageError("exp=" + ref + ": cannot read the experiment file: " + why);
   return parse_lines(text, ref);
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -21,6 +22,7 @@
 #include "numfmt.h"
 #include "progress.h"
 #include "replay.h"
+#include "signals.h"
 
 namespace demsim {
 namespace {
@@ -84,22 +86,51 @@ void check_protocol(const dem_protocol_def& q) {
 
 // The capacities of the run's world: its init discs, or the most discs RSA can place in
 // the initial box (area box0^2 in either geometry): a hexagonal packing of the smallest
-// radius, A / (2 sqrt(3) r_min^2), plus a margin; never fewer than 16.
+// radius, A / (2 sqrt(3) r_min^2), plus a margin; never fewer than 16. Near pairs: the
+// kernel's default 6 per disc, or more when the skin is large against the radii: a disc
+// has at most 0.91 (2 r_max + skin)^2 / r_min^2 neighbours within the cut-off (the
+// densest packing), each pair counted once.
 dem_capacities run_capacities(const RunPlan& p, double box0) {
   double discs = 0.0;
+  double r_min = p.rsa.r, r_max = p.rsa.r;
   if (!p.init_path.empty()) {
     discs = static_cast<double>(p.init.size());
+    if (!p.init.empty()) r_min = r_max = p.init.front().def.r;
+    for (const InitDisc& d : p.init) {
+      r_min = std::min(r_min, d.def.r);
+      r_max = std::max(r_max, d.def.r);
+    }
   } else {
-    double r_min = p.rsa.r;
-    for (double r : p.radii) r_min = std::min(r_min, r);
+    for (double r : p.radii) {
+      r_min = std::min(r_min, r);
+      r_max = std::max(r_max, r);
+    }
+    if (!p.radii.empty()) r_max = *std::max_element(p.radii.begin(), p.radii.end());
     discs = box0 * box0 / (2.0 * std::sqrt(3.0) * r_min * r_min) + 16.0;
   }
   discs = std::max(16.0, discs);
   if (!(discs < 2147483647.0)) {
-    throw UsageError("the run needs room for " + format_double(discs) +
+    throw UsageError("the run needs room for " + format_double(std::floor(discs)) +
                      " discs, more than a world can hold (2^31 - 1): a smaller box0 or a larger radius");
   }
-  return dem_default_capacities(static_cast<uint32_t>(discs));
+  dem_capacities c = dem_default_capacities(static_cast<uint32_t>(discs));
+  const double reach = (2.0 * r_max + p.params.skin) / r_min;
+  const double per_disc = std::max(6.0, std::ceil(0.91 * reach * reach / 2.0) + 1.0);
+  const double pairs = per_disc * static_cast<double>(c.max_discs);
+  if (!(pairs < 2147483647.0)) {
+    throw UsageError("the run needs room for " + format_double(std::floor(pairs)) + " near pairs (up to " +
+                     format_double(per_disc) + " per disc: skin=" + format_double(p.params.skin) +
+                     " against a radius of " + format_double(r_min) +
+                     "), more than a world can hold (2^31 - 1): a larger radius, a smaller skin or box0");
+  }
+  c.max_pairs = std::max(c.max_pairs, static_cast<uint32_t>(pairs));
+  return c;
+}
+
+// The machine's memory in bytes (0: unknown).
+double physical_memory() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
 }
 
 }  // namespace
@@ -118,13 +149,13 @@ std::string halt_detail(const dem_world* w) {
 }
 
 // (Public: experiment.h; demsim lyapunov uses these two.)
-void print_warnings(const dem_world* w) {
+void print_warnings(const dem_world* w, bool deep_overlap_said) {
   dem_stats s;
   if (dem_get_stats(w, &s) != DEM_OK) return;
-  if (s.warnings & DEM_WARN_DEEP_OVERLAP) {
+  if ((s.warnings & DEM_WARN_DEEP_OVERLAP) && !deep_overlap_said) {
     std::fprintf(stderr,
-                 "demsim: warning: an overlap exceeded a disc radius: the run is unstable "
-                 "(first at step %llu)\n",
+                 "demsim: warning: an overlap exceeded a disc radius (first at step %llu): the run is no "
+                 "longer the model\n",
                  static_cast<unsigned long long>(s.deep_overlap_step));
   }
   if (s.warnings & DEM_WARN_REST_TIMEOUT) {
@@ -140,6 +171,13 @@ WorldMemory::WorldMemory(const dem_capacities& caps) : caps_(caps) {
   if (align_ < alignof(std::max_align_t)) align_ = alignof(std::max_align_t);
   bytes_ = dem_world_bytes(&caps);
   if (bytes_ == 0) throw RunError("the world's capacities are out of range");
+  const double machine = physical_memory();
+  if (machine > 0.0 && static_cast<double>(bytes_) > machine) {
+    throw UsageError("a world of " + std::to_string(caps.max_discs) + " discs and " + std::to_string(caps.max_pairs) +
+                     " near pairs needs " + format_double(static_cast<double>(bytes_)) +
+                     " bytes, more than this machine's memory (" + format_double(machine) +
+                     " bytes): a smaller box0 or a larger radius");
+  }
   size_t rounded = (bytes_ + align_ - 1) / align_ * align_;  // aligned_alloc's rule
   mem_ = std::aligned_alloc(align_, rounded);
   if (!mem_) throw RunError("cannot allocate " + std::to_string(rounded) + " bytes for a world");
@@ -226,30 +264,26 @@ struct LoopPoint {
 };
 
 // Why a run ends after the world's current step: its state decides (phase, step), so a
-// resumed run ends where the uninterrupted one did. Stopped means "go on".
-enum class LoopEnd { Done, Capped, Stopped };
+// resumed run ends where the uninterrupted one did. Stopped means "go on"; Exploded: an
+// overlap beyond a disc radius (on_deep_overlap=stop); Interrupted: SIGINT or SIGTERM.
+enum class LoopEnd { Done, Capped, Stopped, Exploded, Interrupted };
 
 LoopEnd end_now(const RunPlan& plan, const dem_world* w) {
-  dem_stats s;
-  check(dem_get_stats(w, &s), "dem_get_stats", 0);
-  const double shear_elapsed = static_cast<double>(s.step - dem_phase_start_step(w)) * plan.params.dt;
+  const uint64_t step = dem_world_step(w);
+  const double shear_elapsed = static_cast<double>(step - dem_phase_start_step(w)) * plan.params.dt;
   if (dem_world_phase(w) == DEM_PHASE_SHEAR && shear_elapsed >= plan.shear_time) return LoopEnd::Done;
-  if (s.step >= plan.max_steps) return LoopEnd::Capped;
+  if (step >= plan.max_steps) return LoopEnd::Capped;
   return LoopEnd::Stopped;
 }
 
 // Called with each series row's step and state_hash; returning false stops the run.
 using RowObserver = std::function<bool(uint64_t step, uint64_t hash)>;
 
-// Fails (UsageError) unless path.tmp can be created; removes it again.
+// Fails (UsageError) unless path can take a checkpoint: a new or regular file (not a
+// symlink, a device or a directory) in a writable directory (files.h).
 void probe_checkpoint(const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) {
-    throw UsageError("checkpoint=" + path + ": cannot write " + tmp + ": " + std::strerror(errno));
-  }
-  std::fclose(f);
-  std::remove(tmp.c_str());
+  const std::string problem = replace_problem(path);
+  if (!problem.empty()) throw UsageError("checkpoint=" + path + ": cannot write: " + problem);
 }
 
 // Every output file's length and FNV-1a now (stdout is not recorded).
@@ -355,12 +389,28 @@ LoopEnd run_loop(const RunPlan& plan, dem_world* w, Sinks& out, LoopPoint& at, P
     check(s, "dem_step", (s == DEM_ERR_UNSTABLE || s == DEM_ERR_TIMESTEP) ? step : step + 1, w);
     outputs(step);
     if (stop) return LoopEnd::Stopped;
+    if (plan.stop_on_deep_overlap && (dem_world_warnings(w) & DEM_WARN_DEEP_OVERLAP)) {
+      end = LoopEnd::Exploded;
+      break;
+    }
+    if (stop_signal() != 0) {  // this step's rows are written: a clean place to stop
+      end = LoopEnd::Interrupted;
+      break;
+    }
     if (checkpoints && plan.checkpoint_every && step % plan.checkpoint_every == 0 &&
         end_now(plan, w) == LoopEnd::Stopped) {
       save_checkpoint(plan, w, out, at, output_marks(out));
     }
     progress.tick(step, static_cast<double>(step) * dt, phase,
                   phase == DEM_PHASE_SHEAR ? shear_elapsed_of(w, step, dt) : 0.0, plan.shear_time);
+  }
+  if (end == LoopEnd::Interrupted) {  // the point after this step's outputs: resumable
+    if (checkpoints) save_checkpoint(plan, w, out, at, output_marks(out));
+    return end;
+  }
+  if (end == LoopEnd::Exploded) {  // the state that broke the model, for inspection
+    if (at.last_row != step) write_rows(step);
+    return end;
   }
   // The final checkpoint holds the point before the last row: a resume that raises
   // max_steps goes on from there as if the run had never stopped.
@@ -375,8 +425,16 @@ LoopEnd run_loop(const RunPlan& plan, dem_world* w, Sinks& out, LoopPoint& at, P
 // is reported here (exit 1).
 int finish_run(const RunPlan& plan, dem_world* w, Sinks& out, LoopPoint& at, bool resumed) {
   Progress progress;
+  catch_stop_signals();
+  LoopEnd end = LoopEnd::Done;
   try {
-    const LoopEnd end = run_loop(plan, w, out, at, progress, RowObserver(), resumed);
+    end = run_loop(plan, w, out, at, progress, RowObserver(), resumed);
+    if (end == LoopEnd::Interrupted) {  // on disk before the process goes
+      out.series.sync();
+      out.discs.sync();
+      out.stress.sync();
+      out.contacts.sync();
+    }
     out.series.finish();
     out.discs.finish();
     out.stress.finish();
@@ -388,6 +446,29 @@ int finish_run(const RunPlan& plan, dem_world* w, Sinks& out, LoopPoint& at, boo
     std::fflush(stdout);
     std::fprintf(stderr, "demsim: %s\n", e.what());
     print_warnings(w);
+    return kExitRunError;
+  }
+  const unsigned long long step = dem_world_step(w);
+  if (end == LoopEnd::Interrupted) {
+    const int sig = stop_signal();
+    std::fprintf(stderr, "demsim: interrupted by %s at step %llu: the outputs hold every row to it\n",
+                 sig == SIGTERM ? "SIGTERM" : "SIGINT", step);
+    if (!plan.checkpoint_path.empty()) {
+      std::fprintf(stderr, "demsim: checkpoint %s written; go on with: demsim resume %s\n", plan.checkpoint_path.c_str(),
+                   plan.checkpoint_path.c_str());
+    } else {
+      std::fprintf(stderr, "demsim: no checkpoint= was set: the run cannot be resumed\n");
+    }
+    return 128 + sig;
+  }
+  if (end == LoopEnd::Exploded) {
+    dem_stats s;
+    check(dem_get_stats(w, &s), "dem_get_stats", step);
+    std::fprintf(stderr,
+                 "demsim: stopped at step %llu: an overlap exceeded a disc radius (the run is no longer the model; "
+                 "dt or the stiffness?); the outputs are kept for inspection (on_deep_overlap=warn runs on)\n",
+                 static_cast<unsigned long long>(s.deep_overlap_step));
+    print_warnings(w, /*deep_overlap_said=*/true);
     return kExitRunError;
   }
   print_warnings(w);
@@ -483,6 +564,15 @@ RunPlan plan_run(const Settings& k, bool read_init) {
   p.shear_time = k.real("shear_time");
   p.output_every = static_cast<uint32_t>(k.whole("output_every"));
   p.max_steps = k.whole("max_steps");
+  p.stop_on_deep_overlap = k.choice("on_deep_overlap") == 0;
+  // The shear phase alone takes shear_time / dt steps: a run that cannot end within
+  // max_steps is refused now, not after hours of output.
+  const double shear_steps = std::ceil(p.shear_time / p.params.dt);
+  if (!(shear_steps <= static_cast<double>(p.max_steps))) {
+    throw UsageError("shear_time=" + format_double(p.shear_time) + " at dt=" + format_double(p.params.dt) + " takes " +
+                     format_double(shear_steps) + " steps, more than max_steps=" + std::to_string(p.max_steps) +
+                     " (raise max_steps, or shorten the run)");
+  }
   p.stress_every = static_cast<uint32_t>(k.whole("stress_every"));
   p.contacts_every = static_cast<uint32_t>(k.whole("contacts_every"));
   p.discs_path = k.path("discs");
@@ -532,10 +622,23 @@ int execute_run(const RunPlan& plan) {
     if (!plan.series_path.empty()) out.series.open(plan.series_path, "series");
     if (!plan.checkpoint_path.empty()) {
       probe_checkpoint(plan.checkpoint_path);
+      // A resume continues each file output from its length at the checkpoint: a pipe
+      // or a device cannot be continued.
+      const std::pair<const char*, const CsvSink*> files[] = {
+          {"series", &out.series}, {"discs", &out.discs}, {"stress", &out.stress}, {"contacts", &out.contacts}};
+      for (const auto& f : files) {
+        if (f.second->is_file() && !f.second->is_regular()) {
+          throw UsageError(std::string(f.first) + "=" + f.second->name() +
+                           ": with checkpoint=, outputs go to regular files (a resume continues them)");
+        }
+      }
       out.track_fnv();
     }
-    // The replay sidecar, next to the time series when it has a name.
-    const std::string named = plan.series_path.empty() ? stdout_file_path() : plan.series_path;
+    // The replay sidecar, next to the time series when it is a regular file (never
+    // beside a pipe or a device: /dev/null.run).
+    const std::string named = plan.series_path.empty() ? stdout_file_path()
+                              : out.series.is_regular() ? plan.series_path
+                                                        : std::string();
     if (!named.empty()) {
       const std::string why = write_file_atomic(named + ".run", sidecar_text(plan.assignments));
       if (!why.empty() && !plan.series_path.empty()) {
@@ -647,11 +750,11 @@ int execute_verify(const std::string& csv_path) {
 int execute_resume(const std::string& checkpoint_path, const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides) {
     if (o.compare(0, 10, "max_steps=") != 0) {
-      throw UsageError("resume accepts only max_steps=N after the checkpoint, not '" + o + "'");
+      throw UsageError("resume accepts only max_steps=N after the checkpoint, not " + quoted(o));
     }
   }
   std::string bytes;
-  const std::string why = read_whole_file(checkpoint_path, bytes);
+  const std::string why = read_input(checkpoint_path, bytes, InputKind::Binary);
   if (!why.empty()) throw UsageError("checkpoint " + checkpoint_path + ": cannot read: " + why);
   const Checkpoint c = decode_checkpoint(bytes, checkpoint_path);
   std::vector<std::pair<std::string, std::string>> lines;

@@ -42,6 +42,7 @@ struct RunPlan {
   double shear_time = 0.0;
   uint32_t output_every = 1;
   uint64_t max_steps = 0;
+  bool stop_on_deep_overlap = true;  // on_deep_overlap=stop
   std::string discs_path;       // "" : no per-disc output
   std::string stress_path;      // "" : no stress output
   std::string contacts_path;    // "" : no contacts output
@@ -73,7 +74,7 @@ dem_world* build_plan_world(const RunPlan& plan, void* mem, size_t bytes);
 
 // The kernel's warnings that concern a finished run (deep overlap, rest timeout), one
 // "demsim: warning: ..." line each on stderr.
-void print_warnings(const dem_world* w);
+void print_warnings(const dem_world* w, bool deep_overlap_said = false);
 
 // demsim run. Time series on stdout or series=FILE (with its sidecar FILE.run; for
 // stdout, when it is a regular file), discs=, stress=, contacts=FILE, checkpoints, then

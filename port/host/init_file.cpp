@@ -3,11 +3,10 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <string_view>
 
 #include "errors.h"
+#include "files.h"
 #include "numfmt.h"
 
 namespace demsim {
@@ -36,14 +35,9 @@ std::vector<std::string_view> split_fields(std::string_view line) {
 
 std::vector<InitDisc> read_init_csv(const std::string& path, double default_m,
                                     double default_inertia) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw UsageError("init=" + path + ": cannot open: " + std::strerror(errno));
-  }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw UsageError("init=" + path + ": read error");
-  const std::string text = buffer.str();
+  std::string text;
+  const std::string why = read_input(path, text, InputKind::Text);
+  if (!why.empty()) throw UsageError("init=" + path + ": cannot read: " + why);
 
   std::vector<int> columns;  // file field -> Column
   bool have_header = false;
@@ -65,9 +59,9 @@ std::vector<InitDisc> read_init_csv(const std::string& path, double default_m,
         while (c < kColumnCount && name != kColumnNames[c]) ++c;
         if (c == kColumnCount) {
           fail(path, line_no,
-               "unknown column '" + std::string(name) + "' (known: x,y,r,m,I,theta,vx,vy,omega)");
+               "unknown column " + quoted(name) + " (known: x,y,r,m,I,theta,vx,vy,omega)");
         }
-        if (seen[c]) fail(path, line_no, "column '" + std::string(name) + "' given twice");
+        if (seen[c]) fail(path, line_no, "column " + quoted(name) + " given twice");
         seen[c] = true;
         columns.push_back(c);
       }
@@ -91,8 +85,7 @@ std::vector<InitDisc> read_init_csv(const std::string& path, double default_m,
     for (size_t f = 0; f < fields.size(); ++f) {
       double v = 0.0;
       if (const char* why = parse_real(fields[f], v)) {
-        fail(path, line_no, std::string("column ") + kColumnNames[columns[f]] + ": '" +
-                                std::string(fields[f]) + "': " + why);
+        fail(path, line_no, std::string("column ") + kColumnNames[columns[f]] + ": " + quoted(fields[f]) + ": " + why);
       }
       switch (columns[f]) {
         case kX: d.def.x = v; break;

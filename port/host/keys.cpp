@@ -138,7 +138,9 @@ std::vector<KeySpec> make_table() {
       whole_key("checkpoint_every", "0", 0, kU64 >> 1,
                 "steps between checkpoints, 0 = only at the end (needs checkpoint=FILE)"),
       whole_key("max_steps", "10000000", 1, kU64 >> 1,
-                "safety cap on the steps of a run; reaching it is an error"),
+                "safety cap on the steps of a run; reaching it is an error (refused at once if the shear alone needs more)"),
+      choice_key("on_deep_overlap", "stop", "stop|warn",
+                 "an overlap beyond a disc radius (no longer the model): stop (exit 1, outputs kept) or warn and go on"),
   };
   t.insert(t.end(), own.begin(), own.end());
   return t;
@@ -275,26 +277,25 @@ Settings::Settings(const std::vector<KeySpec>& table) : table_(&table), values_(
 void Settings::apply(std::string_view arg) {
   size_t eq = arg.find('=');
   if (eq == std::string_view::npos || eq == 0) {
-    throw UsageError("malformed argument '" + std::string(arg) + "': expected key=value");
+    throw UsageError("malformed argument " + quoted(arg) + ": expected key=value");
   }
   std::string_view name = arg.substr(0, eq), text = arg.substr(eq + 1);
   const std::vector<KeySpec>& t = *table_;
   for (size_t i = 0; i < t.size(); ++i) {
     if (name != t[i].name) continue;
     if (values_[i].given) {
-      throw UsageError("key '" + std::string(name) + "' given twice");
+      throw UsageError("key " + quoted(name) + " given twice");
     }
     KeyValue v;
     std::string why = parse_value(t[i], text, v);
     if (!why.empty()) {
-      throw UsageError("bad value for key '" + std::string(name) + "': '" + std::string(text) +
-                       "': " + why);
+      throw UsageError("bad value for key '" + std::string(name) + "': " + quoted(text) + ": " + why);
     }
     v.given = true;
     values_[i] = v;
     return;
   }
-  throw UsageError("unknown key '" + std::string(name) + "'" + unknown_hint_ + " (demsim help lists the keys)");
+  throw UsageError("unknown key " + quoted(name) + unknown_hint_ + " (demsim help lists the keys)");
 }
 
 void Settings::apply_all(const std::vector<std::string>& args) {

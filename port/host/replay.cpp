@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "errors.h"
+#include "files.h"
 #include "numfmt.h"
 
 namespace demsim {
@@ -46,15 +47,6 @@ bool whole(std::string_view s, uint64_t& out) {
   return parse_whole(s, ~uint64_t{0}, out) == nullptr;
 }
 
-void fsync_dir_of(const std::string& path) {
-  const size_t slash = path.rfind('/');
-  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
-  const int fd = ::open(dir.c_str(), O_RDONLY);
-  if (fd < 0) return;
-  (void)fsync(fd);  // best effort: the rename is durable once the directory is
-  ::close(fd);
-}
-
 }  // namespace
 
 bool parse_hex16(const std::string& s, uint64_t& out) {
@@ -75,43 +67,6 @@ bool parse_hex16(const std::string& s, uint64_t& out) {
   return true;
 }
 
-std::string write_file_atomic(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) return tmp + ": cannot open for writing: " + std::strerror(errno);
-  bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  ok = std::fflush(f) == 0 && ok;
-  ok = fsync(fileno(f)) == 0 && ok;
-  const int e = errno;
-  ok = std::fclose(f) == 0 && ok;
-  if (!ok) {
-    std::remove(tmp.c_str());
-    return tmp + ": write error: " + std::strerror(e);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e2 = errno;
-    std::remove(tmp.c_str());
-    return path + ": cannot rename " + tmp + " to it: " + std::strerror(e2);
-  }
-  fsync_dir_of(path);
-  return "";
-}
-
-std::string read_whole_file(const std::string& path, std::string& out) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return std::strerror(errno);
-  out.clear();
-  char buf[1 << 16];
-  for (;;) {
-    const size_t got = std::fread(buf, 1, sizeof buf, f);
-    out.append(buf, got);
-    if (got < sizeof buf) break;
-  }
-  const bool bad = std::ferror(f) != 0;
-  std::fclose(f);
-  return bad ? "read error" : "";
-}
-
 // ---- Sidecar --------------------------------------------------------------------------
 
 std::string sidecar_text(const std::vector<std::string>& assignments) {
@@ -123,7 +78,7 @@ std::string sidecar_text(const std::vector<std::string>& assignments) {
 
 std::vector<SidecarLine> read_sidecar(const std::string& path) {
   std::string text;
-  const std::string why = read_whole_file(path, text);
+  const std::string why = read_input(path, text, InputKind::Text);
   if (!why.empty()) throw UsageError(path + ": cannot read the replay sidecar: " + why);
   std::vector<SidecarLine> out;
   size_t n = 0;
@@ -180,11 +135,11 @@ std::vector<SeriesHash> read_series_hashes(const std::string& path) {
     }
     SeriesHash r{0, 0, n};
     if (!whole(fields[step_col], r.step)) {
-      throw UsageError(where + "step '" + std::string(fields[step_col]) + "' is not a whole number");
+      throw UsageError(where + "step " + quoted(fields[step_col]) + " is not a whole number");
     }
     if (!parse_hex16(std::string(fields[hash_col]), r.hash)) {
-      throw UsageError(where + "state_hash '" + std::string(fields[hash_col]) +
-                       "' is not 16 lowercase hex digits");
+      throw UsageError(where + "state_hash " + quoted(fields[hash_col]) +
+                       " is not 16 lowercase hex digits");
     }
     rows.push_back(r);
   }
@@ -320,7 +275,7 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& path) 
       if (rest.find('=') == std::string_view::npos) bad(where + "bad set line");
       c.settings.emplace_back(rest);
     } else {
-      bad(where + "unknown line '" + std::string(line.substr(0, 40)) + "'");
+      bad(where + "unknown line " + quoted(line));
     }
   }
   if (!have_step || !have_hash || !have_last || !have_prev || c.settings.empty()) {

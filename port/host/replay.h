@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "csv_out.h"
+#include "files.h"
 
 // The version named in sidecars and checkpoints: e.g. make EXTRA='-DDEMSIM_VERSION=\"abc\"'.
 #ifndef DEMSIM_VERSION
@@ -15,13 +16,6 @@
 #endif
 
 namespace demsim {
-
-// Writes bytes to path atomically: path.tmp, flushed and fsync'ed, then renamed over
-// path. Returns "" or the reason of the failure (path.tmp is then removed).
-std::string write_file_atomic(const std::string& path, const std::string& bytes);
-
-// Reads a whole file into out; returns "" or the reason.
-std::string read_whole_file(const std::string& path, std::string& out);
 
 // ---- Sidecar <series>.run ------------------------------------------------------------
 // A comment line naming the demsim version, then one key=value per line: every effective

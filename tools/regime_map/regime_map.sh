@@ -29,7 +29,8 @@ mkdir -p "$OUT/runs"
 
 # One run: law U seed -> OUT/runs/<law>_<U>_<seed>.{csv,err,sum}. The rate law (eq 9 as
 # printed, uncapped) runs at the dt its stability error names for overlaps up to a
-# radius, 2/(ck cs r / v0 * 6) = 6.667e-5 for the paper's discs; rows every 0.1 s.
+# radius, 2/(ck cs r / v0 * 6) = 6.667e-5 for the paper's discs; rows every 0.1 s. A run
+# whose overlaps pass a disc radius goes on (on_deep_overlap=warn) and is marked so.
 run_one() {
   local law=$1 u=$2 seed=$3
   local base="$OUT/runs/${law}_${u}_${seed}"
@@ -38,7 +39,8 @@ run_one() {
   if [ "$law" = rate ]; then dt=6.666666666666667e-05; every=1500; fi
   # shellcheck disable=SC2086
   "$DEMSIM" run exp=paper-u0.05 U="$u" seed="$seed" friction_law="$law" dt="$dt" shear_time="$SHEAR_TIME" \
-    output_every="$every" stress_every=1000000000 contacts_every=1000000000 $EXTRA series="$base.csv" \
+    output_every="$every" stress_every=1000000000 contacts_every=1000000000 on_deep_overlap=warn $EXTRA \
+    series="$base.csv" \
     2>"$base.err"
   local rc=$? status=ok
   if [ $rc -ne 0 ]; then status=failed; grep -q "stability limit" "$base.err" && status=timestep; fi
