@@ -56,6 +56,7 @@ help:
 	@echo "make test       build and run every test and check"
 	@echo "make sanitize   the tests of make test under ASan and UBSan, built into build-san/"
 	@echo "make bench      Google Benchmark: time per step for 60 .. 1e5 discs"
+	@echo "make fuzz       libFuzzer targets (snapshots, init CSV, keys, .exp, checkpoints), FUZZ_SECONDS each (60)"
 	@echo "make deps       install the optional tools (Debian: lammps, gnuplot-nox) with apt-get"
 	@echo "make figures    run the paper's experiments, the polydisperse and spring-slider examples, draw the figures into $(BUILD)/figures/ (gnuplot)"
 	@echo "make regime-map seeds x U x friction law: which reading of eq (9) gives which regime (docs/regime_map.csv, about a minute)"
@@ -151,6 +152,23 @@ sanitize:
 	ASAN_OPTIONS=exitcode=86:verify_asan_link_order=0:detect_leaks=1 \
 	UBSAN_OPTIONS=exitcode=87:print_stacktrace=1 \
 	$(MAKE) --no-print-directory BUILD=build-san OPT="$(SAN_OPT)" test-suites
+
+# libFuzzer targets (clang, ASan + UBSan, the kernel instrumented too) built into
+# build-fuzz/, each run FUZZ_SECONDS from the seeds of tools/fuzz/corpus/ (tools/fuzz/run.sh);
+# any crash, sanitizer report or broken promise fails. Seeds: tools/fuzz/seeds.sh.
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := snapshot_raw snapshot_payload init_csv keys exp checkpoint
+FUZZ_OPT     := -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow \
+                -fno-sanitize-recover=all
+HOST_LIB_OBJ := $(filter-out $(BUILD)/host/main.o,$(HOST_OBJ))
+.PHONY: fuzz fuzz-targets
+$(BUILD)/fuzz/fuzz_%: tools/fuzz/fuzz_%.cpp tools/fuzz/fuzz_world.h $(HOST_LIB_OBJ) $(LIB)
+	@mkdir -p $(dir $@)
+	$(CXX) $(HOST_FLAGS) -fsanitize=fuzzer -Ikernel -Iport/host $< $(HOST_LIB_OBJ) $(LIB) -o $@
+fuzz-targets: $(patsubst %,$(BUILD)/fuzz/fuzz_%,$(FUZZ_TARGETS))
+fuzz:
+	$(MAKE) --no-print-directory BUILD=build-fuzz CXX=clang++ CC=clang OPT="$(FUZZ_OPT)" fuzz-targets
+	UBSAN_OPTIONS=print_stacktrace=1 bash tools/fuzz/run.sh build-fuzz $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 bench: $(BENCH)
 	$(call exe,$(BENCH)) --benchmark_counters_tabular=true

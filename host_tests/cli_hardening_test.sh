@@ -147,4 +147,9 @@ for kv in shear_time=1e30 dt=1e-300; do
   else bad "$kv: refused at once (more steps than max_steps)" "rc=$rc $(head -c 300 err.txt)"; fi
 done
 
+# ---- found by make fuzz (tools/fuzz) ----------------------------------------------------------
+rc=$(run_limited 20 "$DEMSIM" run exp)
+if [ "$rc" = 2 ] && grep -q "malformed argument 'exp'" err.txt; then ok "a bare 'exp': a malformed argument (exit 2), not an exception"
+else bad "a bare 'exp': a malformed argument (exit 2), not an exception" "rc=$rc $(head -c 300 err.txt)"; fi
+
 cli_finish

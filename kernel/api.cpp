@@ -890,21 +890,27 @@ dem_status dem_contact_next(const dem_world* h, dem_contact_cursor* cur, dem_con
       cur->stage = 1;
       cur->index = 0;
     }
-    if (cur->stage == 1) {
-      while (cur->index < w.n * static_cast<uint32_t>(kWalls)) {
-        const uint32_t i = cur->index / kWalls;
-        const int k = static_cast<int>(cur->index % kWalls);
-        ++cur->index;
-        if (!wall_contact_geom(w, i, k, &g)) continue;
-        write_contact(w.body[i], g, out);
-        out->kind = DEM_CONTACT_WALL;
-        out->i = i;
-        out->j = static_cast<uint32_t>(k);
-        out->sliding = (w.wall_mask[i] & (16u << k)) ? 1 : 0;
-        out->dissipation = to_d(w.wall_diss[i][k]);
-        return DEM_OK;
+    // Disc-wall contacts: stage 1 + wall, index the disc (disc x wall would overflow a
+    // 32-bit counter in a world of more than 2^30 discs).
+    while (cur->stage >= 1 && cur->stage <= static_cast<uint32_t>(kWalls)) {
+      if (cur->index >= w.n) {
+        cur->stage = kWalls + 1;
+        break;
       }
-      cur->stage = 2;
+      const uint32_t i = cur->index;
+      const int k = static_cast<int>(cur->stage - 1);
+      if (++cur->stage > static_cast<uint32_t>(kWalls)) {
+        cur->stage = 1;
+        ++cur->index;
+      }
+      if (!wall_contact_geom(w, i, k, &g)) continue;
+      write_contact(w.body[i], g, out);
+      out->kind = DEM_CONTACT_WALL;
+      out->i = i;
+      out->j = static_cast<uint32_t>(k);
+      out->sliding = (w.wall_mask[i] & (16u << k)) ? 1 : 0;
+      out->dissipation = to_d(w.wall_diss[i][k]);
+      return DEM_OK;
     }
     return DEM_END;
   });

@@ -237,6 +237,13 @@ uint64_t bytes_hash(const uint8_t* p, uint64_t n) {
 
 }  // namespace
 
+void snapshot_put_header(uint8_t* out, uint32_t number, uint64_t payload_bytes) {
+  for (int k = 0; k < 8; ++k) out[k] = kMagic[k];
+  put_le(out + 8, kVersion, 4);
+  put_le(out + 12, number, 4);
+  put_le(out + 16, payload_bytes, 8);
+}
+
 void snapshot_seal(uint8_t* snap, uint64_t len) {
   if (len >= kHeader + kTrailer) put_le(snap + len - kTrailer, bytes_hash(snap, len - kTrailer), 8);
 }
@@ -257,10 +264,7 @@ uint64_t snapshot_size(const World<R>& w) {
 
 template <class R>
 void snapshot_write(const World<R>& w, uint8_t* out, uint64_t total) {
-  for (int k = 0; k < 8; ++k) out[k] = kMagic[k];
-  put_le(out + 8, kVersion, 4);
-  put_le(out + 12, static_cast<uint32_t>(w.number), 4);
-  put_le(out + 16, total - kHeader - kTrailer, 8);
+  snapshot_put_header(out, static_cast<uint32_t>(w.number), total - kHeader - kTrailer);
   WriteVisitor<R> v{{}, out + kHeader};
   visit_state(const_cast<World<R>&>(w), v);
   put_le(out + total - kTrailer, bytes_hash(out, total - kTrailer), 8);

@@ -21,6 +21,8 @@ void snapshot_write(const World<R>& w, uint8_t* out, uint64_t total);
 // fuzzers that change the payload on purpose (a loader must then refuse what no world
 // could hold, not only what an accident garbled).
 void snapshot_seal(uint8_t* snap, uint64_t len);
+// Writes the header (magic, format version, number type, payload length) at out.
+void snapshot_put_header(uint8_t* out, uint32_t number, uint64_t payload_bytes);
 constexpr uint64_t kSnapshotPayloadStart = 24;  // header bytes before the payload
 constexpr uint64_t kSnapshotTrailerBytes = 8;   // the checksum after it
 

@@ -309,7 +309,7 @@ void visit_state(World<R>& w, V& v) {
     if (drives) {
       const uint8_t g = keep_value(v, w.glued[i], [&](uint8_t& x) { v.u8(x); });
       v.check(g <= 2);  // 0 free, 1 the bottom belt's, 2 the top's
-      if (g != 0) ++glued_seen[g - 1];
+      if (g == 1 || g == 2) ++glued_seen[g - 1];
     }
   }
   if (drives && V::kLoads) v.check(glued_seen[0] == n_glued[0] && glued_seen[1] == n_glued[1]);

@@ -78,6 +78,10 @@ std::string key_of(const std::string& assignment) { return assignment.substr(0, 
 
 }  // namespace
 
+std::vector<ExpLine> parse_experiment(const std::string& text, const std::string& label) {
+  return parse_lines(text, label);
+}
+
 std::vector<ExpLine> read_experiment(const std::string& ref) {
   if (ref.empty()) throw UsageError("bad value for key 'exp': empty");
   if (!is_path(ref)) {
@@ -98,7 +102,7 @@ Settings run_settings(const std::vector<std::string>& args) {
   std::string ref;
   bool have_exp = false;
   for (const std::string& a : args) {
-    if (key_of(a) != "exp") continue;
+    if (a.compare(0, 4, "exp=") != 0) continue;  // (a bare "exp" is a malformed argument, below)
     if (have_exp) throw UsageError("key 'exp' given twice");
     have_exp = true;
     ref = a.substr(4);

@@ -39,6 +39,8 @@ struct ExpLine {
 // here. Throws UsageError for an unknown name, an unreadable file or a line that is not
 // key=value.
 std::vector<ExpLine> read_experiment(const std::string& ref);
+// The key=value lines of an experiment's text (label names it in messages).
+std::vector<ExpLine> parse_experiment(const std::string& text, const std::string& label);
 
 // The Settings of `demsim run ARGS`: when ARGS hold exp=REF (at most once), the
 // experiment's lines first, each checked (unknown key, bad value, a key twice: an error

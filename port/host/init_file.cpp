@@ -38,7 +38,11 @@ std::vector<InitDisc> read_init_csv(const std::string& path, double default_m,
   std::string text;
   const std::string why = read_input(path, text, InputKind::Text);
   if (!why.empty()) throw UsageError("init=" + path + ": cannot read: " + why);
+  return parse_init_csv(text, path, default_m, default_inertia);
+}
 
+std::vector<InitDisc> parse_init_csv(const std::string& text, const std::string& path, double default_m,
+                                     double default_inertia) {
   std::vector<int> columns;  // file field -> Column
   bool have_header = false;
   std::vector<InitDisc> discs;

@@ -24,6 +24,9 @@ struct InitDisc {
 // out of range (r, m > 0, I >= 0).
 std::vector<InitDisc> read_init_csv(const std::string& path, double default_m,
                                     double default_inertia);
+// The same for a file's text already read (path names it in errors).
+std::vector<InitDisc> parse_init_csv(const std::string& text, const std::string& path, double default_m,
+                                     double default_inertia);
 
 }  // namespace demsim
 
