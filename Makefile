@@ -56,6 +56,7 @@ help:
 	@echo "make test       build and run every test and check"
 	@echo "make sanitize   the tests of make test under ASan and UBSan, built into build-san/"
 	@echo "make bench      Google Benchmark: time per step for 60 .. 1e5 discs"
+	@echo "make soak       a 1e7-step run killed (SIGKILL, SIGTERM) and resumed ten times: the files byte-identical"
 	@echo "make fuzz       libFuzzer targets (snapshots, init CSV, keys, .exp, checkpoints), FUZZ_SECONDS each (60)"
 	@echo "make deps       install the optional tools (Debian: lammps, gnuplot-nox) with apt-get"
 	@echo "make figures    run the paper's experiments, the polydisperse and spring-slider examples, draw the figures into $(BUILD)/figures/ (gnuplot)"
@@ -169,6 +170,11 @@ fuzz-targets: $(patsubst %,$(BUILD)/fuzz/fuzz_%,$(FUZZ_TARGETS))
 fuzz:
 	$(MAKE) --no-print-directory BUILD=build-fuzz CXX=clang++ CC=clang OPT="$(FUZZ_OPT)" fuzz-targets
 	UBSAN_OPTIONS=print_stacktrace=1 bash tools/fuzz/run.sh build-fuzz $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+# Kill and resume a long run ten times (tools/soak/soak.sh): not in CI, about two minutes.
+.PHONY: soak
+soak: $(DEMSIM)
+	bash tools/soak/soak.sh $(call exe,$(DEMSIM)) $(BUILD)/soak
 
 bench: $(BENCH)
 	$(call exe,$(BENCH)) --benchmark_counters_tabular=true

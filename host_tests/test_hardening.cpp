@@ -3,6 +3,7 @@
 // checksum is valid but whose payload was changed (a crafted or buggy writer).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -83,6 +84,57 @@ TEST(Hardening, NeighbourGridOverHugeDistances) {
   add(tw, disc_def(1e20, 1e20, 1.0));
   step(tw, 2);
   EXPECT_EQ(stats(tw).n_contacts, 1u);
+}
+
+// Extreme but allowed inputs, stepped (make sanitize runs this under ASan, UBSan and
+// float-cast-overflow): discs of radius 1e-9 and 1e9, speeds of 1e149, a shear speed of
+// 1e100, discs at the corners of a box 1e149 wide (disc numbers stay below 1e150). Every step returns a dem_status and
+// the world stays readable; what it computes is not the question here.
+TEST(Hardening, ExtremeButAllowedInputsStep) {
+  struct Case {
+    const char* name;
+    double box, r, v, shear;
+  };
+  const Case cases[] = {{"tiny discs", 1e-6, 1e-9, 0.0, 0.0},   {"huge discs", 1e12, 1e9, 0.0, 0.0},
+                        {"fast discs", 20.0, 1.0, 1e149, 0.0},  {"fast belts", 20.0, 1.0, 0.0, 1e100},
+                        {"corners of 1e149", 1e149, 1.0, 1.0, 0.0}};
+  TestWorld& tw = shared_world();
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    dem_params p = dem_default_params();
+    p.box_right = c.box;
+    p.box_top = c.box;
+    ASSERT_EQ(tw.init(p), DEM_OK);
+    const double at[4][2] = {{0.25, 0.25}, {0.75, 0.25}, {0.25, 0.75}, {0.75, 0.75}};
+    for (const auto& xy : at) {
+      dem_disc_def d = disc_def(xy[0] * c.box, xy[1] * c.box, std::min(c.r, 0.2 * c.box));
+      if (c.box == 1e149) {  // at the very corners
+        d.x = xy[0] < 0.5 ? 2.0 : c.box - 2.0;
+        d.y = xy[1] < 0.5 ? 2.0 : c.box * (1.0 - 1e-16) - 2.0;
+      }
+      d.vx = c.v;
+      d.vy = -c.v;
+      add(tw, d);
+    }
+    if (c.shear > 0.0) {
+      dem_protocol_def q = dem_default_protocol_def();
+      q.target_width = c.box;
+      q.target_height = c.box;
+      q.shear_speed = c.shear;
+      q.rest_max_time = 0.001;
+      ASSERT_EQ(dem_protocol_start(tw, &q), DEM_OK);
+    }
+    for (int k = 0; k < 20; ++k) {
+      uint32_t done = 0;
+      const dem_status s = dem_step(tw, 5, &done);
+      ASSERT_TRUE(s >= DEM_OK && s < DEM_STATUS_COUNT) << int(s);
+      if (s != DEM_OK) break;
+    }
+    dem_stats st;
+    EXPECT_EQ(dem_get_stats(tw, &st), DEM_OK);
+    uint64_t h = 0;
+    EXPECT_EQ(dem_state_hash(tw, &h), DEM_OK);
+  }
 }
 
 // A sheared world that uses every block of the state: the spring drive, the stress
