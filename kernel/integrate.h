@@ -145,9 +145,13 @@ bool finish_pass(World<R>& w) {
   const R dt = w.p.dt, cv = w.p.cv, cvr = w.p.cv_rot, huge = Num<R>::huge();
   R pred = R(0), speed2 = R(0);
   bool ok = true;
+  // The arrays' addresses once (an Arr is an offset from the world; a byte store could
+  // alias it and force a reload per disc).
+  const Body<R>* const body = w.body;
+  Vec3<R>* const acc = w.acc;
   for (uint32_t i = 0, n = w.n; i < n; ++i) {
-    const Body<R>& b = w.body[i];
-    Vec3<R>& a = w.acc[i];
+    const Body<R>& b = body[i];
+    Vec3<R>& a = acc[i];
     if constexpr (kGlued) {
       if (w.glued[i]) {
         Wall<R>& wall = w.walls[w.glued[i] == 1 ? DEM_WALL_BOTTOM : DEM_WALL_TOP];

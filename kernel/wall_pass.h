@@ -13,14 +13,28 @@ namespace dem {
 
 namespace {
 
+// The per-disc arrays the wall pass touches, their addresses taken once per pass (an Arr
+// is an offset from the world; the pass's byte stores could alias it and force a reload
+// per contact).
+template <class R>
+struct WallArrays {
+  const Body<R>* body;
+  Vec3<R>* acc;
+  R (*fs)[kWalls];
+  R (*diss)[kWalls];
+  uint8_t* mask;
+  explicit WallArrays(World<R>& w) : body(w.body), acc(w.acc), fs(w.wall_fs), diss(w.wall_diss), mask(w.wall_mask) {}
+};
+
 // One disc-wall contact. The wall's inward normal is -n; n points from the disc to the
 // wall; t = (-ny, nx). (ux, uy) is the wall surface velocity (its belt speed enters the
 // slip; its normal speed is along n and drops out of the tangential projection).
 template <class R, int kLaw, int kLever, int kFriction, int kWall>
-__attribute__((always_inline)) inline void wall_contact(World<R>& w, const LawConst<R>& c, uint32_t i, R h, uint8_t* mask, PassCounts<R>* pc) {
+__attribute__((always_inline)) inline void wall_contact(World<R>& w, const WallArrays<R>& a, const LawConst<R>& c, uint32_t i,
+                                                        R h, uint8_t* mask, PassCounts<R>* pc) {
   constexpr int nxi = kWall == DEM_WALL_LEFT ? -1 : kWall == DEM_WALL_RIGHT ? 1 : 0;
   constexpr int nyi = kWall == DEM_WALL_BOTTOM ? -1 : kWall == DEM_WALL_TOP ? 1 : 0;
-  const Body<R>& b = w.body[i];
+  const Body<R>& b = a.body[i];
   Wall<R>& wall = w.walls[kWall];
   pc->deep |= h > b.r;
   // (v - u).t with t = (-nyi, nxi), written out per wall so no term is multiplied by 0.
@@ -32,15 +46,15 @@ __attribute__((always_inline)) inline void wall_contact(World<R>& w, const LawCo
   bool was_sliding = false;
   R inv_m = R(0), inv_i = R(0);
   if constexpr (kFriction != kCoulomb) {
-    was_sliding = (w.wall_mask[i] & (16u << kWall)) != 0;
+    was_sliding = (a.mask[i] & (16u << kWall)) != 0;
     inv_m = b.inv_mass;
     inv_i = b.inv_inertia;
   }
   const LawOut<R> o = contact_law<R, kLaw, kLever, kFriction, false>(c, h, vt_lin, b.omega, b.r, R(0), R(0),
-                                                                   w.wall_fs[i][kWall], was_sliding, inv_m, inv_i,
+                                                                   a.fs[i][kWall], was_sliding, inv_m, inv_i,
                                                                    R(0));
   const R fn = o.fn, fs = o.fs;
-  w.wall_fs[i][kWall] = fs;
+  a.fs[i][kWall] = fs;
   const bool slide = o.slide;
   if constexpr (kFriction != kCoulomb) pc->stiff |= o.stiff;
   *mask |= static_cast<uint8_t>((1u << kWall) | (slide ? 16u << kWall : 0u));
@@ -48,7 +62,7 @@ __attribute__((always_inline)) inline void wall_contact(World<R>& w, const LawCo
   if (slide) {
     const R work = plastic_work<R, kFriction>(c, o);
     ++pc->sliding;
-    w.wall_diss[i][kWall] = w.wall_diss[i][kWall] + work;
+    a.diss[i][kWall] = a.diss[i][kWall] + work;
     pc->plastic_dw = pc->plastic_dw + work;
   }
   // Force on the disc: -fn n + fs t.
@@ -60,7 +74,7 @@ __attribute__((always_inline)) inline void wall_contact(World<R>& w, const LawCo
     fx = nyi < 0 ? fs : -fs;
     fy = nyi < 0 ? fn : -fn;
   }
-  Vec3<R>& f = w.acc[i];
+  Vec3<R>& f = a.acc[i];
   f.x += fx;
   f.y += fy;
   f.z += o.ai * fs;
@@ -83,9 +97,11 @@ void wall_pass_t(World<R>& w, PassCounts<R>* pc) {
   const LawConst<R> c = law_const<R>(w.p.wall, w.p.dt);
   const R wl = w.walls[DEM_WALL_LEFT].pos, wr = w.walls[DEM_WALL_RIGHT].pos;
   const R wb = w.walls[DEM_WALL_BOTTOM].pos, wt = w.walls[DEM_WALL_TOP].pos;
+  const WallArrays<R> a(w);
+  const uint32_t* const near = w.near_wall;
   for (uint32_t q = 0, nq = w.n_near_wall; q < nq; ++q) {
-    const uint32_t i = w.near_wall[q];
-    const Body<R>& b = w.body[i];
+    const uint32_t i = near[q];
+    const Body<R>& b = a.body[i];
     bool released = false;
     if (kGlued && w.glued[i]) {
       // A glued disc is part of its belt: no wall contact of its own. Near a side wall it
@@ -106,29 +122,29 @@ void wall_pass_t(World<R>& w, PassCounts<R>* pc) {
     uint8_t mask = 0;
     if constexpr (!kPeriodic) {
       const R hl = wall_overlap(b, DEM_WALL_LEFT, wl);
-      if (hl > R(0)) wall_contact<R, kLaw, kLever, kFriction, DEM_WALL_LEFT>(w, c, i, hl, &mask, pc);
+      if (hl > R(0)) wall_contact<R, kLaw, kLever, kFriction, DEM_WALL_LEFT>(w, a, c, i, hl, &mask, pc);
       const R hr = wall_overlap(b, DEM_WALL_RIGHT, wr);
-      if (hr > R(0)) wall_contact<R, kLaw, kLever, kFriction, DEM_WALL_RIGHT>(w, c, i, hr, &mask, pc);
+      if (hr > R(0)) wall_contact<R, kLaw, kLever, kFriction, DEM_WALL_RIGHT>(w, a, c, i, hr, &mask, pc);
     }
     const R hb = wall_overlap(b, DEM_WALL_BOTTOM, wb);
-    if (hb > R(0)) wall_contact<R, kLaw, kLever, kFriction, DEM_WALL_BOTTOM>(w, c, i, hb, &mask, pc);
+    if (hb > R(0)) wall_contact<R, kLaw, kLever, kFriction, DEM_WALL_BOTTOM>(w, a, c, i, hb, &mask, pc);
     const R ht = wall_overlap(b, DEM_WALL_TOP, wt);
-    if (ht > R(0)) wall_contact<R, kLaw, kLever, kFriction, DEM_WALL_TOP>(w, c, i, ht, &mask, pc);
+    if (ht > R(0)) wall_contact<R, kLaw, kLever, kFriction, DEM_WALL_TOP>(w, a, c, i, ht, &mask, pc);
     // Contacts that opened lose their history (only discs that had one are written).
-    const uint8_t opened = static_cast<uint8_t>(w.wall_mask[i] & ~mask & 15u);
+    const uint8_t opened = static_cast<uint8_t>(a.mask[i] & ~mask & 15u);
     if (opened) {
       for (int k = 0; k < kWalls; ++k)
         if (opened & (1u << k)) {
-          w.wall_fs[i][k] = R(0);
-          w.wall_diss[i][k] = R(0);
+          a.fs[i][k] = R(0);
+          a.diss[i][k] = R(0);
         }
     }
-    w.wall_mask[i] = mask;
+    a.mask[i] = mask;
     if (kGlued && released) {  // its wall contacts, frozen in the belt, now store energy of the discs
       for (int k = 0; k < kWalls; ++k) {
         if (!(mask & (1u << k))) continue;
         const R h = wall_overlap(b, k, w.walls[k].pos);
-        pc->released_ke = pc->released_ke + contact_energy(w.p.normal_law, w.p.wall.cn, w.p.wall.cs, h, w.wall_fs[i][k]);
+        pc->released_ke = pc->released_ke + contact_energy(w.p.normal_law, w.p.wall.cn, w.p.wall.cs, h, a.fs[i][k]);
       }
     }
   }
