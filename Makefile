@@ -110,8 +110,10 @@ $(BENCH): $(BENCH_SRC) $(LIB) $(KERNEL_HDR)
 	@mkdir -p $(dir $@)
 	$(CXX) $(HOST_FLAGS) -Ikernel $(BENCH_SRC) $(LIB) -lbenchmark -pthread -o $@
 
-run: $(DEMSIM)
-	$(call exe,$(DEMSIM)) run
+# Only the CSV on stdout (make run > out.csv is a CSV): the build talks on stderr.
+run:
+	@$(MAKE) --no-print-directory $(DEMSIM) >&2
+	@$(call exe,$(DEMSIM)) run
 
 # The kernel may call nothing outside itself but memcpy, memset and memmove.
 check-freestanding: $(LIB)
@@ -140,6 +142,7 @@ test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM)
 	bash host_tests/cli_exp_test.sh $(call exe,$(DEMSIM))
 	bash host_tests/cli_lyapunov_test.sh $(call exe,$(DEMSIM))
 	bash host_tests/cli_hardening_test.sh $(call exe,$(DEMSIM))
+	bash host_tests/cli_tools_test.sh $(call exe,$(DEMSIM))
 
 # AddressSanitizer and UndefinedBehaviorSanitizer over the tests of make test: the kernel
 # (instrumented too), demsim, the C example and the tests built into build-san/, any

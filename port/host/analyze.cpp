@@ -4,9 +4,13 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <string_view>
+
+#include <unistd.h>
 
 #include "analyze_events.h"
 #include "analyze_input.h"
@@ -45,6 +49,7 @@ struct Options {
   std::string events_file;  // "" : no catalogue file
   bool print_events = false;  // output=events: the catalogue on stdout instead of the summary
   bool print_drops = false;   // output=drops: the catalogue of mu drops
+  int format = 0;             // 0 auto, 1 csv, 2 table
   double window = 0.5;        // window_cv's windows
   double drop_min = 0.005;    // smallest mu drop catalogued
   double jam_speed = 0.01;    // jammed: max_speed below jam_speed x |U| ...
@@ -85,6 +90,8 @@ const std::vector<KeySpec>& analyze_keys() {
     return std::vector<KeySpec>{
         path_key("contacts", "contacts file of the same run: where each event dissipates"),
         choice_key("output", "summary", "summary|events|drops", "one summary row, one row per event, or per mu drop"),
+        choice_key("format", "auto", "auto|csv|table",
+                   "csv, or a table for a person (one figure a line for the summary); auto: a table on a terminal"),
         path_key("events", "also write the event catalogue (output=events columns) to FILE"),
         choice_key("signal", "friction_rate", "friction_rate|kinetic_energy|mu|mu_top",
                    "the column of the quiet and event statistics"),
@@ -128,6 +135,7 @@ Options parse_options(const std::vector<std::string>& args) {
   o.events_file = k.path("events");
   o.print_events = k.choice("output") == 1;
   o.print_drops = k.choice("output") == 2;
+  o.format = k.choice("format");
   const char* signals[] = {"friction_rate", "kinetic_energy", "mu", "mu_top"};
   o.rows.signal = signals[k.choice("signal")];
   o.rows.drop_signal = k.choice("drop_signal") == 1 ? "mu_top" : "mu";
@@ -210,6 +218,64 @@ std::string events_csv(const std::vector<Event>& events, const std::vector<Event
     }
     out += '\n';
   }
+  return out;
+}
+
+// A CSV for a person at a terminal: a single row as "column  value" lines, more rows as
+// columns padded to their widest field; numbers to 6 significant digits.
+std::string csv_as_table(const std::string& csv) {
+  std::vector<std::vector<std::string>> rows;
+  size_t start = 0;
+  while (start < csv.size()) {
+    size_t nl = csv.find('\n', start);
+    if (nl == std::string::npos) nl = csv.size();
+    std::vector<std::string> f;
+    size_t a = start;
+    for (;;) {
+      const size_t comma = csv.find(',', a);
+      if (comma == std::string::npos || comma > nl) {
+        f.push_back(csv.substr(a, nl - a));
+        break;
+      }
+      f.push_back(csv.substr(a, comma - a));
+      a = comma + 1;
+    }
+    if (!rows.empty()) {  // numbers to 6 significant digits (the CSV keeps them all)
+      for (std::string& x : f) {
+        char* end = nullptr;
+        const double v = std::strtod(x.c_str(), &end);
+        if (!x.empty() && end && *end == '\0') {
+          char buf[32];
+          std::snprintf(buf, sizeof buf, "%.6g", v);
+          x = buf;
+        }
+      }
+    }
+    rows.push_back(f);
+    start = nl + 1;
+  }
+  std::string out;
+  if (rows.size() == 2) {  // the summary
+    size_t width = 0;
+    for (const std::string& h : rows[0]) width = std::max(width, h.size());
+    for (size_t c = 0; c < rows[0].size(); ++c) {
+      out += rows[0][c] + std::string(width + 2 - rows[0][c].size(), ' ') + (c < rows[1].size() ? rows[1][c] : "") + "\n";
+    }
+    return out;
+  }
+  std::vector<size_t> width;
+  for (const auto& r : rows)
+    for (size_t c = 0; c < r.size(); ++c) {
+      if (width.size() <= c) width.push_back(0);
+      width[c] = std::max(width[c], r[c].size());
+    }
+  for (const auto& r : rows) {
+    for (size_t c = 0; c < r.size(); ++c) {
+      out += std::string(width[c] - r[c].size(), ' ') + r[c];
+      out += c + 1 < r.size() ? "  " : "\n";
+    }
+  }
+  if (rows.size() == 1) out += "(none)\n";
   return out;
 }
 
@@ -359,7 +425,9 @@ int execute_analyze(const std::vector<std::string>& args) {
   const std::string catalogue = events_csv(events, o.contacts.empty() ? nullptr : &zones);
 
   if (!o.events_file.empty()) write_file(o.events_file, catalogue);
-  const std::string& text = o.print_events ? catalogue : o.print_drops ? drop_rows : summary;
+  const std::string& csv = o.print_events ? catalogue : o.print_drops ? drop_rows : summary;
+  const bool table = o.format == 2 || (o.format == 0 && isatty(fileno(stdout)));
+  const std::string text = table ? csv_as_table(csv) : csv;
   if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0) {
     throw RunError(std::string("error writing stdout: ") + std::strerror(errno));
   }

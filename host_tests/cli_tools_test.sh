@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# cli_tools_test.sh - demsim in the tools a user already has: make run as a pure CSV,
+# analyze as a table on a terminal and CSV in a pipe.
+# Usage: bash host_tests/cli_tools_test.sh ./build/demsim
+# Prints one line per check and finally "cli_tools: N passed, M failed".
+set -u
+REPO=$(cd "$(dirname "$0")/.." && pwd)
+. "$(dirname "$0")/cli_lib.sh" cli_tools "${1:-}"
+BUILD_DIR=$(dirname "$DEMSIM")
+
+# ---- make run > out.csv is a CSV ------------------------------------------------------------
+make -s -C "$REPO" BUILD="$BUILD_DIR" run >run.csv 2>run.err; rc=$?
+"$DEMSIM" run >direct.csv 2>/dev/null
+if [ $rc -eq 0 ] && [ "$(head -c 5 run.csv)" = "step," ] && cmp -s run.csv direct.csv; then
+  ok "make run > out.csv: only the CSV (the same bytes as demsim run)"
+else bad "make run > out.csv: only the CSV (the same bytes as demsim run)" "rc=$rc $(head -c 100 run.csv)"; fi
+
+# ---- analyze: a table on a terminal, CSV in a pipe ----------------------------------------------
+"$DEMSIM" run exp=paper-u0.05 shear_time=3 series=a.csv 2>/dev/null
+"$DEMSIM" analyze a.csv >piped.txt 2>&1
+"$DEMSIM" analyze a.csv format=csv >csv.txt 2>&1
+if [ "$(wc -l <piped.txt)" = 2 ] && cmp -s piped.txt csv.txt && head -n 1 piped.txt | grep -q '^n_rows,t_start,'; then
+  ok "analyze in a pipe: the CSV (header and one row), as format=csv"
+else bad "analyze in a pipe: the CSV (header and one row), as format=csv" "$(head -c 200 piped.txt)"; fi
+if command -v script >/dev/null 2>&1; then
+  script -qc "'$DEMSIM' analyze a.csv" /dev/null | tr -d '\r' >tty.txt
+  cols=$(head -n 1 csv.txt | tr ',' '\n' | wc -l)
+  if [ "$(wc -l <tty.txt)" = "$cols" ] && grep -Eq '^quiet_fraction +[0-9.]+' tty.txt; then
+    ok "analyze on a terminal: one figure a line ($cols lines, 6 significant digits)"
+  else bad "analyze on a terminal: one figure a line" "$(head -c 200 tty.txt)"; fi
+else
+  ok "analyze on a terminal: (script(1) absent; format=table below)"
+fi
+"$DEMSIM" analyze a.csv output=drops format=table >drops.txt 2>&1
+"$DEMSIM" analyze a.csv output=drops format=csv >drops.csv 2>&1
+if [ "$(wc -l <drops.txt)" = "$(wc -l <drops.csv)" ] && head -n 1 drops.txt | grep -Eq '^drop +start +end'; then
+  ok "analyze output=drops format=table: aligned columns, a line per drop"
+else bad "analyze output=drops format=table: aligned columns, a line per drop" "$(head -c 200 drops.txt)"; fi
+
+cli_finish
