@@ -41,14 +41,52 @@ TESTS     := $(BUILD)/host_tests
 BENCH_SRC := $(wildcard tools/bench/*.cpp)
 BENCH     := $(BUILD)/bench
 
+# The shared library for other languages (Python: python/demkernel); the freestanding
+# archive stays the primary artefact. Position-independent objects of their own.
+PIC_OBJ   := $(patsubst kernel/%.cpp,$(BUILD)/kernel-pic/%.o,$(KERNEL_SRC))
+SHLIB     := $(BUILD)/libdem.so
+ABI_LAYOUT := $(BUILD)/abi_layout
+
+VERSION   := 1.0.0
+PREFIX    ?= /usr/local
+DESTDIR   ?=
+PYTHONDIR ?= $(PREFIX)/lib/python3/dist-packages
+
 CEXAMPLE  := $(BUILD)/c_example
 CTINY     := $(BUILD)/c_tiny
 
 # A built program as a command: ./build/demsim, or /abs/demsim when BUILD is absolute.
 exe = $(if $(filter /%,$(1)),$(1),./$(1))
 
+.PHONY: install uninstall print-pythondir
+# make install PREFIX=... [DESTDIR=...]: the archive and the shared library, the
+# headers, demsim, pkg-config's demkernel.pc, CMake's demkernel package, the Python
+# package (PYTHONDIR) and the named experiments.
+install: $(LIB) $(SHLIB) $(DEMSIM)
+	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/lib/cmake/demkernel $(DESTDIR)$(PREFIX)/include \
+	  $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PYTHONDIR)/demkernel $(DESTDIR)$(PREFIX)/share/demkernel/experiments
+	install -m 644 $(LIB) $(SHLIB) $(DESTDIR)$(PREFIX)/lib/
+	install -m 644 kernel/include/dem.h kernel/include/dem_config.h $(DESTDIR)$(PREFIX)/include/
+	install -m 755 $(DEMSIM) $(DESTDIR)$(PREFIX)/bin/
+	sed 's|@PREFIX@|$(PREFIX)|; s|@VERSION@|$(VERSION)|' tools/install/demkernel.pc.in >$(DESTDIR)$(PREFIX)/lib/pkgconfig/demkernel.pc
+	sed 's|@VERSION@|$(VERSION)|' tools/install/demkernelConfig.cmake.in >$(DESTDIR)$(PREFIX)/lib/cmake/demkernel/demkernelConfig.cmake
+	sed 's|@VERSION@|$(VERSION)|' tools/install/demkernelConfigVersion.cmake.in \
+	  >$(DESTDIR)$(PREFIX)/lib/cmake/demkernel/demkernelConfigVersion.cmake
+	install -m 644 python/demkernel/__init__.py python/demkernel/_abi.py $(DESTDIR)$(PYTHONDIR)/demkernel/
+	printf 'LIBDIR = "%s"\nEXPDIR = "%s"\n' "$(PREFIX)/lib" "$(PREFIX)/share/demkernel/experiments" \
+	  >$(DESTDIR)$(PYTHONDIR)/demkernel/_paths.py
+	install -m 644 $(EXP_FILES) $(DESTDIR)$(PREFIX)/share/demkernel/experiments/
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/lib/libdem.a $(DESTDIR)$(PREFIX)/lib/libdem.so $(DESTDIR)$(PREFIX)/include/dem.h \
+	  $(DESTDIR)$(PREFIX)/include/dem_config.h $(DESTDIR)$(PREFIX)/bin/demsim $(DESTDIR)$(PREFIX)/lib/pkgconfig/demkernel.pc
+	rm -rf $(DESTDIR)$(PREFIX)/lib/cmake/demkernel $(DESTDIR)$(PYTHONDIR)/demkernel $(DESTDIR)$(PREFIX)/share/demkernel
+
+print-pythondir:
+	@echo $(DESTDIR)$(PYTHONDIR)
+
 .PHONY: all run test check-freestanding c-example bench clean help deps compare-lammps
-all: $(LIB) $(DEMSIM) $(TESTS) $(CEXAMPLE) $(CTINY)
+all: $(LIB) $(SHLIB) $(DEMSIM) $(TESTS) $(CEXAMPLE) $(CTINY)
 
 help:
 	@echo "make            build everything into $(BUILD)/"
@@ -70,6 +108,19 @@ $(BUILD)/kernel/%.o: kernel/%.cpp $(KERNEL_HDR) Makefile
 $(LIB): $(KERNEL_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
+
+$(BUILD)/kernel-pic/%.o: kernel/%.cpp $(KERNEL_HDR) Makefile
+	@mkdir -p $(dir $@)
+	$(CXX) $(KERNEL_FLAGS) -fPIC -c $< -o $@
+
+# Linked by the C driver: libc only (memcpy, memset, memmove); only dem_* exported.
+$(SHLIB): $(PIC_OBJ) tools/install/libdem.map
+	$(CC) $(OPT) -shared -Wl,--version-script=tools/install/libdem.map -Wl,-soname,libdem.so $(PIC_OBJ) -o $@
+
+# sizeof and offsetof of every public struct, for the Python mirror's test.
+$(ABI_LAYOUT): host_tests/abi_layout.c kernel/include/dem.h kernel/include/dem_config.h
+	@mkdir -p $(dir $@)
+	$(CC) $(C_FLAGS) $< -o $@
 
 $(BUILD)/host/%.o: port/host/%.cpp $(HOST_HDR) $(KERNEL_HDR) Makefile
 	@mkdir -p $(dir $@)
@@ -126,12 +177,12 @@ check-freestanding: $(LIB)
 c-example: $(CEXAMPLE)
 	$(call exe,$(CEXAMPLE))
 
-test: $(LIB) $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM)
+test: $(LIB) $(SHLIB) $(ABI_LAYOUT) $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM)
 	$(MAKE) --no-print-directory check-freestanding
 	$(MAKE) --no-print-directory test-suites
 
 # Every test of make test but the symbol check (make sanitize runs these too).
-test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM)
+test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM) $(SHLIB) $(ABI_LAYOUT)
 	$(call exe,$(CEXAMPLE)) host_tests/golden/paper_u5.txt 5
 	$(call exe,$(CEXAMPLE)) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
 	$(call exe,$(CEXAMPLE)) host_tests/golden/paper_rate_capped_u005.txt 0.05 double rate_capped
@@ -143,6 +194,8 @@ test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM)
 	bash host_tests/cli_lyapunov_test.sh $(call exe,$(DEMSIM))
 	bash host_tests/cli_hardening_test.sh $(call exe,$(DEMSIM))
 	bash host_tests/cli_tools_test.sh $(call exe,$(DEMSIM))
+	$(if $(findstring -fsanitize,$(OPT)),@echo "python and install tests: not under the sanitizers (an instrumented libdem.so needs their runtime preloaded)",DEMKERNEL_LIB=$(abspath $(SHLIB)) DEM_ABI_LAYOUT=$(abspath $(ABI_LAYOUT)) DEMSIM=$(abspath $(DEMSIM)) PYTHONPATH=python /usr/bin/python3 -m unittest discover -s host_tests -p "test_*.py")
+	$(if $(findstring -fsanitize,$(OPT)),,bash tools/install/test_install.sh $(BUILD))
 
 # AddressSanitizer and UndefinedBehaviorSanitizer over the tests of make test: the kernel
 # (instrumented too), demsim, the C example and the tests built into build-san/, any
@@ -185,7 +238,8 @@ bench: $(BENCH)
 # Optional tools, not needed by make test: lammps (make compare-lammps), gnuplot-nox
 # (make figures). Run as root (or: sudo make deps).
 deps:
-	apt-get update && apt-get install -y lammps gnuplot-nox
+	apt-get update && apt-get install -y lammps openmpi-bin gnuplot-nox pkg-config cmake \
+	  python3-numpy python3-matplotlib python3-vtk9
 
 # The paper's figures (README "Reproducing the paper", docs/paper.md): runs the named
 # experiments paper-u5, paper-u0.5, paper-u0.05 and poly-lognormal (with paper-u0.5 for

@@ -443,7 +443,7 @@ typedef struct dem_stats {
   uint32_t n_contacts;      /* disc-disc contacts (overlap > 0) */
   uint32_t n_wall_contacts; /* disc-wall contacts */
   uint32_t n_sliding;       /* contacts (both kinds) at the Coulomb limit */
-  uint32_t n_pairs;         /* near pairs held (capacity DEM_MAX_PAIRS) */
+  uint32_t n_pairs;         /* near pairs held (capacity: dem_capacities.max_pairs) */
   uint64_t n_rebuilds;      /* near-pair list rebuilds so far */
   double kinetic_energy;    /* sum m v^2/2 + I omega^2/2 with the stored velocities */
   double max_speed;         /* max over discs of max(|v|, |omega| r) */
