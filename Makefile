@@ -227,6 +227,13 @@ fuzz:
 	$(MAKE) --no-print-directory BUILD=build-fuzz CXX=clang++ CC=clang OPT="$(FUZZ_OPT)" fuzz-targets
 	UBSAN_OPTIONS=print_stacktrace=1 bash tools/fuzz/run.sh build-fuzz $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
+# A frame of a ParaView series (vtk=DIR) rendered by VTK off screen (xvfb-run): the
+# picture in docs/figures/vtk_frame.png.
+.PHONY: frame-figure
+frame-figure: $(DEMSIM)
+	rm -rf $(BUILD)/frame && $(call exe,$(DEMSIM)) run exp=paper-u5 shear_time=1 output_every=1000 vtk=$(BUILD)/frame >/dev/null
+	xvfb-run -a /usr/bin/python3 tools/frames/render_frame.py $(BUILD)/frame 5000 docs/figures/vtk_frame.png
+
 # Kill and resume a long run ten times (tools/soak/soak.sh): not in CI, about two minutes.
 .PHONY: soak
 soak: $(DEMSIM)
@@ -239,7 +246,7 @@ bench: $(BENCH)
 # (make figures). Run as root (or: sudo make deps).
 deps:
 	apt-get update && apt-get install -y lammps openmpi-bin gnuplot-nox pkg-config cmake \
-	  python3-numpy python3-matplotlib python3-vtk9
+	  python3-numpy python3-matplotlib python3-vtk9 xvfb xauth
 
 # The paper's figures (README "Reproducing the paper", docs/paper.md): runs the named
 # experiments paper-u5, paper-u0.5, paper-u0.05 and poly-lognormal (with paper-u0.5 for

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "csv_out.h"
+#include "frames_out.h"
 #include "errors.h"
 #include "kernel_check.h"
 #include "numfmt.h"
@@ -240,18 +241,35 @@ std::string capped_message(const RunPlan& plan, const dem_world* w) {
 
 // The outputs of a run; verify has none of them active.
 struct Sinks {
-  CsvSink series, discs, stress, contacts;
+  CsvSink series, discs, stress, contacts, dump;
+  VtkSeries vtk;
   void track_fnv() {
     series.track_fnv();
     discs.track_fnv();
     stress.track_fnv();
     contacts.track_fnv();
+    dump.track_fnv();
   }
   void discard() {
     series.discard();
     discs.discard();
     stress.discard();
     contacts.discard();
+    dump.discard();
+  }
+  void sync() {
+    series.sync();
+    discs.sync();
+    stress.sync();
+    contacts.sync();
+    dump.sync();
+  }
+  void finish() {
+    series.finish();
+    discs.finish();
+    stress.finish();
+    contacts.finish();
+    dump.finish();
   }
 };
 
@@ -290,7 +308,8 @@ void probe_checkpoint(const std::string& path) {
 std::vector<CheckpointOutput> output_marks(const Sinks& out) {
   std::vector<CheckpointOutput> marks;
   const std::pair<const char*, const CsvSink*> files[] = {
-      {"series", &out.series}, {"discs", &out.discs}, {"stress", &out.stress}, {"contacts", &out.contacts}};
+      {"series", &out.series}, {"discs", &out.discs}, {"stress", &out.stress}, {"contacts", &out.contacts},
+      {"dump", &out.dump}};
   for (const auto& f : files) {
     if (f.second->is_file()) marks.push_back({f.first, f.second->bytes(), f.second->fnv()});
   }
@@ -301,10 +320,7 @@ std::vector<CheckpointOutput> output_marks(const Sinks& out) {
 void save_checkpoint(const RunPlan& plan, const dem_world* w, Sinks& out, const LoopPoint& at,
                      const std::vector<CheckpointOutput>& marks) {
   // The outputs' bytes up to the marks are on disk before the checkpoint names them.
-  out.series.sync();
-  out.discs.sync();
-  out.stress.sync();
-  out.contacts.sync();
+  out.sync();
   Checkpoint c;
   dem_stats stats;
   check(dem_get_stats(w, &stats), "dem_get_stats", 0);
@@ -334,6 +350,7 @@ LoopEnd run_loop(const RunPlan& plan, dem_world* w, Sinks& out, LoopPoint& at, P
                  const RowObserver& observe, bool resumed) {
   // Stress rows need one dem_stress per disc; the run never adds discs.
   std::vector<dem_stress> stress_buf(out.stress.active() ? dem_disc_count(w) : 0);
+  std::vector<dem_stress> frame_stress(out.vtk.active() ? dem_disc_count(w) : 0);
   std::string buf;
   bool stop = false;
   auto write_rows = [&](uint64_t s) {
@@ -347,6 +364,12 @@ LoopEnd run_loop(const RunPlan& plan, dem_world* w, Sinks& out, LoopPoint& at, P
       append_disc_rows(buf, w);
       out.discs.write(buf);
     }
+    if (out.dump.active()) {
+      buf.clear();
+      append_dump_frame(buf, w, frame_stress);
+      out.dump.write(buf);
+    }
+    if (out.vtk.active()) out.vtk.write_frame(w, s, frame_stress);
     if (observe && !observe(s, hash)) stop = true;
   };
   // A series row every output_every steps; stress= and contacts= blocks at multiples of
@@ -429,16 +452,9 @@ int finish_run(const RunPlan& plan, dem_world* w, Sinks& out, LoopPoint& at, boo
   LoopEnd end = LoopEnd::Done;
   try {
     end = run_loop(plan, w, out, at, progress, RowObserver(), resumed);
-    if (end == LoopEnd::Interrupted) {  // on disk before the process goes
-      out.series.sync();
-      out.discs.sync();
-      out.stress.sync();
-      out.contacts.sync();
-    }
-    out.series.finish();
-    out.discs.finish();
-    out.stress.finish();
-    out.contacts.finish();
+    if (end == LoopEnd::Interrupted) out.sync();  // on disk before the process goes
+    out.finish();
+    if (out.vtk.active()) out.vtk.finish(plan.params.dt);
     progress.clear();
     if (end == LoopEnd::Capped) throw RunError(capped_message(plan, w));
   } catch (const RunError& e) {
@@ -578,6 +594,8 @@ RunPlan plan_run(const Settings& k, bool read_init) {
   p.discs_path = k.path("discs");
   p.stress_path = k.path("stress");
   p.contacts_path = k.path("contacts");
+  p.dump_path = k.path("dump");
+  p.vtk_dir = k.path("vtk");
   p.init_path = k.path("init");
   p.series_path = k.path("series");
   p.checkpoint_path = k.path("checkpoint");
@@ -588,7 +606,7 @@ RunPlan plan_run(const Settings& k, bool read_init) {
     throw UsageError("key 'checkpoint_every' needs checkpoint=FILE");
   }
   // Two outputs in one file would interleave; an output over init would destroy it.
-  const char* files[] = {"init", "discs", "stress", "contacts", "series", "checkpoint"};
+  const char* files[] = {"init", "discs", "stress", "contacts", "series", "checkpoint", "dump", "vtk"};
   const size_t n_files = sizeof files / sizeof files[0];
   for (size_t a = 0; a < n_files; ++a) {
     for (size_t b = a + 1; b < n_files; ++b) {
@@ -619,13 +637,16 @@ int execute_run(const RunPlan& plan) {
     if (!plan.discs_path.empty()) out.discs.open(plan.discs_path, "discs");
     if (!plan.stress_path.empty()) out.stress.open(plan.stress_path, "stress");
     if (!plan.contacts_path.empty()) out.contacts.open(plan.contacts_path, "contacts");
+    if (!plan.dump_path.empty()) out.dump.open(plan.dump_path, "dump");
+    if (!plan.vtk_dir.empty()) out.vtk.open(plan.vtk_dir);
     if (!plan.series_path.empty()) out.series.open(plan.series_path, "series");
     if (!plan.checkpoint_path.empty()) {
       probe_checkpoint(plan.checkpoint_path);
       // A resume continues each file output from its length at the checkpoint: a pipe
       // or a device cannot be continued.
       const std::pair<const char*, const CsvSink*> files[] = {
-          {"series", &out.series}, {"discs", &out.discs}, {"stress", &out.stress}, {"contacts", &out.contacts}};
+          {"series", &out.series}, {"discs", &out.discs}, {"stress", &out.stress}, {"contacts", &out.contacts},
+          {"dump", &out.dump}};
       for (const auto& f : files) {
         if (f.second->is_file() && !f.second->is_regular()) {
           throw UsageError(std::string(f.first) + "=" + f.second->name() +
@@ -680,6 +701,8 @@ int execute_verify(const std::string& csv_path) {
   plan.discs_path.clear();
   plan.stress_path.clear();
   plan.contacts_path.clear();
+  plan.dump_path.clear();
+  plan.vtk_dir.clear();
   plan.series_path.clear();
   plan.checkpoint_path.clear();
 
@@ -800,9 +823,10 @@ int execute_resume(const std::string& checkpoint_path, const std::vector<std::st
   const std::pair<const char*, const std::string*> wanted[] = {{"series", &plan.series_path},
                                                                {"discs", &plan.discs_path},
                                                                {"stress", &plan.stress_path},
-                                                               {"contacts", &plan.contacts_path}};
-  CsvSink* sinks[] = {&out.series, &out.discs, &out.stress, &out.contacts};
-  for (size_t i = 0; i < 4; ++i) {
+                                                               {"contacts", &plan.contacts_path},
+                                                               {"dump", &plan.dump_path}};
+  CsvSink* sinks[] = {&out.series, &out.discs, &out.stress, &out.contacts, &out.dump};
+  for (size_t i = 0; i < 5; ++i) {
     const CheckpointOutput* rec = nullptr;
     for (const CheckpointOutput& o : c.outputs) {
       if (o.key == wanted[i].first) rec = &o;
@@ -821,6 +845,7 @@ int execute_resume(const std::string& checkpoint_path, const std::vector<std::st
   // series on stdout starts afresh: its header, then the last row before the checkpoint.
   try {
     for (const Continued& f : files) f.sink->open_at(*f.path, f.key, f.rec->length, f.rec->fnv);
+    if (!plan.vtk_dir.empty()) out.vtk.open(plan.vtk_dir);  // frames after the checkpoint are rewritten
     if (!plan.checkpoint_path.empty()) out.track_fnv();
     if (plan.series_path.empty()) {
       out.series.use_stdout();

@@ -46,6 +46,8 @@ struct RunPlan {
   std::string discs_path;       // "" : no per-disc output
   std::string stress_path;      // "" : no stress output
   std::string contacts_path;    // "" : no contacts output
+  std::string dump_path;        // "" : no LAMMPS dump (frames_out.h)
+  std::string vtk_dir;          // "" : no ParaView series
   std::string series_path;      // "" : the time series on stdout
   std::string checkpoint_path;  // "" : no checkpoints
   uint64_t checkpoint_every = 0;  // 0: a checkpoint only at the end

@@ -117,14 +117,14 @@ std::string replace_problem(const std::string& path) {
   return "";
 }
 
-std::string write_file_atomic(const std::string& path, const std::string& bytes) {
+std::string write_file_atomic(const std::string& path, const std::string& bytes, bool sync) {
   const std::string problem = replace_problem(path);
   if (!problem.empty()) return problem;
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0666);
   if (fd < 0) return tmp + ": cannot open for writing: " + std::strerror(errno);
   bool ok = is_regular_fd(fd) && write_all(fd, bytes.data(), bytes.size());
-  ok = fsync(fd) == 0 && ok;
+  if (sync) ok = fsync(fd) == 0 && ok;
   const int e = errno;
   ok = ::close(fd) == 0 && ok;
   if (!ok) {
@@ -136,7 +136,7 @@ std::string write_file_atomic(const std::string& path, const std::string& bytes)
     std::remove(tmp.c_str());
     return path + ": cannot rename " + tmp + " to it: " + std::strerror(e2);
   }
-  fsync_dir_of(path);
+  if (sync) fsync_dir_of(path);
   return "";
 }
 

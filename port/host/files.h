@@ -31,9 +31,9 @@ std::string stream_output_problem(const std::string& path);
 // Why path cannot be replaced by write_file_atomic, or "".
 std::string replace_problem(const std::string& path);
 
-// Writes bytes to path atomically: path.tmp, flushed and fsync'ed, then renamed over
-// path (replace_problem first). Returns "" or the reason (path.tmp is then removed).
-std::string write_file_atomic(const std::string& path, const std::string& bytes);
+// Writes bytes to path atomically: path.tmp, flushed and (sync) fsync'ed, then renamed
+// over path (replace_problem first). Returns "" or the reason (path.tmp is then removed).
+std::string write_file_atomic(const std::string& path, const std::string& bytes, bool sync = true);
 
 // Whether the open descriptor fd is a regular file.
 bool is_regular_fd(int fd);

@@ -131,6 +131,8 @@ std::vector<KeySpec> make_table() {
       path_key("discs", "write the discs' state to this CSV at every output row (columns below)"),
       path_key("stress", "write every disc's stress to this CSV every stress_every steps"),
       path_key("contacts", "write every contact to this CSV every contacts_every steps"),
+      path_key("vtk", "write a ParaView series into this directory: run.pvd, discs and contacts .vtp per output row"),
+      path_key("dump", "write a LAMMPS text dump (OVITO reads it) to this file at every output row"),
       path_key("series",
                "write the time series to this CSV instead of stdout (replay sidecar: FILE.run)"),
       path_key("checkpoint",

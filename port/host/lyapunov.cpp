@@ -36,7 +36,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Run keys that name outputs demsim lyapunov does not write (refused: a user giving them
 // expects a file). Their intervals (stress_every, contacts_every, checkpoint_every) are
 // accepted and have no effect, so the experiment files of exp= work unchanged.
-const char* const kRefusedRunKeys[] = {"discs", "stress", "contacts", "series", "checkpoint"};
+const char* const kRefusedRunKeys[] = {"discs", "stress", "contacts", "series", "checkpoint", "dump", "vtk"};
 
 // The keys of demsim lyapunov beyond the run keys: the same key system as demsim run
 // (keys.h), one table.
