@@ -37,4 +37,17 @@ if [ "$(wc -l <drops.txt)" = "$(wc -l <drops.csv)" ] && head -n 1 drops.txt | gr
   ok "analyze output=drops format=table: aligned columns, a line per drop"
 else bad "analyze output=drops format=table: aligned columns, a line per drop" "$(head -c 200 drops.txt)"; fi
 
+# ---- frames (vtk=, dump=) continue across a resume ------------------------------------------
+SHORT='shear_time=0.05 output_every=50 rest_max_time=0.5 compact_speed=5'
+"$DEMSIM" run $SHORT dump=full.dump vtk=fullv series=fs.csv 2>/dev/null
+"$DEMSIM" run $SHORT dump=r.dump vtk=rv series=rs.csv checkpoint=ck max_steps=700 >/dev/null 2>&1; rc1=$?
+"$DEMSIM" resume ck max_steps=10000000 >/dev/null 2>&1; rc2=$?
+if [ $rc1 = 1 ] && [ $rc2 = 0 ] && cmp -s full.dump r.dump && diff -r fullv rv >/dev/null && [ -s rv/run.pvd ]; then
+  ok "vtk= and dump= after a resume: the files of the uninterrupted run ($(ls rv | wc -l) files)"
+else bad "vtk= and dump= after a resume: the files of the uninterrupted run" "rc=$rc1/$rc2"; fi
+mkdir -p notadir_parent && touch afile
+"$DEMSIM" run $SHORT vtk=afile series=x.csv >/dev/null 2>x.err; rc=$?
+if [ $rc = 2 ] && grep -q "not a directory" x.err && [ ! -e x.csv ]; then ok "vtk= a file: refused before any output"
+else bad "vtk= a file: refused before any output" "rc=$rc $(head -c 200 x.err)"; fi
+
 cli_finish
