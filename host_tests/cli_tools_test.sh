@@ -50,4 +50,29 @@ mkdir -p notadir_parent && touch afile
 if [ $rc = 2 ] && grep -q "not a directory" x.err && [ ! -e x.csv ]; then ok "vtk= a file: refused before any output"
 else bad "vtk= a file: refused before any output" "rc=$rc $(head -c 200 x.err)"; fi
 
+# ---- demsim sweep: a 2 x 2 x 2 grid, -j 2, killed and restarted ----------------------------------
+GRID='exp=paper-u0.05 shear_time=250 output_every=100 U=0.05,0.5 seed=1:2 friction_law=coulomb,rate_capped'
+"$DEMSIM" sweep -j 2 out=sw $GRID >/dev/null 2>sw1.err &
+pid=$!
+for _ in $(seq 300); do [ "$(ls sw/*/done 2>/dev/null | wc -l)" -ge 2 ] && break; sleep 0.02; done
+kill -TERM $pid; wait $pid; rc1=$?
+first=$(ls sw/*/done 2>/dev/null | wc -l)
+stamps=$(for f in sw/*/done; do stat -c '%n %Y.%y' "${f%done}series.csv"; done)
+"$DEMSIM" sweep -j 2 out=sw $GRID >/dev/null 2>sw2.err; rc2=$?
+again=$(for f in $(echo "$stamps" | cut -d' ' -f1); do stat -c '%n %Y.%y' "$f"; done)
+rows=$(($(wc -l <sw/summary.csv) - 1))
+if [ $rc1 = 143 ] && [ "$first" -ge 2 ] && [ "$first" -lt 8 ] && [ $rc2 = 0 ] && [ $rows = 8 ] &&
+   grep -q "($first skipped as finished" sw2.err && [ "$stamps" = "$again" ] &&
+   head -n 1 sw/summary.csv | grep -q '^run,U,seed,friction_law,status,n_rows,' &&
+   [ "$(cut -d, -f5 sw/summary.csv | grep -c '^ok$')" = 8 ]; then
+  ok "sweep -j 2 of 2 x 2 x 2: SIGTERM (exit 143, $first finished), restarted: only the other $((8 - first)) run, 8 summary rows"
+else bad "sweep -j 2 of 2 x 2 x 2, killed and restarted" "rc=$rc1/$rc2 first=$first rows=$rows $(tail -c 300 sw2.err)"; fi
+v=$("$DEMSIM" verify sw/0006/series.csv 2>&1)
+if [ "${v#identical}" != "$v" ] && grep -qx 'U=0.5' sw/0006/series.csv.run && grep -qx 'friction_law=rate_capped' sw/0006/series.csv.run; then
+  ok "each sweep run is a replayable series with its sidecar ($v)"
+else bad "each sweep run is a replayable series with its sidecar" "$v"; fi
+"$DEMSIM" sweep out=bad U=0.05,x >/dev/null 2>bad.err; rc=$?
+if [ $rc = 2 ] && grep -q "run 0002" bad.err && [ ! -e bad ]; then ok "sweep: a bad value in any run is refused before any run starts"
+else bad "sweep: a bad value in any run is refused before any run starts" "rc=$rc $(head -c 200 bad.err)"; fi
+
 cli_finish

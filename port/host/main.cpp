@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "analyze.h"
 #include "csv_out.h"
 #include "errors.h"
@@ -20,6 +22,7 @@
 #include "experiment.h"
 #include "keys.h"
 #include "lyapunov.h"
+#include "sweep.h"
 
 namespace {
 
@@ -132,6 +135,14 @@ int analyze_command(int argc, char** argv) {
   return demsim::execute_analyze(std::vector<std::string>(argv + 2, argv + argc));
 }
 
+int sweep_command(int argc, char** argv) {
+  // The runs are this same program: /proc/self/exe (argv[0] may be a bare name on PATH).
+  static char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n > 0) self[n] = '\0';
+  return demsim::execute_sweep(std::vector<std::string>(argv + 2, argv + argc), n > 0 ? self : argv[0]);
+}
+
 int lyapunov_command(int argc, char** argv) {
   return demsim::execute_lyapunov(std::vector<std::string>(argv + 2, argv + argc));
 }
@@ -154,6 +165,7 @@ int main(int argc, char** argv) {
   if (!std::strcmp(cmd, "resume")) command = resume_command;
   if (!std::strcmp(cmd, "analyze")) command = analyze_command;
   if (!std::strcmp(cmd, "lyapunov")) command = lyapunov_command;
+  if (!std::strcmp(cmd, "sweep")) command = sweep_command;
   if (!command) {
     std::fprintf(stderr, "demsim: unknown subcommand '%s'\n", cmd);
     print_usage(stderr);

@@ -10,8 +10,9 @@
 # Environment: SEEDS (1..8), US (0.005 0.015 0.05 0.15 0.5 1.5 5), LAWS (coulomb rate
 #   rate_capped static_kinetic), SHEAR_TIME (60), JOBS (2), EXTRA (more demsim keys, e.g.
 #   "wall_rough=glued"), FIGURE (default OUT_DIR/regime_map.png; "" for none).
-# Writes OUT_DIR/regime_map.csv; the runs' series in OUT_DIR/runs/. A run is redone only
-# when its summary is missing, so an interrupted map resumes where it stopped.
+# Writes OUT_DIR/regime_map.csv; the runs (demsim sweep) in OUT_DIR/sweep/NNNN/, a row
+# each in OUT_DIR/runs/. The sweep skips finished runs, so an interrupted map resumes
+# where it stopped.
 set -u
 HERE=$(cd "$(dirname "$0")" && pwd)
 DEMSIM=${1:-build/demsim}
@@ -27,26 +28,33 @@ FIGURE=${FIGURE-$OUT/regime_map.png}
 DEMSIM=$(cd "$(dirname "$DEMSIM")" && pwd)/$(basename "$DEMSIM")
 mkdir -p "$OUT/runs"
 
-# One run: law U seed -> OUT/runs/<law>_<U>_<seed>.{csv,err,sum}. The rate law (eq 9 as
-# printed, uncapped) runs at the dt its stability error names for overlaps up to a
-# radius, 2/(ck cs r / v0 * 6) = 6.667e-5 for the paper's discs; rows every 0.1 s. A run
-# whose overlaps pass a disc radius goes on (on_deep_overlap=warn) and is marked so.
-run_one() {
-  local law=$1 u=$2 seed=$3
-  local base="$OUT/runs/${law}_${u}_${seed}"
-  [ -s "$base.sum" ] && return 0
-  local dt=1e-3 every=100
+# The runs: one demsim sweep (resumable: finished runs are skipped) over a runs file, a
+# line per (law, U, seed) in that order. The rate law (eq 9 as printed, uncapped) runs
+# at the dt its stability error names for overlaps up to a radius, 2/(ck cs r / v0 * 6)
+# = 6.667e-5 for the paper's discs; rows every 0.1 s. A run whose overlaps pass a disc
+# radius goes on (on_deep_overlap=warn) and is marked so.
+jobs_list() { for law in $LAWS; do for u in $US; do for s in $SEEDS; do echo "$law $u $s"; done; done; done; }
+total=$(jobs_list | wc -l)
+jobs_list | while read -r law u s; do
+  dt=1e-3 every=100
   if [ "$law" = rate ]; then dt=6.666666666666667e-05; every=1500; fi
-  # shellcheck disable=SC2086
-  "$DEMSIM" run exp=paper-u0.05 U="$u" seed="$seed" friction_law="$law" dt="$dt" shear_time="$SHEAR_TIME" \
-    output_every="$every" stress_every=1000000000 contacts_every=1000000000 on_deep_overlap=warn $EXTRA \
-    series="$base.csv" \
-    2>"$base.err"
-  local rc=$? status=ok
-  if [ $rc -ne 0 ]; then status=failed; grep -q "stability limit" "$base.err" && status=timestep; fi
-  grep -q "overlap exceeded a disc radius" "$base.err" && status=deep_overlap
+  echo "friction_law=$law U=$u seed=$s dt=$dt output_every=$every"
+done >"$OUT/runs.txt"
+t0=$(date +%s)
+# shellcheck disable=SC2086
+"$DEMSIM" sweep -j "$JOBS" out="$OUT/sweep" runs="$OUT/runs.txt" exp=paper-u0.05 shear_time="$SHEAR_TIME" \
+  stress_every=1000000000 contacts_every=1000000000 on_deep_overlap=warn $EXTRA
+[ -s "$OUT/sweep/summary.csv" ] || { echo "regime_map: the sweep wrote no summary" >&2; exit 1; }
+
+# One run's row: law U seed DIR -> OUT/runs/<law>_<U>_<seed>.sum.
+post_one() {
+  local law=$1 u=$2 seed=$3 dir=$4
+  local base="$OUT/runs/${law}_${u}_${seed}"
+  local status=ok
+  if [ "$(cat "$dir/done" 2>/dev/null)" != ok ]; then status=failed; grep -q "stability limit" "$dir/run.err" && status=timestep; fi
+  grep -q "overlap exceeded a disc radius" "$dir/run.err" && status=deep_overlap
   local sum jam cv
-  sum=$("$DEMSIM" analyze "$base.csv" 2>>"$base.err" | tail -n 1)
+  sum=$(tail -n +2 "$dir/summary.csv" 2>/dev/null | tail -n 1)
   if [ -z "$sum" ]; then
     echo "$law,$u,$seed,$status$(printf ',nan%.0s' $(seq 15))" >"$base.sum"
     return 0
@@ -55,39 +63,23 @@ run_one() {
   jam=$(echo "$sum" | cut -d, -f35)
   cv=$(echo "$sum" | cut -d, -f30)
   if [ "$jam" != nan ]; then
-    cv=$("$DEMSIM" analyze "$base.csv" t_to="$jam" 2>/dev/null | tail -n 1 | cut -d, -f30)
+    cv=$("$DEMSIM" analyze "$dir/series.csv" t_to="$jam" format=csv 2>/dev/null | tail -n 1 | cut -d, -f30)
     [ -n "$cv" ] || cv=nan
   fi
   # quiet_fraction cv_rate window_cv(before a jam) wall_share jam_time n_events b_value
   # mean_quiet longest_quiet mean_rate n_drops mean_drop
   local mu
   mu=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "mu") c = i; if ($i == "phase") p = i }; next }
-               $p == "shear" { s += $c; n++ } END { if (n) printf "%.6g", s / n; else printf "nan" }' "$base.csv")
+               $p == "shear" { s += $c; n++ } END { if (n) printf "%.6g", s / n; else printf "nan" }' "$dir/series.csv")
   echo "$sum" | awk -F, -v law="$law" -v u="$u" -v seed="$seed" -v st="$status" -v cv="$cv" -v mu="$mu" \
     '{ jam = $35; printf "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", law, u, seed, st,
        $11, $8, cv, $34, $35, (jam == "nan" ? 0 : 1), $14, $20, $32, $33, $6, mu, $36, $37, $31 }' >"$base.sum"
 }
-export -f run_one
-export OUT DEMSIM SHEAR_TIME EXTRA
-
-jobs_list() { for law in $LAWS; do for u in $US; do for s in $SEEDS; do echo "$law $u $s"; done; done; done; }
-total=$(jobs_list | wc -l)
-t0=$(date +%s)
-# Progress on stderr when it is a terminal.
-progress() {
-  while :; do
-    local done_n
-    done_n=$(find "$OUT/runs" -name '*.sum' 2>/dev/null | wc -l)
-    [ -t 2 ] && printf '\rregime_map: %d of %d runs (%d s)' "$done_n" "$total" "$(($(date +%s) - t0))" >&2
-    [ "$done_n" -ge "$total" ] && break
-    sleep 2
-  done
-}
-progress &
-ppid_progress=$!
-jobs_list | xargs -P "$JOBS" -n 3 bash -c 'run_one "$@"' _
-wait "$ppid_progress" 2>/dev/null
-[ -t 2 ] && echo >&2
+k=0
+jobs_list | while read -r law u s; do
+  k=$((k + 1))
+  post_one "$law" "$u" "$s" "$OUT/sweep/$(printf %04d $k)"
+done
 
 CSV="$OUT/regime_map.csv"
 echo "law,U,seed,status,quiet_fraction,cv_rate,window_cv,wall_share,jam_time,jammed,n_events,b_value,mean_quiet,longest_quiet,mean_rate,mean_mu,n_drops,mean_drop,n_quiet" >"$CSV"
