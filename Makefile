@@ -58,6 +58,9 @@ CTINY     := $(BUILD)/c_tiny
 # A built program as a command: ./build/demsim, or /abs/demsim when BUILD is absolute.
 exe = $(if $(filter /%,$(1)),$(1),./$(1))
 
+# The default goal is the build (all, below), never install.
+.DEFAULT_GOAL := all
+
 .PHONY: install uninstall print-pythondir
 # make install PREFIX=... [DESTDIR=...]: the archive and the shared library, the
 # headers, demsim, pkg-config's demkernel.pc, CMake's demkernel package, the Python

@@ -15,6 +15,10 @@ passed=0 failed=0
 ok()  { echo "ok   $1"; passed=$((passed + 1)); }
 bad() { echo "FAIL $1${2:+: $2}"; failed=$((failed + 1)); }
 
+# A bare make builds and never installs (the install rules come first in the Makefile).
+if make -n -C "$REPO" BUILD="$BUILD" PREFIX="$T/prefix" 2>&1 | grep -q "$T/prefix"; then
+  bad "a bare make does not install" "make -n writes into PREFIX"
+else ok "a bare make builds and does not install"; fi
 make -s -C "$REPO" BUILD="$BUILD" PREFIX="$T/prefix" install >"$T/install.log" 2>&1 || { cat "$T/install.log"; exit 1; }
 for f in lib/libdem.a lib/libdem.so include/dem.h include/dem_config.h bin/demsim lib/pkgconfig/demkernel.pc \
          lib/cmake/demkernel/demkernelConfig.cmake; do
