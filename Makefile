@@ -103,6 +103,7 @@ help:
 	@echo "make figures    run the paper's experiments, the polydisperse and spring-slider examples, draw the figures into $(BUILD)/figures/ (gnuplot)"
 	@echo "make regime-map seeds x U x friction law: which reading of eq (9) gives which regime (docs/regime_map.csv, about a minute)"
 	@echo "make compare-lammps  side-by-side check of the contact law against LAMMPS"
+	@echo "make lammps-export   the exported LAMMPS deck against demsim, and a million discs under mpirun"
 
 $(BUILD)/kernel/%.o: kernel/%.cpp $(KERNEL_HDR) Makefile
 	@mkdir -p $(dir $@)
@@ -199,6 +200,8 @@ test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM) $(SHLIB) $(ABI_LAYOUT)
 	bash host_tests/cli_tools_test.sh $(call exe,$(DEMSIM))
 	$(if $(findstring -fsanitize,$(OPT)),@echo "python and install tests: not under the sanitizers (an instrumented libdem.so needs their runtime preloaded)",DEMKERNEL_LIB=$(abspath $(SHLIB)) DEM_ABI_LAYOUT=$(abspath $(ABI_LAYOUT)) DEMSIM=$(abspath $(DEMSIM)) PYTHONPATH=python /usr/bin/python3 -m unittest discover -s host_tests -p "test_*.py")
 	$(if $(findstring -fsanitize,$(OPT)),,bash tools/install/test_install.sh $(BUILD))
+	$(if $(findstring -fsanitize,$(OPT)),,/usr/bin/python3 tools/lammps_export/check.py --demsim $(call exe,$(DEMSIM)) --work $(BUILD)/lammps_export)
+	$(if $(findstring -fsanitize,$(OPT)),,/usr/bin/python3 tools/lammps_export/check.py --demsim $(call exe,$(DEMSIM)) --work $(BUILD)/lammps_export_lattice --lattice 10000)
 
 # AddressSanitizer and UndefinedBehaviorSanitizer over the tests of make test: the kernel
 # (instrumented too), demsim, the C example and the tests built into build-san/, any
@@ -271,6 +274,16 @@ regime-map: $(DEMSIM)
 
 compare-lammps: $(DEMSIM)
 	bash tools/lammps_compare/run.sh
+
+# The export for scale-out (docs/lammps.md): the paper's deck run by lmp serially and
+# with mpirun -np 2 against demsim (also in make test), then a million-disc periodic
+# lattice exported and run for 10 steps under mpirun -np 2 (about 10 s, 110 MB of files
+# in $(BUILD)/lammps_export_1e6, removed after).
+.PHONY: lammps-export
+lammps-export: $(DEMSIM)
+	/usr/bin/python3 tools/lammps_export/check.py --demsim $(call exe,$(DEMSIM)) --work $(BUILD)/lammps_export
+	/usr/bin/python3 tools/lammps_export/check.py --demsim $(call exe,$(DEMSIM)) --work $(BUILD)/lammps_export_1e6 --lattice 1000000
+	rm -rf $(BUILD)/lammps_export_1e6
 
 # The determinism matrix (README "Determinism"): g++ and clang++ at several -O levels and
 # a build with other capacities, each in build-det/<config>/, must reproduce the golden

@@ -75,4 +75,33 @@ else bad "each sweep run is a replayable series with its sidecar" "$v"; fi
 if [ $rc = 2 ] && grep -q "run 0002" bad.err && [ ! -e bad ]; then ok "sweep: a bad value in any run is refused before any run starts"
 else bad "sweep: a bad value in any run is refused before any run starts" "rc=$rc $(head -c 200 bad.err)"; fi
 
+# ---- demsim export-lammps: the deck, from the shear start and from a checkpoint ---------------------
+# (The LAMMPS runs themselves: tools/lammps_export/check.py, in make test when lmp is present.)
+"$DEMSIM" export-lammps deck exp=paper-sign-u5 steps=100 >/dev/null 2>deck.err; rc=$?
+step0=$(head -n 1 deck/in.demsim | sed -n 's/.*from step \([0-9]*\)$/\1/p')
+if [ $rc = 0 ] && [ -n "$step0" ] && grep -q "^demsim: export-lammps: 58 discs at step $step0 (shear)" deck.err && grep -q '^58 atoms$' deck/data.demsim &&
+   [ "$(($(wc -l <deck/state.csv) - 1))" = 58 ] && grep -q '^run  *100$' deck/in.demsim &&
+   grep -Eq 'not carried over: the tangential history: [1-9][0-9]* of [1-9][0-9]* contacts' deck.err &&
+   grep -q 'not carried over: cv_rot = 10' deck.err && grep -q '^#   - cv_rot = 10' deck/in.demsim &&
+   grep -q 'yplane 3 NULL shear x 5$' deck/in.demsim; then
+  ok "export-lammps: the deck at the shear start, what it cannot carry in its header and on stderr"
+else bad "export-lammps: the deck at the shear start" "rc=$rc $(head -c 300 deck.err)"; fi
+"$DEMSIM" run exp=paper-sign-u5 shear_time=0.05 checkpoint=ck.bin >/dev/null 2>&1
+"$DEMSIM" export-lammps deck2 from=ck.bin >/dev/null 2>deck2.err; rc2=$?
+[ -e deck2 ] && rc2="$rc2, deck2 made"
+"$DEMSIM" export-lammps deck2 from=ck.bin steps=20 >/dev/null 2>deck2.err; rc=$?
+if [ $rc2 = 2 ] && [ $rc = 0 ] && head -n 1 deck2/in.demsim | grep -q "from step $((step0 + 50))\$" &&
+   ! cmp -s deck/data.demsim deck2/data.demsim && grep -q '^run  *20$' deck2/in.demsim; then
+  ok "export-lammps from=CHECKPOINT: the state where the checkpoint left it (its shear over: steps=N asked for)"
+else bad "export-lammps from=CHECKPOINT" "rc=$rc2/$rc $(head -c 300 deck2.err)"; fi
+fails=0
+: >afile
+for args in "afile" "deck3 nosuch=1" "deck3 from=ck.bin U=1" "deck3 series=x.csv" "deck3 at=later" "deck3 from=nosuch.bin"; do
+  # shellcheck disable=SC2086
+  "$DEMSIM" export-lammps $args >/dev/null 2>e.err; rc=$?
+  if [ $rc = 0 ] || [ ! -s e.err ] || [ -e deck3 ]; then fails=$((fails + 1)); echo "  export-lammps $args: rc=$rc $(head -c 200 e.err)"; fi
+done
+if [ $fails = 0 ]; then ok "export-lammps: a file for DIR, unknown keys, keys with from=, outputs, a bad at=, a missing checkpoint: refused, no deck"
+else bad "export-lammps: bad arguments refused" "$fails"; fi
+
 cli_finish

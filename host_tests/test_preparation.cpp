@@ -244,6 +244,51 @@ TEST(Consolidation, CompactRestThenShearInThePapersBox) {
   EXPECT_GT(stats(tw).max_speed, q.rest_speed);
 }
 
+// rest_max_time = 0 skips the rest: with nothing to consolidate the shear starts at once
+// (the belts act from the first step's forces, as LAMMPS's fix wall/gran shear does: the
+// LAMMPS export's check relies on it), and after a consolidation it starts on the step
+// the walls reach the target, with no rest-timeout warning.
+TEST(Consolidation, NoRestPhaseWhenRestMaxTimeIsZero) {
+  TestWorld& tw = shared_world();
+  const dem_params p = dem_default_params();
+  ASSERT_EQ(tw.init(p), DEM_OK);
+  dem_disc_def d = dem_default_disc_def();
+  d.x = 10;
+  d.y = 0.99;  // pressed onto the bottom belt
+  ASSERT_EQ(dem_add_disc(tw, &d, nullptr), DEM_OK);
+  dem_protocol_def q = dem_default_protocol_def();
+  q.target_width = q.target_height = 20;  // the box as it is
+  q.rest_max_time = 0;
+  ASSERT_EQ(dem_protocol_start(tw, &q), DEM_OK);
+  EXPECT_EQ(dem_world_phase(tw), DEM_PHASE_SHEAR);
+  EXPECT_EQ(wall(tw, DEM_WALL_BOTTOM).ux, q.shear_speed);
+  step(tw, 1);
+  // The belt dragged the disc at the first step's forces: its velocity after the second
+  // kick points along +x.
+  step(tw, 1);
+  EXPECT_GT(disc(tw, 0).vx, 0.0);
+  EXPECT_EQ(stats(tw).warnings & DEM_WARN_REST_TIMEOUT, 0u);
+
+  // With a consolidation: compact, then shear on the step the walls stop.
+  ASSERT_EQ(tw.init(p), DEM_OK);
+  dem_rsa_def r = dem_default_rsa_def();
+  ASSERT_EQ(dem_fill_rsa(tw, &r, nullptr), DEM_OK);
+  q = dem_default_protocol_def();
+  q.rest_max_time = 0;
+  ASSERT_EQ(dem_protocol_start(tw, &q), DEM_OK);
+  uint64_t k = 0;
+  while (dem_world_phase(tw) == DEM_PHASE_COMPACT && k < 10000) {
+    step(tw, 1);
+    ++k;
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_EQ(dem_world_phase(tw), DEM_PHASE_SHEAR) << "compact went straight to shear";
+  EXPECT_EQ(wall(tw, DEM_WALL_TOP).position, 17.0);
+  EXPECT_GE(k, 2999u);
+  EXPECT_LE(k, 3001u);
+  EXPECT_EQ(stats(tw).warnings & DEM_WARN_REST_TIMEOUT, 0u);
+}
+
 // Periodic x: only the bottom and top walls move; the left and right are absent.
 TEST(Consolidation, PeriodicMovesOnlyBottomAndTop) {
   TestWorld& tw = shared_world();

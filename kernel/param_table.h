@@ -120,7 +120,7 @@ constexpr double kNoMin = -1e308, kNoMax = 1e308;
   X(REAL, rest_speed, "rest_speed", 1e-3, 0, 0, dem::kNoMax, dem::kConv, "", nullptr, \
     "at rest when every disc has |v| and |omega| r below this") \
   X(REAL, rest_max_time, "rest_max_time", 20, 0, 0, dem::kNoMax, dem::kConv, "", nullptr, \
-    "longest rest phase; shear then starts anyway, with a warning") \
+    "longest rest phase; shear then starts anyway, with a warning (0: no rest phase)") \
   X(REAL, shear_speed, "U", 5, dem::kNoMin, 0, dem::kNoMax, dem::kConv, "", nullptr, \
     "shear speed: bottom wall belt +U, top wall -U (negative reverses the shear)") \
   X(ENUM, drive, "drive", 0, 0, 0, 1, dem::kExt, "velocity|spring", nullptr, \

@@ -49,6 +49,14 @@ void glue_discs(World<R>& w) {
   if (any_glued(w)) w.ledger.started = 0;
 }
 
+// rest_max_time = 0 means no rest phase: the shear starts as soon as the consolidation
+// ends, or at once when there is nothing to consolidate (a state carried in from another
+// program, tools/lammps_export: the belts then act from the first step's forces).
+template <class R>
+int after_compaction(const World<R>& w) {
+  return w.proto.rest_max_time == R(0) ? DEM_PHASE_SHEAR : DEM_PHASE_REST;
+}
+
 template <class R>
 void release_all(World<R>& w) {
   if (!any_glued(w)) return;
@@ -95,7 +103,7 @@ dem_status protocol_start(World<R>& w, const Protocol<R>& def) {
     wall.has_target = 1;
     moving = true;
   }
-  if (!moving) protocol_enter(w, DEM_PHASE_REST);
+  if (!moving) protocol_enter(w, after_compaction(w));
   ++w.epoch;
   return DEM_OK;
 }
@@ -138,7 +146,7 @@ void protocol_update(World<R>& w) {
       const Wall<R>& wall = w.walls[k];
       if (wall.present && wall.has_target && !(wall.pos == wall.target)) return;
     }
-    protocol_enter(w, DEM_PHASE_REST);
+    protocol_enter(w, after_compaction(w));
   } else if (w.phase == DEM_PHASE_REST) {
     const R rs = w.proto.rest_speed;
     if (w.max_speed2 < rs * rs) {

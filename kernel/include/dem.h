@@ -349,7 +349,9 @@ dem_status dem_fill_rsa(dem_world* w, const dem_rsa_def* def, uint32_t* out_adde
  * target_width x target_height, no larger than the current box (periodic: only bottom
  * and top move; target_width must equal the period). Rest holds the walls until every
  * disc has |v| < rest_speed and |omega| r < rest_speed, or rest_max_time has passed (then
- * a warning is raised). Shear then slides the bottom wall at +shear_speed and the top at
+ * a warning is raised); rest_max_time = 0 skips it (the shear starts when consolidation
+ * ends, or at once when the box is already the target: belts act from the first step's
+ * forces). Shear then slides the bottom wall at +shear_speed and the top at
  * -shear_speed along x: the paper's velocity drive and fixed box (the defaults), or, as
  * granular stick-slip studies drive it, the top belt pulled through a spring, the top
  * wall under a constant normal stress, and rough belts (docs/model.md "Drives"). */

@@ -770,34 +770,42 @@ int execute_verify(const std::string& csv_path) {
   return 0;
 }
 
+OpenedCheckpoint open_checkpoint(const std::string& checkpoint_path, const std::vector<std::string>& overrides) {
+  OpenedCheckpoint oc;
+  std::string bytes;
+  const std::string why = read_input(checkpoint_path, bytes, InputKind::Binary);
+  if (!why.empty()) throw UsageError("checkpoint " + checkpoint_path + ": cannot read: " + why);
+  oc.checkpoint = decode_checkpoint(bytes, checkpoint_path);
+  const Checkpoint& c = oc.checkpoint;
+  std::vector<std::pair<std::string, std::string>> lines;
+  for (const std::string& s : c.settings) lines.emplace_back(s, "checkpoint " + checkpoint_path);
+  oc.plan = plan_run(settings_from(lines, overrides), /*read_init=*/false);
+  dem_capacities saved;
+  const dem_status sc = dem_snapshot_capacities(c.snapshot.data(), c.snapshot.size(), &saved, nullptr);
+  if (sc != DEM_OK) throw UsageError("checkpoint " + checkpoint_path + ": " + dem_status_str(sc));
+  oc.memory.reset(new WorldMemory(saved));
+  const dem_status s = dem_snapshot_load(oc.memory->data(), oc.memory->bytes(), c.snapshot.data(), c.snapshot.size(),
+                                         &oc.world);
+  if (s != DEM_OK) throw UsageError("checkpoint " + checkpoint_path + ": " + dem_status_str(s));
+  dem_stats stats;
+  uint64_t hash = 0;
+  if (dem_get_stats(oc.world, &stats) != DEM_OK || dem_state_hash(oc.world, &hash) != DEM_OK || stats.step != c.step ||
+      hash != c.state_hash) {
+    throw UsageError("checkpoint " + checkpoint_path + ": the snapshot is not the state its header names (step, state_hash)");
+  }
+  return oc;
+}
+
 int execute_resume(const std::string& checkpoint_path, const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides) {
     if (o.compare(0, 10, "max_steps=") != 0) {
       throw UsageError("resume accepts only max_steps=N after the checkpoint, not " + quoted(o));
     }
   }
-  std::string bytes;
-  const std::string why = read_input(checkpoint_path, bytes, InputKind::Binary);
-  if (!why.empty()) throw UsageError("checkpoint " + checkpoint_path + ": cannot read: " + why);
-  const Checkpoint c = decode_checkpoint(bytes, checkpoint_path);
-  std::vector<std::pair<std::string, std::string>> lines;
-  for (const std::string& s : c.settings) lines.emplace_back(s, "checkpoint " + checkpoint_path);
-  const RunPlan plan = plan_run(settings_from(lines, overrides), /*read_init=*/false);
-
-  dem_capacities saved;
-  const dem_status sc = dem_snapshot_capacities(c.snapshot.data(), c.snapshot.size(), &saved, nullptr);
-  if (sc != DEM_OK) throw UsageError("checkpoint " + checkpoint_path + ": " + dem_status_str(sc));
-  WorldMemory mem(saved);
-  dem_world* w = nullptr;
-  const dem_status s = dem_snapshot_load(mem.data(), mem.bytes(), c.snapshot.data(), c.snapshot.size(), &w);
-  if (s != DEM_OK) throw UsageError("checkpoint " + checkpoint_path + ": " + dem_status_str(s));
-  dem_stats stats;
-  uint64_t hash = 0;
-  if (dem_get_stats(w, &stats) != DEM_OK || dem_state_hash(w, &hash) != DEM_OK ||
-      stats.step != c.step || hash != c.state_hash) {
-    throw UsageError("checkpoint " + checkpoint_path +
-                     ": the snapshot is not the state its header names (step, state_hash)");
-  }
+  OpenedCheckpoint oc = open_checkpoint(checkpoint_path, overrides);
+  const Checkpoint& c = oc.checkpoint;
+  const RunPlan& plan = oc.plan;
+  dem_world* w = oc.world;
   // The final checkpoint of a finished run: nothing to continue unless max_steps was raised.
   const LoopEnd ended = end_now(plan, w);
   if (ended == LoopEnd::Done) {

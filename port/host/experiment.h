@@ -4,12 +4,14 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "dem.h"
 #include "init_file.h"
 #include "keys.h"
+#include "replay.h"
 
 namespace demsim {
 
@@ -96,6 +98,17 @@ int execute_verify(const std::string& csv_path);
 // UsageError (nothing written) for a corrupt, truncated or wrong-version checkpoint or
 // output files that are not those the checkpoint recorded; then as execute_run.
 int execute_resume(const std::string& checkpoint_path, const std::vector<std::string>& overrides);
+
+// A checkpoint read, its settings planned (overrides: key=value in place of its own)
+// and its snapshot loaded into memory of its own; checked against its header. Throws
+// UsageError. (resume; export-lammps from=CHECKPOINT.)
+struct OpenedCheckpoint {
+  Checkpoint checkpoint;
+  RunPlan plan;
+  std::unique_ptr<WorldMemory> memory;
+  dem_world* world = nullptr;
+};
+OpenedCheckpoint open_checkpoint(const std::string& checkpoint_path, const std::vector<std::string>& overrides);
 
 }  // namespace demsim
 

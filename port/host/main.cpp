@@ -20,6 +20,7 @@
 #include "errors.h"
 #include "exp_file.h"
 #include "experiment.h"
+#include "export_lammps.h"
 #include "keys.h"
 #include "lyapunov.h"
 #include "sweep.h"
@@ -143,6 +144,10 @@ int sweep_command(int argc, char** argv) {
   return demsim::execute_sweep(std::vector<std::string>(argv + 2, argv + argc), n > 0 ? self : argv[0]);
 }
 
+int export_lammps_command(int argc, char** argv) {
+  return demsim::execute_export_lammps(std::vector<std::string>(argv + 2, argv + argc));
+}
+
 int lyapunov_command(int argc, char** argv) {
   return demsim::execute_lyapunov(std::vector<std::string>(argv + 2, argv + argc));
 }
@@ -166,6 +171,7 @@ int main(int argc, char** argv) {
   if (!std::strcmp(cmd, "analyze")) command = analyze_command;
   if (!std::strcmp(cmd, "lyapunov")) command = lyapunov_command;
   if (!std::strcmp(cmd, "sweep")) command = sweep_command;
+  if (!std::strcmp(cmd, "export-lammps")) command = export_lammps_command;
   if (!command) {
     std::fprintf(stderr, "demsim: unknown subcommand '%s'\n", cmd);
     print_usage(stderr);

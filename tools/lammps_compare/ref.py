@@ -16,7 +16,8 @@ carried from one step to the next while the contact normal turns:
            F = -kt s, rescaled to xmu Fn when beyond it.
 
 Writes step,t,id,x,y,theta,vx,vy,omega,r like demsim's discs= file (theta omitted: 0).
-walls: none|fixed|belt (belt: bottom +U, top -U from step 2 on, as demsim's protocol);
+walls: none|fixed|belt|belt1 (belt: bottom +U, top -U from step 2 on, as demsim's protocol
+with a rest step; belt1: from step 1 on, as demsim with rest_max_time=0 and LAMMPS);
 "+periodic" appended: x periodic with period L, no left/right walls (minimum image).
 """
 import csv
@@ -117,7 +118,7 @@ def main(argv):
                 fy[j] += gy
                 tq[j] += rad[j] * fs
         if walls != "none":
-            ub = U if (walls == "belt" and step >= 2) else 0.0
+            ub = U if (walls == "belt" and step >= 2) or walls == "belt1" else 0.0
             for i in range(n):
                 # (h, n, wall surface velocity) for left, right, bottom, top
                 for k, (h, nx, ny, ux) in enumerate((
