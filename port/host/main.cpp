@@ -36,6 +36,10 @@ void print_usage(std::FILE* out) {
       "       demsim resume FILE [max_steps=N]  continue the run of checkpoint FILE\n"
       "       demsim analyze FILE.csv [key=value ...]  stick-slip statistics of a series (CSV)\n"
       "       demsim lyapunov [key=value ...]  separation of two runs, one disc moved by eps\n"
+      "       demsim sweep [-j N] [out=DIR] [runs=FILE] KEY=a,b|a:b|a:b:n ...\n"
+      "                                    many runs, a folder each, a summary of analyze's figures\n"
+      "       demsim export-lammps DIR [key=value ...] [at=shear|now] [steps=N] | DIR from=CHECKPOINT\n"
+      "                                    the experiment as a LAMMPS deck (docs/lammps.md)\n"
       "       demsim help                  list every key with its default\n",
       out);
 }
