@@ -104,6 +104,7 @@ help:
 	@echo "make regime-map seeds x U x friction law: which reading of eq (9) gives which regime (docs/regime_map.csv, about a minute)"
 	@echo "make compare-lammps  side-by-side check of the contact law against LAMMPS"
 	@echo "make lammps-export   the exported LAMMPS deck against demsim, and a million discs under mpirun"
+	@echo "make bench-vs-lammps demsim's kernel against LAMMPS on one core: tools/bench/results/vs_lammps_*"
 
 $(BUILD)/kernel/%.o: kernel/%.cpp $(KERNEL_HDR) Makefile
 	@mkdir -p $(dir $@)
@@ -247,6 +248,13 @@ soak: $(DEMSIM)
 
 bench: $(BENCH)
 	$(call exe,$(BENCH)) --benchmark_counters_tabular=true
+
+# demsim's kernel against LAMMPS on one core, side by side (tools/bench/vs_lammps.py):
+# the paper's packing and lattices of 1e3-1e6 discs, min of 3 alternated repeats; the CSV
+# and the figure into tools/bench/results/vs_lammps_<machine>.* (about a minute).
+.PHONY: bench-vs-lammps
+bench-vs-lammps: $(DEMSIM) $(SHLIB)
+	DEMKERNEL_LIB=$(abspath $(SHLIB)) /usr/bin/python3 tools/bench/vs_lammps.py --demsim $(call exe,$(DEMSIM))
 
 # Optional tools, not needed by make test: lammps (make compare-lammps), gnuplot-nox
 # (make figures). Run as root (or: sudo make deps).
