@@ -105,6 +105,7 @@ help:
 	@echo "make compare-lammps  side-by-side check of the contact law against LAMMPS"
 	@echo "make lammps-export   the exported LAMMPS deck against demsim, and a million discs under mpirun"
 	@echo "make bench-vs-lammps demsim's kernel against LAMMPS on one core: tools/bench/results/vs_lammps_*"
+	@echo "make cross      the goldens on armhf, aarch64, riscv64, i686 under QEMU (make deps, make deps-cross)"
 
 $(BUILD)/kernel/%.o: kernel/%.cpp $(KERNEL_HDR) Makefile
 	@mkdir -p $(dir $@)
@@ -260,7 +261,19 @@ bench-vs-lammps: $(DEMSIM) $(SHLIB)
 # (make figures). Run as root (or: sudo make deps).
 deps:
 	apt-get update && apt-get install -y lammps openmpi-bin gnuplot-nox pkg-config cmake \
-	  python3-numpy python3-matplotlib python3-vtk9 xvfb xauth
+	  python3-numpy python3-matplotlib python3-vtk9 xvfb xauth g++-arm-linux-gnueabihf qemu-user
+
+# The other cross compilers of make cross (aarch64, riscv64, i686; about 600 MB).
+.PHONY: deps-cross
+deps-cross:
+	apt-get update && apt-get install -y g++-aarch64-linux-gnu g++-riscv64-linux-gnu g++-i686-linux-gnu qemu-user
+
+# The kernel and the C example for other ISAs under QEMU user mode, every golden file
+# (tools/cross/cross.sh; a target without its compiler is skipped): armhf, aarch64,
+# riscv64, i686 (SSE2), i686-x87 (a control). About 80 s of build per target.
+.PHONY: cross
+cross:
+	bash tools/cross/cross.sh
 
 # The paper's figures (README "Reproducing the paper", docs/paper.md): runs the named
 # experiments paper-u5, paper-u0.5, paper-u0.05 and poly-lognormal (with paper-u0.5 for

@@ -29,6 +29,17 @@ constexpr int64_t kPoison = INT64_MIN;
 constexpr int64_t kMax = INT64_MAX;
 constexpr int64_t kOne = int64_t(1) << 32;
 
+// The kernel's 128-bit raw values (FixedWide) from and to the native type: the same
+// type on a 64-bit build, two words with DEM_NO_INT128 (wide_int.h).
+using KI = dem::fixed_detail::i128;
+using KU = dem::fixed_detail::u128;
+KI kraw(i128 v) {
+  return static_cast<KI>((static_cast<KU>(static_cast<uint64_t>(v >> 64)) << 64) | static_cast<uint64_t>(v));
+}
+i128 nraw(KI v) {
+  return static_cast<i128>((static_cast<u128>(static_cast<uint64_t>(v >> 64)) << 64) | static_cast<uint64_t>(v));
+}
+
 Fixed R(int64_t raw) { return Fixed::from_raw(raw); }
 Fixed F(double v) { return N::from_double(v); }
 
@@ -504,7 +515,7 @@ TEST(FixedWideAcc, ExactSumsBeyondTheFixedRange) {
   const Fixed inc = N::from_ratio(100000, 1) + N::from_ratio(1, 3);
   FixedWide s(0);
   for (int k = 0; k < 1000000; ++k) s += inc;
-  EXPECT_EQ(s.raw(), static_cast<i128>(inc.raw()) * 1000000);
+  EXPECT_EQ(nraw(s.raw()), static_cast<i128>(inc.raw()) * 1000000);
   EXPECT_TRUE(s.to_fixed().is_poison());  // does not fit a Fixed
   EXPECT_NEAR(N::to_double(s), 1e11 + 1e6 / 3.0, 1e-3);
   FixedWide t = s;
@@ -521,7 +532,7 @@ TEST(FixedWideAcc, ExactSumsBeyondTheFixedRange) {
   EXPECT_TRUE(q.is_poison());
   EXPECT_TRUE(std::isnan(N::to_double(q)));
   EXPECT_FALSE(q == q);
-  const FixedWide big = FixedWide::from_raw(~(static_cast<i128>(1) << 127));  // INT128_MAX
+  const FixedWide big = FixedWide::from_raw(kraw(~(static_cast<i128>(1) << 127)));  // INT128_MAX
   EXPECT_TRUE((big + FixedWide(Fixed::ulp())).is_poison());  // wraps onto the poison raw
   EXPECT_TRUE((big + FixedWide(N::from_int(1))).is_poison());  // wraps past it
   EXPECT_TRUE((-big - FixedWide(N::from_int(1))).is_poison());
@@ -534,7 +545,7 @@ TEST(FixedWideAcc, ToDoubleRoundsToNearest) {
     const int len = static_cast<int>(g() % 120);
     const u128 m = len == 0 ? 0 : (((static_cast<u128>(g()) << 64) | g()) >> (128 - len));
     const i128 raw = (g() & 1) ? -static_cast<i128>(m) : static_cast<i128>(m);
-    const double d = FixedWide::from_raw(raw).to_double();
+    const double d = FixedWide::from_raw(kraw(raw)).to_double();
     if (len < 64) {
       ASSERT_EQ(d, ref_to_double(static_cast<int64_t>(raw))) << len;
       continue;

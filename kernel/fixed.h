@@ -58,6 +58,7 @@
 #include <stdint.h>
 
 #include "num.h"
+#include "wide_int.h"
 
 // The small operations are forced inline: GCC otherwise calls operator* out of line in
 // the pair loop (measured: 25% of a step's time in the calls).
@@ -67,8 +68,16 @@ namespace dem {
 
 namespace fixed_detail {
 
+// The exact 128-bit intermediates: the compiler's __int128 where it has one (64-bit
+// targets), two 64-bit words elsewhere (wide_int.h: every 32-bit target). Both give the
+// same bits (the fixed goldens through either; host_tests/test_wide_int.cpp).
+#if defined(__SIZEOF_INT128__) && !defined(DEM_NO_INT128)
 __extension__ typedef __int128 i128;
 __extension__ typedef unsigned __int128 u128;
+#else
+typedef wide::WideI i128;
+typedef wide::WideU u128;
+#endif
 
 struct Zero;  // never defined: only a null pointer constant converts to const Zero*
 

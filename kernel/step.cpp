@@ -51,7 +51,6 @@ void integrate_dispatch(World<R>& w) {
 // The disc-disc pass on the world's vector level (pair_pass.h).
 template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction>
 void pair_pass(World<R>& w, PassCounts<R>* pc) {
-  constexpr uint32_t kPrefetchDiscs = 8192;
   if constexpr (Num<R>::kFloatingPoint) {
 #if DEM_PAIR_AVX2
     if (w.simd == kSimdAvx2) {
@@ -61,6 +60,7 @@ void pair_pass(World<R>& w, PassCounts<R>* pc) {
 #endif
 #if DEM_PAIR_SIMD
     if (w.simd == kSimdSse2) {
+      constexpr uint32_t kPrefetchDiscs = 8192;
       if (w.n >= kPrefetchDiscs) pair_loop<v2d, R, kPeriodic, kLaw, kLever, kFriction, true>(w, pc);
       else pair_loop<v2d, R, kPeriodic, kLaw, kLever, kFriction, false>(w, pc);
       return;

@@ -16,7 +16,9 @@
 # Cell size, skin and capacities are run-time cases of make test (Invariance.*,
 # Capacities.*, c_tiny: the hashes do not depend on them); the
 # "scalar" one compiles no vector lanes at all (DEM_PAIR_SIMD=0, kernel/simd.h: what a
-# target without SSE2 builds). The run-time vector levels (scalar, SSE2, AVX2) of every
+# target without SSE2 builds); "no-int128" computes the fixed point's 128-bit
+# intermediates in two 64-bit words (kernel/wide_int.h: what every 32-bit target
+# builds). The run-time vector levels (scalar, SSE2, AVX2) of every
 # other build are compared with each other by make test (VectorLevels.*). Rows marked "must differ" are controls built with
 # flags the contract excludes: they pass when their double hashes do NOT match (C example
 # only) while their fixed-point hashes still do (integer arithmetic does not care).
@@ -42,6 +44,7 @@ CONFIGS=(
   "clang-O3|clang++|clang|-O3|||full"
   "gcc-O3-native|g++|gcc|-O3 -march=native|||full"
   "scalar|g++|gcc|-O2|-DDEM_PAIR_SIMD=0||full"
+  "no-int128|clang++|clang|-O2|-DDEM_NO_INT128||full"
   "gcc-fma|g++|gcc|-O2|-mfma -ffp-contract=fast||differ"
   "gcc-fast-math|g++|gcc|-O2|-ffast-math||differ"
 )
