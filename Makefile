@@ -270,10 +270,12 @@ deps-cross:
 
 # The kernel and the C example for other ISAs under QEMU user mode, every golden file
 # (tools/cross/cross.sh; a target without its compiler is skipped): armhf, aarch64,
-# riscv64, i686 (SSE2), i686-x87 (a control). About 80 s of build per target.
+# riscv64, i686 (SSE2), i686-x87 (a control); CROSS_TARGETS=armhf for one. About 80 s of
+# build per target.
+CROSS_TARGETS ?=
 .PHONY: cross
 cross:
-	bash tools/cross/cross.sh
+	bash tools/cross/cross.sh $(CROSS_TARGETS)
 
 # The paper's figures (README "Reproducing the paper", docs/paper.md): runs the named
 # experiments paper-u5, paper-u0.5, paper-u0.05 and poly-lognormal (with paper-u0.5 for

@@ -248,7 +248,7 @@ constexpr double quiet_nan() { return __builtin_bit_cast(double, uint64_t(0x7ff8
 
 }  // namespace fixed_detail
 
-class Fixed {
+class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members align to 4
  public:
   Fixed() = default;  // trivial, like double: uninitialised
   // R(0): the literal 0 is a null pointer constant; no other integer converts.
@@ -388,7 +388,7 @@ class Fixed {
 
 // Wide accumulator: Q95.32, the raw value an int128 (two 64-bit words so the world
 // keeps alignment 8). Raw INT128_MIN is poison, with the same rules as Fixed.
-class FixedWide {
+class alignas(8) FixedWide {
  public:
   FixedWide() = default;
   constexpr explicit FixedWide(const fixed_detail::Zero*) : lo_(0), hi_(0) {}

@@ -147,7 +147,7 @@ struct Ledger {      // energy bookkeeping (dem_ledger); cumulative since start_
 };
 
 template <class R>
-struct World {
+struct alignas(8) World {  // alignas: 8 on 32-bit x86 too, where double members align to 4
   uint64_t magic;               // kWorldMagic once initialised
   int32_t number;              // dem_number: first fields, same offset for every R
   Caps cap;                    // the capacities the arrays were laid out for
