@@ -106,6 +106,7 @@ help:
 	@echo "make lammps-export   the exported LAMMPS deck against demsim, and a million discs under mpirun"
 	@echo "make bench-vs-lammps demsim's kernel against LAMMPS on one core: tools/bench/results/vs_lammps_*"
 	@echo "make cross      the goldens on armhf, aarch64, riscv64, i686 under QEMU (make deps, make deps-cross)"
+	@echo "make cortex-m   the fixed golden on a bare-metal Cortex-M3 in qemu-system-arm"
 
 $(BUILD)/kernel/%.o: kernel/%.cpp $(KERNEL_HDR) Makefile
 	@mkdir -p $(dir $@)
@@ -261,7 +262,8 @@ bench-vs-lammps: $(DEMSIM) $(SHLIB)
 # (make figures). Run as root (or: sudo make deps).
 deps:
 	apt-get update && apt-get install -y lammps openmpi-bin gnuplot-nox pkg-config cmake \
-	  python3-numpy python3-matplotlib python3-vtk9 xvfb xauth g++-arm-linux-gnueabihf qemu-user
+	  python3-numpy python3-matplotlib python3-vtk9 xvfb xauth g++-arm-linux-gnueabihf qemu-user \
+	  gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
 # The other cross compilers of make cross (aarch64, riscv64, i686; about 600 MB).
 .PHONY: deps-cross
@@ -273,9 +275,15 @@ deps-cross:
 # riscv64, i686 (SSE2), i686-x87 (a control); CROSS_TARGETS=armhf for one. About 80 s of
 # build per target.
 CROSS_TARGETS ?=
-.PHONY: cross
+.PHONY: cross cortex-m
 cross:
 	bash tools/cross/cross.sh $(CROSS_TARGETS)
+	bash port/cortex_m/build.sh build-cortex-m --run
+
+# The bare-metal Cortex-M3 program alone (port/cortex_m: arm-none-eabi-gcc, newlib,
+# qemu-system-arm's mps2-an385 with semihosting): the fixed golden file, code size, RAM.
+cortex-m:
+	bash port/cortex_m/build.sh build-cortex-m --run
 
 # The paper's figures (README "Reproducing the paper", docs/paper.md): runs the named
 # experiments paper-u5, paper-u0.5, paper-u0.05 and poly-lognormal (with paper-u0.5 for

@@ -94,14 +94,22 @@ if [ $rc2 = 2 ] && [ $rc = 0 ] && head -n 1 deck2/in.demsim | grep -q "from step
    ! cmp -s deck/data.demsim deck2/data.demsim && grep -q '^run  *20$' deck2/in.demsim; then
   ok "export-lammps from=CHECKPOINT: the state where the checkpoint left it (its shear over: steps=N asked for)"
 else bad "export-lammps from=CHECKPOINT" "rc=$rc2/$rc $(head -c 300 deck2.err)"; fi
+# Before the shear (at=now) the deck still shears, and says what it skipped; unequal
+# masses go into an atomfile read by one set command.
+"$DEMSIM" export-lammps deck4 exp=poly-lognormal at=now steps=10 >/dev/null 2>deck4.err; rc=$?
+if [ $rc = 0 ] && grep -q 'shear x -0.5$' deck4/in.demsim && grep -q 'compact phase: the state is exported before the shear' deck4.err &&
+   grep -q '^set  *group all mass v_m$' deck4/in.demsim && [ "$(sed -n 2p deck4/masses.demsim)" = "$(grep -c '' deck4/state.csv | awk '{print $1 - 1}')" ]; then
+  ok "export-lammps at=now: the deck shears the state at once, the masses as a LAMMPS atomfile"
+else bad "export-lammps at=now" "rc=$rc $(head -c 300 deck4.err)"; fi
 fails=0
 : >afile
-for args in "afile" "deck3 nosuch=1" "deck3 from=ck.bin U=1" "deck3 series=x.csv" "deck3 at=later" "deck3 from=nosuch.bin"; do
+for args in "afile" "deck3 nosuch=1" "deck3 from=ck.bin U=1" "deck3 series=x.csv" "deck3 at=later" "deck3 from=nosuch.bin" \
+            "deck3 from=ck.bin at=now" "deck3 exp=paper-sign-u5 integrator=euler" "deck3 exp=paper-sign-u5 steps=2147483648"; do
   # shellcheck disable=SC2086
   "$DEMSIM" export-lammps $args >/dev/null 2>e.err; rc=$?
   if [ $rc = 0 ] || [ ! -s e.err ] || [ -e deck3 ]; then fails=$((fails + 1)); echo "  export-lammps $args: rc=$rc $(head -c 200 e.err)"; fi
 done
-if [ $fails = 0 ]; then ok "export-lammps: a file for DIR, unknown keys, keys with from=, outputs, a bad at=, a missing checkpoint: refused, no deck"
+if [ $fails = 0 ]; then ok "export-lammps: a file for DIR, unknown keys, keys or at= with from=, outputs, a bad at=, a missing checkpoint, Euler, a run LAMMPS cannot take: refused, no deck"
 else bad "export-lammps: bad arguments refused" "$fails"; fi
 
 cli_finish

@@ -269,6 +269,20 @@ TEST(Consolidation, NoRestPhaseWhenRestMaxTimeIsZero) {
   EXPECT_GT(disc(tw, 0).vx, 0.0);
   EXPECT_EQ(stats(tw).warnings & DEM_WARN_REST_TIMEOUT, 0u);
 
+  // Glued belts need a force pass to know which discs touch them: one step of rest,
+  // then the shear with the disc glued, no warning.
+  ASSERT_EQ(tw.init(p), DEM_OK);
+  ASSERT_EQ(dem_add_disc(tw, &d, nullptr), DEM_OK);
+  q.wall_rough = DEM_WALL_GLUED;
+  ASSERT_EQ(dem_protocol_start(tw, &q), DEM_OK);
+  EXPECT_EQ(dem_world_phase(tw), DEM_PHASE_REST);
+  step(tw, 1);
+  EXPECT_EQ(dem_world_phase(tw), DEM_PHASE_SHEAR);
+  dem_drive_state ds;
+  ASSERT_EQ(dem_get_drive(tw, &ds), DEM_OK);
+  EXPECT_EQ(ds.n_glued_bottom, 1u);
+  EXPECT_EQ(stats(tw).warnings & DEM_WARN_REST_TIMEOUT, 0u);
+
   // With a consolidation: compact, then shear on the step the walls stop.
   ASSERT_EQ(tw.init(p), DEM_OK);
   dem_rsa_def r = dem_default_rsa_def();

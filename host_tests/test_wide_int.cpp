@@ -119,6 +119,8 @@ TEST(WideInt, SignedOperationsMatchInt128) {
       ASSERT_EQ(ni(wi(a) * wi(b)), static_cast<i128>(v[i] * v[j]));
       ASSERT_EQ(ni(wi(a) ^ wi(b)), a ^ b);
       ASSERT_EQ(ni(wi(a) & wi(b)), a & b);
+      ASSERT_EQ(ni(wi(a) | wi(b)), a | b);
+      ASSERT_EQ(wi(a) != wi(b), a != b);
       ASSERT_EQ(wi(a) < wi(b), a < b);
       ASSERT_EQ(wi(a) <= wi(b), a <= b);
       ASSERT_EQ(wi(a) > wi(b), a > b);
@@ -134,6 +136,14 @@ TEST(WideInt, SignedOperationsMatchInt128) {
   }
   EXPECT_EQ(ni(WideI(int64_t(-1))), static_cast<i128>(-1));
   EXPECT_EQ(ni(WideI(INT64_MIN)), static_cast<i128>(INT64_MIN));
+  // Mixed signedness converts as __int128 does: an unsigned 2^63 stays positive, a
+  // negative value sign-extends into the unsigned type.
+  const uint64_t big = uint64_t(1) << 63;
+  EXPECT_EQ(ni(WideI(big)), static_cast<i128>(big));
+  EXPECT_EQ(nu(WideU(int64_t(-1))), static_cast<u128>(int64_t(-1)));
+  EXPECT_EQ(nu(WideU(-7)), static_cast<u128>(-7));
+  EXPECT_EQ(ni(WideI(0xffffffffu)), static_cast<i128>(0xffffffffu));
+  EXPECT_EQ(ni(WideI(-3) * WideI(5u)), static_cast<i128>(-15));
 }
 
 }  // namespace

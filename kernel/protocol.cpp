@@ -51,10 +51,13 @@ void glue_discs(World<R>& w) {
 
 // rest_max_time = 0 means no rest phase: the shear starts as soon as the consolidation
 // ends, or at once when there is nothing to consolidate (a state carried in from another
-// program, tools/lammps_export: the belts then act from the first step's forces).
+// program, tools/lammps_export: the belts then act from the first step's forces). Except
+// for glued belts at the start: which discs touch a belt is known only after a force
+// pass, so they rest one step (protocol_update then starts the shear, no warning).
 template <class R>
-int after_compaction(const World<R>& w) {
-  return w.proto.rest_max_time == R(0) ? DEM_PHASE_SHEAR : DEM_PHASE_REST;
+int after_compaction(const World<R>& w, bool at_start) {
+  if (!(w.proto.rest_max_time == R(0))) return DEM_PHASE_REST;
+  return at_start && w.proto.wall_rough == DEM_WALL_GLUED ? DEM_PHASE_REST : DEM_PHASE_SHEAR;
 }
 
 template <class R>
@@ -103,7 +106,7 @@ dem_status protocol_start(World<R>& w, const Protocol<R>& def) {
     wall.has_target = 1;
     moving = true;
   }
-  if (!moving) protocol_enter(w, after_compaction(w));
+  if (!moving) protocol_enter(w, after_compaction(w, true));
   ++w.epoch;
   return DEM_OK;
 }
@@ -146,10 +149,10 @@ void protocol_update(World<R>& w) {
       const Wall<R>& wall = w.walls[k];
       if (wall.present && wall.has_target && !(wall.pos == wall.target)) return;
     }
-    protocol_enter(w, after_compaction(w));
+    protocol_enter(w, after_compaction(w, false));
   } else if (w.phase == DEM_PHASE_REST) {
     const R rs = w.proto.rest_speed;
-    if (w.max_speed2 < rs * rs) {
+    if (w.max_speed2 < rs * rs || w.proto.rest_max_time == R(0)) {
       protocol_enter(w, DEM_PHASE_SHEAR);
     } else if (Num<R>::from_int(static_cast<int64_t>(w.step - w.phase_start)) * w.p.dt >= w.proto.rest_max_time) {
       raise_warning(w, DEM_WARN_REST_TIMEOUT);

@@ -8,8 +8,10 @@
 // *, unary -), shifts by 0 .. 127 (>> of WideI is arithmetic), &, |, ^, comparisons
 // (signed for WideI), explicit conversions to and from 64-bit integers (truncating and
 // sign-extending as for __int128) and between WideU and WideI (modular). No division:
-// fixed.h divides 128 by 64 bits with its own long division. Products use 32 x 32 -> 64
-// bit multiplications only, so no libgcc helper is called on any target.
+// fixed.h divides 128 by 64 bits with its own long division. The full 64 x 64 product is
+// built from 32 x 32 -> 64 bit ones (and the wrap-around terms are 64 x 64 -> 64), so
+// where the CPU multiplies 32 x 32 -> 64 (umull on ARMv7-M and armhf, mul on i686) no
+// libgcc helper is called; ARMv6-M or RV32 without M call the compiler's multiply.
 #ifndef DEM_WIDE_INT_H
 #define DEM_WIDE_INT_H
 
@@ -31,7 +33,15 @@ struct WideU {
   uint64_t lo, hi;
 
   WideU() = default;
-  constexpr WideU(uint64_t v) : lo(v), hi(0) {}  // NOLINT: implicit, as __int128 converts
+  // From every integer type, implicit as unsigned __int128 converts: unsigned types
+  // zero-extend, signed ones sign-extend (-1 -> all ones). One constructor per type, so
+  // no call is ambiguous on any data model (int64_t is long or long long).
+  constexpr WideU(unsigned v) : lo(v), hi(0) {}                              // NOLINT
+  constexpr WideU(unsigned long v) : lo(v), hi(0) {}                         // NOLINT
+  constexpr WideU(unsigned long long v) : lo(v), hi(0) {}                    // NOLINT
+  constexpr WideU(int v) : lo(static_cast<uint64_t>(static_cast<int64_t>(v))), hi(v < 0 ? ~uint64_t(0) : 0) {}  // NOLINT
+  constexpr WideU(long v) : lo(static_cast<uint64_t>(static_cast<int64_t>(v))), hi(v < 0 ? ~uint64_t(0) : 0) {}  // NOLINT
+  constexpr WideU(long long v) : lo(static_cast<uint64_t>(v)), hi(v < 0 ? ~uint64_t(0) : 0) {}  // NOLINT
   constexpr WideU(uint64_t h, uint64_t l) : lo(l), hi(h) {}
   constexpr explicit operator uint64_t() const { return lo; }
   constexpr explicit operator int64_t() const { return static_cast<int64_t>(lo); }
@@ -74,7 +84,14 @@ struct WideI {
   int64_t hi;
 
   WideI() = default;
-  constexpr WideI(int64_t v) : lo(static_cast<uint64_t>(v)), hi(v < 0 ? -1 : 0) {}  // NOLINT: sign-extends
+  // From every integer type, implicit as __int128 converts: signed types sign-extend,
+  // unsigned ones zero-extend (2^63 stays +2^63).
+  constexpr WideI(int v) : lo(static_cast<uint64_t>(static_cast<int64_t>(v))), hi(v < 0 ? -1 : 0) {}  // NOLINT
+  constexpr WideI(long v) : lo(static_cast<uint64_t>(static_cast<int64_t>(v))), hi(v < 0 ? -1 : 0) {}  // NOLINT
+  constexpr WideI(long long v) : lo(static_cast<uint64_t>(v)), hi(v < 0 ? -1 : 0) {}  // NOLINT
+  constexpr WideI(unsigned v) : lo(v), hi(0) {}                               // NOLINT
+  constexpr WideI(unsigned long v) : lo(v), hi(0) {}                          // NOLINT
+  constexpr WideI(unsigned long long v) : lo(v), hi(0) {}                     // NOLINT
   constexpr explicit WideI(WideU u) : lo(u.lo), hi(static_cast<int64_t>(u.hi)) {}  // modular
   constexpr explicit operator WideU() const { return WideU(static_cast<uint64_t>(hi), lo); }
   constexpr explicit operator uint64_t() const { return lo; }

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "csv_out.h"
 #include "errors.h"
@@ -23,16 +25,17 @@ namespace {
 
 std::string num(double v) { return format_double(v); }  // round-trip
 
+const char* law_name(int law) {
+  return law == DEM_FRICTION_RATE_CAPPED ? "rate_capped" : law == DEM_FRICTION_RATE ? "rate"
+         : law == DEM_FRICTION_STATIC_KINETIC ? "static_kinetic" : "coulomb";
+}
+
 std::string short_num(double v) {  // for the reader
   char b[32];
   std::snprintf(b, sizeof b, "%.3g", v);
   return b;
 }
 
-void write_or_throw(const std::string& path, const std::string& text) {
-  const std::string why = write_file_atomic(path, text);
-  if (!why.empty()) throw RunError("export-lammps: " + why);
-}
 
 }  // namespace
 
@@ -41,7 +44,7 @@ int execute_export_lammps(const std::vector<std::string>& args_in) {
   const std::string dir = args_in[0];
   std::string from, at = "shear";
   uint64_t steps = 0;
-  bool steps_given = false;
+  bool steps_given = false, at_given = false;
   std::vector<std::string> keys;
   for (size_t k = 1; k < args_in.size(); ++k) {
     const std::string& a = args_in[k];
@@ -49,15 +52,19 @@ int execute_export_lammps(const std::vector<std::string>& args_in) {
       from = a.substr(5);
     } else if (a.compare(0, 3, "at=") == 0) {
       at = a.substr(3);
+      at_given = true;
       if (at != "shear" && at != "now") throw UsageError("export-lammps: at=" + quoted(at) + ": shear or now");
     } else if (a.compare(0, 6, "steps=") == 0) {
-      if (parse_whole(a.substr(6), 1ull << 40, steps) || steps == 0) throw UsageError("export-lammps: steps=N takes a count >= 1");
+      // LAMMPS's run takes at most 2^31 - 1 steps.
+      if (parse_whole(a.substr(6), 2147483647ull, steps) || steps == 0)
+        throw UsageError("export-lammps: steps=N takes a count from 1 to 2147483647 (LAMMPS's run)");
       steps_given = true;
     } else {
       keys.push_back(a);
     }
   }
   if (!from.empty() && !keys.empty()) throw UsageError("export-lammps: from=CHECKPOINT takes no run keys (the checkpoint has them)");
+  if (!from.empty() && at_given) throw UsageError("export-lammps: from=CHECKPOINT exports where the checkpoint left the run: no at=");
   for (const std::string& a : keys) {
     for (const char* k : {"series=", "discs=", "stress=", "contacts=", "checkpoint=", "vtk=", "dump="})
       if (a.compare(0, std::strlen(k), k) == 0) throw UsageError("export-lammps: " + quoted(a) + ": no outputs (the deck is the output)");
@@ -88,6 +95,9 @@ int execute_export_lammps(const std::vector<std::string>& args_in) {
     }
   }
   const dem_params& p = plan.params;
+  if (p.integrator != DEM_INTEGRATOR_CENTRAL)
+    throw UsageError("export-lammps: integrator=euler has no LAMMPS counterpart (fix nve/sphere is velocity Verlet, "
+                     "the central difference's sequence)");
   const dem_protocol_def& q = plan.protocol;
   const uint64_t step0 = dem_world_step(w);
   const bool shearing = dem_world_phase(w) == DEM_PHASE_SHEAR;
@@ -105,16 +115,17 @@ int execute_export_lammps(const std::vector<std::string>& args_in) {
   lost.push_back("demsim's tangential history rule: gran/hooke/history projects the history of a turning contact "
                  "(shortening it), demsim keeps its length, an O(dt) difference (docs/lammps.md)");
   if (p.disc.friction_law != DEM_FRICTION_COULOMB || p.wall.friction_law != DEM_FRICTION_COULOMB)
-    lost.push_back("friction_law " + std::string(p.disc.friction_law == DEM_FRICTION_RATE_CAPPED ? "rate_capped" :
-                   p.disc.friction_law == DEM_FRICTION_RATE ? "rate" : p.disc.friction_law == DEM_FRICTION_STATIC_KINETIC ? "static_kinetic" : "coulomb") +
-                   ": LAMMPS's gran/hooke/history is Coulomb's (xmu = ck)");
+    lost.push_back("friction_law " + std::string(law_name(p.disc.friction_law)) + ", friction_law_wall " +
+                   law_name(p.wall.friction_law) + ": LAMMPS's gran/hooke/history and wall/gran are Coulomb's (xmu = ck)");
   if (p.cv_rot != 0.0) lost.push_back("cv_rot = " + num(p.cv_rot) + ": fix viscous damps translation only");
   if (p.number == DEM_NUMBER_FIXED) lost.push_back("number=fixed: LAMMPS computes in double");
   if (p.normal_law != DEM_NORMAL_LINEAR) lost.push_back("normal_law=hertz: exported as linear (gran/hertz/history scales Kt too)");
   if (p.lever != DEM_LEVER_RADIUS) lost.push_back("lever=contact: LAMMPS's lever is the radius");
   if (q.drive != DEM_DRIVE_VELOCITY || q.confine != DEM_CONFINE_VOLUME || q.wall_rough != DEM_WALL_SMOOTH)
     lost.push_back("drive/confine/wall_rough beyond the paper's: the deck shears at the belts' velocity with fixed walls");
-  if (!shearing) lost.push_back("the protocol's consolidation and rest (exported before the shear: the deck only shears)");
+  if (!shearing)
+    lost.push_back(std::string("the protocol's ") + dem_phase_str(dem_world_phase(w)) +
+                   " phase: the state is exported before the shear, and the deck shears it at once (no consolidation or rest)");
   if (p.wall.cn != p.disc.cn || p.wall.cs != p.disc.cs || p.wall.ck != p.disc.ck) {
     // (wall/gran takes its own constants: carried)
   }
@@ -182,11 +193,14 @@ int execute_export_lammps(const std::vector<std::string>& args_in) {
     uniform_inertia = uniform_inertia && std::fabs(d.inertia - 0.5 * d.m * d.r * d.r) <= 1e-12 * d.inertia;
     const double vx = d.vx + p.dt * d.ax, vy = d.vy + p.dt * d.ay, om = d.omega + p.dt * d.alpha;
     const double den = 1.0 - p.cv * p.dt / (2.0 * d.m);
+    if (!(den > 0.0))
+      throw UsageError("export-lammps: disc " + std::to_string(i) + ": m = " + num(d.m) + " <= cv dt / 2: LAMMPS's first "
+                       "half kick with fix viscous cannot start from demsim's velocity");
     const std::string id = std::to_string(i + 1);
     data += id + " 1 " + num(2.0 * d.r) + " 1 " + num(d.x) + " " + num(d.y) + " 0\n";
     vel += id + " " + num((vx - 0.5 * p.dt * fcx[i] / d.m) / den) + " " + num((vy - 0.5 * p.dt * fcy[i] / d.m) / den) +
            " 0 0 0 " + num(om) + "\n";
-    masses += "set             atom " + id + " mass " + num(d.m) + "\n";
+    masses += id + " " + num(d.m) + "\n";
     state += num(d.x) + "," + num(d.y) + "," + num(d.r) + "," + num(d.m) + "," + num(d.inertia) + "," + num(vx) + "," +
              num(vy) + "," + num(om) + "\n";
   }
@@ -207,7 +221,8 @@ int execute_export_lammps(const std::vector<std::string>& args_in) {
   if (one_mass) {
     in += "set             type 1 mass " + num(m_first) + "\n";
   } else {
-    in += "include         masses.demsim\n";
+    // An atomfile variable and one set: a set command per atom would scan every atom each.
+    in += "variable        m atomfile masses.demsim\nset             group all mass v_m\n";
   }
   in += "# Kn Kt gamma_n gamma_t xmu dampflag: demsim's cn, cs and ck, no contact damping.\n";
   in += "pair_style      gran/hooke/history " + num(p.disc.cn) + " " + num(p.disc.cs) + " 0.0 0.0 " + num(p.disc.ck) + " 0\n";
@@ -219,8 +234,8 @@ int execute_export_lammps(const std::vector<std::string>& args_in) {
     in += "fix             wleft all wall/gran " + kw + " xplane " + num(x0) + " NULL\n";
     in += "fix             wright all wall/gran " + kw + " xplane NULL " + num(x1) + "\n";
   }
-  in += "fix             wbottom all wall/gran " + kw + " yplane " + num(y0) + " NULL" + (shearing || at == "shear" ? " shear x " + num(U) : "") + "\n";
-  in += "fix             wtop all wall/gran " + kw + " yplane NULL " + num(y1) + (shearing || at == "shear" ? " shear x " + num(-U) : "") + "\n";
+  in += "fix             wbottom all wall/gran " + kw + " yplane " + num(y0) + " NULL" + " shear x " + num(U) + "\n";
+  in += "fix             wtop all wall/gran " + kw + " yplane NULL " + num(y1) + " shear x " + num(-U) + "\n";
   if (p.cv > 0) in += "# demsim's viscous force -cv v (translation only).\nfix             visc all viscous " + num(p.cv) + "\n";
   in += "fix             twod all enforce2d\n";
   // demsim's series columns where LAMMPS has them: t, the kinetic energy (translation and
@@ -235,12 +250,26 @@ int execute_export_lammps(const std::vector<std::string>& args_in) {
         " discs.dump id x y vx vy omegaz fx fy tqz radius mass\ndump_modify     discs format float %.17g sort id\n";
   in += "run             " + std::to_string(steps) + "\n";
   // The directory only now, when everything is known: a refused export leaves nothing.
+  // Each file is written whole (write_file_atomic), in.demsim last; when one fails, the
+  // files of this export are removed again (and the directory, if this export made it).
   if (!dir_exists && mkdir(dir.c_str(), 0777) != 0)
     throw RunError("export-lammps: " + dir + ": cannot create the directory: " + std::strerror(errno));
-  if (!one_mass) write_or_throw(dir + "/masses.demsim", masses);
-  write_or_throw(dir + "/data.demsim", data + vel);
-  write_or_throw(dir + "/in.demsim", in);
-  write_or_throw(dir + "/state.csv", state);
+  std::vector<std::pair<std::string, std::string>> files;
+  if (!one_mass)
+    files.emplace_back(dir + "/masses.demsim",
+                       "# masses of the discs (LAMMPS atomfile: count, then id mass)\n" + std::to_string(n) + "\n" + masses);
+  else
+    std::remove((dir + "/masses.demsim").c_str());  // an earlier export's, which this deck does not read
+  files.emplace_back(dir + "/data.demsim", data + vel);
+  files.emplace_back(dir + "/state.csv", state);
+  files.emplace_back(dir + "/in.demsim", in);
+  for (size_t k = 0; k < files.size(); ++k) {
+    const std::string why = write_file_atomic(files[k].first, files[k].second);
+    if (why.empty()) continue;
+    for (size_t j = 0; j < k; ++j) std::remove(files[j].first.c_str());
+    if (!dir_exists) rmdir(dir.c_str());
+    throw RunError("export-lammps: " + why);
+  }
   std::fprintf(stderr, "demsim: export-lammps: %u discs at step %llu (%s) -> %s/in.demsim, %llu steps\n", n,
                static_cast<unsigned long long>(step0), dem_phase_str(dem_world_phase(w)), dir.c_str(),
                static_cast<unsigned long long>(steps));

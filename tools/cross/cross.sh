@@ -36,6 +36,10 @@ GOLDENS=(
   "paper_fixed_rate_capped_u005.txt 0.05 fixed rate_capped"
 )
 want=("$@")
+for w in "${want[@]}"; do
+  printf '%s\n' "${TARGETS[@]}" | cut -d'|' -f1 | grep -qx "$w" ||
+    { echo "cross.sh: unknown target '$w' (armhf aarch64 riscv64 i686 i686-x87)"; exit 2; }
+done
 failed=0
 for t in "${TARGETS[@]}"; do
   IFS='|' read -r name prefix flags qemu doubles <<<"$t"
@@ -60,7 +64,7 @@ for t in "${TARGETS[@]}"; do
     shift
     if out=$("$qemu" "$dir/c_example" "host_tests/golden/$file" "$@" 2>&1); then
       printf '%-9s %-7s %-34s reproduced\n' "$name" "$2" "$file"
-    elif [ "$2" = double ] && [ "$doubles" = reported ]; then
+    elif [ "$2" = double ] && [ "$doubles" = reported ] && printf '%s' "$out" | grep -q 'state hash differs first at step'; then
       printf '%-9s %-7s %-34s differs (not required: %s)\n' "$name" "$2" "$file" "x87 arithmetic"
     else
       printf '%-9s %-7s %-34s FAIL: %s\n' "$name" "$2" "$file" "$(printf '%s' "$out" | tail -n 1)"

@@ -59,7 +59,8 @@ def run(cmd, cwd, what, capture=False):
 
 
 def mpirun(np_):
-    cmd = ["mpirun", "-np", str(np_)]
+    # --oversubscribe: a machine with fewer cores than processes still runs them.
+    cmd = ["mpirun", "--oversubscribe", "-np", str(np_)]
     if os.geteuid() == 0:
         cmd.insert(1, "--allow-run-as-root")
     return cmd
