@@ -14,13 +14,16 @@ for a in "$@"; do case $a in --run) RUN=1 ;; *) B=$a ;; esac; done
 CPU="-mcpu=cortex-m3 -mthumb -fno-short-enums"
 command -v arm-none-eabi-gcc >/dev/null || { echo "cortex-m: skip: arm-none-eabi-gcc not installed (make deps)"; exit 0; }
 mkdir -p "$B"
-# The kernel: the Makefile's own rules and flags, for the M3, sections per function so
-# the link keeps only what the program calls. -O2 (KOPT= to change): at -Os the program
-# faults in its first step (a bus fault in pair_contact<Fixed>, reading an index of the
-# pair list); not understood yet, see docs/replay.md "Other ISAs".
+# The kernel: the Makefile's own rules and flags, for the M3, -Os (KOPT= to change),
+# sections per function so the link keeps only what the program calls. The Makefile's
+# objects do not depend on the flags, so a change of flags starts the kernel's build
+# afresh (objects of two enum sizes in one program give garbage: seen once).
+KFLAGS="${KOPT:--Os} $CPU -ffunction-sections -fdata-sections"
+if [ "$(cat "$B/k/.flags" 2>/dev/null)" != "$KFLAGS" ]; then rm -rf "$B/k"; mkdir -p "$B/k"; fi
 make -s -j"${JOBS:-2}" BUILD="$B/k" CXX=arm-none-eabi-g++ CC=arm-none-eabi-gcc \
-  OPT="${KOPT:--O2} $CPU -ffunction-sections -fdata-sections" "$B/k/libdem.a" >"$B/build.log" 2>&1 ||
+  OPT="$KFLAGS" "$B/k/libdem.a" >"$B/build.log" 2>&1 ||
   { tail -n 20 "$B/build.log"; exit 1; }
+printf '%s' "$KFLAGS" >"$B/k/.flags"
 # -lm: without an FPU the double path's sqrt is newlib's (correctly rounded, as IEEE
 # requires); the fixed-point path calls nothing. -Wl,--no-enum-size-warning: newlib is
 # built with short enums; no enum crosses between it and the kernel.
