@@ -99,7 +99,7 @@ help:
 	@echo "make bench      Google Benchmark: time per step for 60 .. 1e5 discs"
 	@echo "make soak       a 1e7-step run killed (SIGKILL, SIGTERM) and resumed ten times: the files byte-identical"
 	@echo "make fuzz       libFuzzer targets (snapshots, init CSV, keys, .exp, checkpoints), FUZZ_SECONDS each (60)"
-	@echo "make deps       install the optional tools (Debian: lammps, gnuplot-nox) with apt-get"
+	@echo "make deps       install the optional tools with apt-get (LAMMPS, MPI, gnuplot, pkg-config, cmake, numpy, matplotlib, VTK, xvfb, armhf and arm-none-eabi compilers, QEMU)"
 	@echo "make figures    run the paper's experiments, the polydisperse and spring-slider examples, draw the figures into $(BUILD)/figures/ (gnuplot)"
 	@echo "make regime-map seeds x U x friction law: which reading of eq (9) gives which regime (docs/regime_map.csv, about a minute)"
 	@echo "make compare-lammps  side-by-side check of the contact law against LAMMPS"
@@ -258,8 +258,11 @@ bench: $(BENCH)
 bench-vs-lammps: $(DEMSIM) $(SHLIB)
 	DEMKERNEL_LIB=$(abspath $(SHLIB)) /usr/bin/python3 tools/bench/vs_lammps.py --demsim $(call exe,$(DEMSIM))
 
-# Optional tools, not needed by make test: lammps (make compare-lammps), gnuplot-nox
-# (make figures). Run as root (or: sudo make deps).
+# Optional tools, not needed by make test (its checks that use them skip without them):
+# LAMMPS and MPI (the export check, make compare-lammps, make bench-vs-lammps), gnuplot
+# (make figures), pkg-config and cmake (the install check), numpy, matplotlib, VTK and
+# xvfb (Python, frames), the armhf and arm-none-eabi compilers and QEMU (make cross,
+# make cortex-m). Run as root (or: sudo make deps).
 deps:
 	apt-get update && apt-get install -y lammps openmpi-bin gnuplot-nox pkg-config cmake \
 	  python3-numpy python3-matplotlib python3-vtk9 xvfb xauth g++-arm-linux-gnueabihf qemu-user \
