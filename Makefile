@@ -275,13 +275,13 @@ deps-cross:
 
 # The kernel and the C example for other ISAs under QEMU user mode, every golden file
 # (tools/cross/cross.sh; a target without its compiler is skipped): armhf, aarch64,
-# riscv64, i686 (SSE2), i686-x87 (a control); CROSS_TARGETS=armhf for one. About 80 s of
-# build per target.
+# riscv64, i686 (SSE2), i686-x87 (a control), then the Cortex-M3 (make cortex-m);
+# CROSS_TARGETS=armhf for one target alone. About 80 s of build per target.
 CROSS_TARGETS ?=
 .PHONY: cross cortex-m
 cross:
 	bash tools/cross/cross.sh $(CROSS_TARGETS)
-	bash port/cortex_m/build.sh build-cortex-m --run
+	$(if $(CROSS_TARGETS),,bash port/cortex_m/build.sh build-cortex-m --run)
 
 # The bare-metal Cortex-M3 program alone (port/cortex_m: arm-none-eabi-gcc, newlib,
 # qemu-system-arm's mps2-an385 with semihosting): the fixed golden file, code size, RAM.

@@ -20,22 +20,6 @@ namespace {
 
 using namespace demtest;
 
-// Memory of a world of capacities c, 64-aligned, owned.
-struct Block {
-  explicit Block(size_t bytes) : size(bytes), mem(std::aligned_alloc(64, (bytes + 63) / 64 * 64)) {}
-  ~Block() { std::free(mem); }
-  size_t size;
-  void* mem;
-};
-
-dem_capacities caps(uint32_t d, uint32_t p, uint32_t c) {
-  dem_capacities k;
-  k.max_discs = d;
-  k.max_pairs = p;
-  k.max_cells = c;
-  return k;
-}
-
 uint64_t hash_of(const dem_world* w) {
   uint64_t h = 0;
   EXPECT_EQ(dem_state_hash(w, &h), DEM_OK);

@@ -18,23 +18,6 @@ namespace {
 
 using namespace demtest;
 
-struct Block {
-  explicit Block(size_t bytes) : size(bytes), mem(std::aligned_alloc(64, (bytes + 63) / 64 * 64)) {}
-  ~Block() { std::free(mem); }
-  Block(const Block&) = delete;
-  Block& operator=(const Block&) = delete;
-  size_t size;
-  void* mem;
-};
-
-dem_capacities caps(uint32_t d, uint32_t p, uint32_t c) {
-  dem_capacities k;
-  k.max_discs = d;
-  k.max_pairs = p;
-  k.max_cells = c;
-  return k;
-}
-
 // RSA in square boxes from 1e10 to 1e300 wide: the cell grid grows its cells until
 // they fit (its cell counts were multiplied before they were bounded: an int64
 // overflow, then writes beyond the cells, for sides from about 8e9). A fill without a
@@ -71,19 +54,16 @@ TEST(Hardening, NeighbourGridOverHugeDistances) {
   p.box_right = 1e300;
   p.box_top = 1e300;
   TestWorld& tw = shared_world();
-  ASSERT_EQ(tw.init(p), DEM_OK);
-  add(tw, disc_def(5.0, 5.0, 1.0));
-  add(tw, disc_def(6.9, 5.0, 1.0));
-  add(tw, disc_def(1e20, 1e20, 1.0));
-  step(tw, 2);
-  EXPECT_EQ(stats(tw).n_contacts, 1u);
-  p.periodic_x = 1;
-  ASSERT_EQ(tw.init(p), DEM_OK);
-  add(tw, disc_def(5.0, 5.0, 1.0));
-  add(tw, disc_def(6.9, 5.0, 1.0));
-  add(tw, disc_def(1e20, 1e20, 1.0));
-  step(tw, 2);
-  EXPECT_EQ(stats(tw).n_contacts, 1u);
+  for (int periodic : {0, 1}) {
+    SCOPED_TRACE(periodic ? "periodic x" : "walls");
+    p.periodic_x = periodic;
+    ASSERT_EQ(tw.init(p), DEM_OK);
+    add(tw, disc_def(5.0, 5.0, 1.0));
+    add(tw, disc_def(6.9, 5.0, 1.0));
+    add(tw, disc_def(1e20, 1e20, 1.0));
+    step(tw, 2);
+    EXPECT_EQ(stats(tw).n_contacts, 1u);
+  }
 }
 
 // Extreme but allowed inputs, stepped (make sanitize runs this under ASan, UBSan and

@@ -47,31 +47,28 @@ class Layout(unittest.TestCase):
 
 
 class Golden(unittest.TestCase):
+    def check_hashes(self, w, want):
+        at = 0
+        for step, h in want:
+            if step > at:
+                w.step(step - at)
+                at = step
+            self.assertEqual(w.state_hash(), h, "step %d" % step)
+
     def test_paper_u5_hashes_from_python(self):
         # The C example's case: the kernel's defaults, the default RSA and protocol.
         want = golden("paper_u5.txt")
         w = dk.World()
         self.assertEqual(w.fill_rsa(), 58)
         w.protocol_start(U=5.0)
-        at = 0
-        for step, h in want:
-            if step > at:
-                w.step(step - at)
-                at = step
-            self.assertEqual(w.state_hash(), h, "step %d" % step)
+        self.check_hashes(w, want)
         self.assertEqual(len(want), 21)
 
     def test_fixed_point_golden_from_python(self):
-        want = golden("paper_fixed_u005.txt")[:6]
         w = dk.World(number="fixed")
         w.fill_rsa()
         w.protocol_start(U=0.05)
-        at = 0
-        for step, h in want:
-            if step > at:
-                w.step(step - at)
-                at = step
-            self.assertEqual(w.state_hash(), h, "step %d" % step)
+        self.check_hashes(w, golden("paper_fixed_u005.txt")[:6])
 
 
 class Experiment(unittest.TestCase):

@@ -103,6 +103,24 @@ inline std::vector<dem_contact> contacts(const dem_world* w) {
   return out;
 }
 
+// Memory for a world of a given size (dem_world_bytes), 64-aligned, owned.
+struct Block {
+  explicit Block(size_t bytes) : size(bytes), mem(std::aligned_alloc(64, (bytes + 63) / 64 * 64)) {}
+  ~Block() { std::free(mem); }
+  Block(const Block&) = delete;
+  Block& operator=(const Block&) = delete;
+  size_t size;
+  void* mem;
+};
+
+inline dem_capacities caps(uint32_t d, uint32_t p, uint32_t c) {
+  dem_capacities k;
+  k.max_discs = d;
+  k.max_pairs = p;
+  k.max_cells = c;
+  return k;
+}
+
 inline dem_disc_def disc_def(double x, double y, double r = 1.0, double m = 1.0) {
   dem_disc_def d = dem_default_disc_def();
   d.x = x;

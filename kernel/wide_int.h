@@ -93,7 +93,7 @@ struct WideI {
   constexpr WideI(unsigned long v) : lo(v), hi(0) {}                          // NOLINT
   constexpr WideI(unsigned long long v) : lo(v), hi(0) {}                     // NOLINT
   constexpr explicit WideI(WideU u) : lo(u.lo), hi(static_cast<int64_t>(u.hi)) {}  // modular
-  constexpr explicit operator WideU() const { return WideU(static_cast<uint64_t>(hi), lo); }
+  constexpr explicit operator WideU() const { return u(); }
   constexpr explicit operator uint64_t() const { return lo; }
   constexpr explicit operator int64_t() const { return static_cast<int64_t>(lo); }
 

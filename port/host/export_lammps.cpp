@@ -18,6 +18,7 @@
 #include "experiment.h"
 #include "files.h"
 #include "kernel_check.h"
+#include "keys.h"
 #include "numfmt.h"
 
 namespace demsim {
@@ -65,10 +66,8 @@ int execute_export_lammps(const std::vector<std::string>& args_in) {
   }
   if (!from.empty() && !keys.empty()) throw UsageError("export-lammps: from=CHECKPOINT takes no run keys (the checkpoint has them)");
   if (!from.empty() && at_given) throw UsageError("export-lammps: from=CHECKPOINT exports where the checkpoint left the run: no at=");
-  for (const std::string& a : keys) {
-    for (const char* k : {"series=", "discs=", "stress=", "contacts=", "checkpoint=", "vtk=", "dump="})
-      if (a.compare(0, std::strlen(k), k) == 0) throw UsageError("export-lammps: " + quoted(a) + ": no outputs (the deck is the output)");
-  }
+  for (const std::string& a : keys)
+    if (output_key_of(a)) throw UsageError("export-lammps: " + quoted(a) + ": no outputs (the deck is the output)");
   struct stat st;
   const bool dir_exists = stat(dir.c_str(), &st) == 0;
   if (dir_exists && !S_ISDIR(st.st_mode)) throw UsageError("export-lammps: " + dir + ": not a directory");

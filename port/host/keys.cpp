@@ -363,6 +363,16 @@ std::vector<std::string> Settings::assignments() const {
   return out;
 }
 
+const char* const kOutputKeys[7] = {"series", "discs", "stress", "contacts", "checkpoint", "vtk", "dump"};
+
+const char* output_key_of(const std::string& arg) {
+  for (const char* k : kOutputKeys) {
+    const size_t n = std::strlen(k);
+    if (arg.compare(0, n, k) == 0 && arg.size() > n && arg[n] == '=') return k;
+  }
+  return nullptr;
+}
+
 std::string key_of_field(const char* field) {
   for (const KeySpec& k : key_table()) {
     if (k.kernel && std::strcmp(k.kernel->field, field) == 0) return k.name;

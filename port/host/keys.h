@@ -58,6 +58,12 @@ void print_key_help(std::FILE* out, const std::vector<KeySpec>& table = key_tabl
 // The key of a kernel field ("disc.ck" -> "ck"), or the field itself when no key has it.
 std::string key_of_field(const char* field);
 
+// The run keys that name output files: refused by the commands that write their own
+// outputs (demsim lyapunov, sweep, export-lammps), since a user giving one expects a file.
+extern const char* const kOutputKeys[7];
+// The output key "key=value" sets, or nullptr when it sets another key.
+const char* output_key_of(const std::string& arg);
+
 struct KeyValue {
   bool given = false;   // set on the command line
   std::string text;     // canonical text of the effective value

@@ -33,10 +33,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Run keys that name outputs demsim lyapunov does not write (refused: a user giving them
-// expects a file). Their intervals (stress_every, contacts_every, checkpoint_every) are
-// accepted and have no effect, so the experiment files of exp= work unchanged.
-const char* const kRefusedRunKeys[] = {"discs", "stress", "contacts", "series", "checkpoint", "dump", "vtk"};
+// The output keys (keys.h) are refused; their intervals (stress_every, contacts_every,
+// checkpoint_every) are accepted and have no effect, so the experiment files of exp= work
+// unchanged.
 
 // The keys of demsim lyapunov beyond the run keys: the same key system as demsim run
 // (keys.h), one table.
@@ -227,7 +226,7 @@ LyapunovSetup setup_lyapunov(const std::vector<std::string>& args) {
   std::vector<std::string> run_args;
   u.opt = parse_lyapunov_keys(args, run_args);
   const Settings settings = run_settings(run_args);
-  for (const char* k : kRefusedRunKeys) {
+  for (const char* k : kOutputKeys) {
     if (settings.given(k)) {
       throw UsageError(std::string("key '") + k +
                        "' has no meaning for demsim lyapunov (it writes the separation on stdout "

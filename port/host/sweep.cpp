@@ -19,6 +19,7 @@
 #include "exp_file.h"
 #include "experiment.h"
 #include "files.h"
+#include "keys.h"
 #include "numfmt.h"
 #include "signals.h"
 
@@ -214,9 +215,7 @@ int execute_sweep(const std::vector<std::string>& args, const char* self_exe) {
     } else if (a.compare(0, 8, "analyze.") == 0) {
       analyze_keys.push_back(a.substr(8));
     } else {
-      for (const char* k2 : {"series=", "checkpoint=", "discs=", "stress=", "contacts=", "vtk=", "dump="}) {
-        if (a.compare(0, std::strlen(k2), k2) == 0) throw UsageError("sweep: " + quoted(a) + ": each run's files are the sweep's (DIR/NNNN/)");
-      }
+      if (output_key_of(a)) throw UsageError("sweep: " + quoted(a) + ": each run's files are the sweep's (DIR/NNNN/)");
       specs.push_back(a);
     }
   }
