@@ -145,14 +145,15 @@ $(BUILD)/host/experiments_gen.o: $(EXP_GEN) port/host/exp_file.h Makefile
 	$(CXX) $(HOST_FLAGS) -Iport/host -c $< -o $@
 
 $(DEMSIM): $(HOST_OBJ) $(LIB)
-	$(CXX) $(HOST_FLAGS) $^ -o $@
+	$(CXX) $(HOST_FLAGS) $^ -pthread -o $@
 
 # Some tests include the port's header-only analysis code (analyze_*.h, lyapunov.h).
 $(BUILD)/tests/%.o: host_tests/%.cpp $(TEST_HDR) $(KERNEL_HDR) $(HOST_HDR) Makefile
 	@mkdir -p $(dir $@)
-	$(CXX) $(HOST_FLAGS) -Ikernel -Ihost_tests -c $< -o $@
+	$(CXX) $(HOST_FLAGS) -Ikernel -Ihost_tests -Iport/host -c $< -o $@
 
-$(TESTS): $(TEST_OBJ) $(LIB)
+# test_threads runs the port's executor (port/host/step_threads.cpp).
+$(TESTS): $(TEST_OBJ) $(BUILD)/host/step_threads.o $(LIB)
 	$(CXX) $(HOST_FLAGS) $^ -lgtest -lgtest_main -pthread -o $@
 
 $(CEXAMPLE): port/c_example/main.c kernel/include/dem.h kernel/include/dem_config.h $(LIB)

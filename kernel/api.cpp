@@ -833,6 +833,34 @@ dem_status dem_step(dem_world* h, uint32_t n, uint32_t* out_done) {
   });
 }
 
+size_t dem_step_scratch_bytes(const dem_world* h) {
+  return with_world_or(h, size_t(0), [](const auto& w) {
+    const uint64_t b = step_scratch_bytes(w);
+    return b <= SIZE_MAX ? static_cast<size_t>(b) : SIZE_MAX;
+  });
+}
+
+dem_status dem_step_parallel(dem_world* h, uint32_t n, uint32_t* out_done, const dem_executor* ex, void* scratch,
+                             size_t scratch_bytes) {
+  if (out_done) *out_done = 0;
+  return with_world(h, [&](auto& w) {
+    if (!ex || !ex->run || !scratch) return DEM_ERR_NULL;
+    if (ex->threads == 0) return DEM_ERR_RANGE;
+    if (scratch_bytes < step_scratch_bytes(w) || reinterpret_cast<uintptr_t>(scratch) % 8 != 0) return DEM_ERR_BUFFER;
+    if (w.halted != DEM_OK) return w.halted;  // nothing done
+    uint32_t done = 0;
+    dem_status s = DEM_OK;
+    while (done < n) {  // dem_step's loop
+      s = world_step_parallel(w, *ex, scratch);
+      if (s == DEM_ERR_UNSTABLE || s == DEM_ERR_TIMESTEP) ++done;
+      if (s != DEM_OK) break;
+      ++done;
+    }
+    if (out_done) *out_done = done;
+    return s;
+  });
+}
+
 dem_status dem_get_stats(const dem_world* h, dem_stats* out) {
   return with_world(h, [&](const auto& w) {
     using R = decltype(w.r_bound);

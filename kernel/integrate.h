@@ -20,10 +20,27 @@ namespace {
 // kLanes: x and y in SSE2 lanes (the same operations; the vector levels), else scalar.
 // kGlued: some discs are glued to a belt (protocol.h): they move with it, at its
 // velocity, without turning, and book no viscous work (they are part of the belt).
+//
+// Discs [i0, i1). With terms null, the viscous sums accumulate in disc order into *lin
+// and *rot; otherwise disc i's two terms go to terms[2 i], terms[2 i + 1] (zeros for a
+// disc that books none) and a serial sum in disc order (integrate_sum) makes the same
+// additions: the parallel step (step.cpp) gives the serial step's bits.
 template <class R, bool kEuler, bool kPeriodic, bool kUnforced, bool kLanes, bool kGlued = false>
-void integrate(World<R>& w) {
+void integrate(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin_out, R* rot_out) {
   const R dt = w.p.dt;
   R lin = R(0), rot = R(0);  // sum v_old.(v_old + v_new), sum omega_old (omega_old + omega_new)
+  auto book = [&](uint32_t i, R tl, R tr) {
+    if (terms) {
+      terms[2 * i] = tl;
+      terms[2 * i + 1] = tr;
+    } else {
+      lin = lin + tl;
+      rot = rot + tr;
+    }
+  };
+  auto book_none = [&](uint32_t i) {
+    if (terms) terms[2 * i] = terms[2 * i + 1] = R(0);
+  };
   const R x0 = w.walls[DEM_WALL_LEFT].pos, x1 = w.walls[DEM_WALL_RIGHT].pos, period = w.p.period;
   Body<R>* body = w.body;
   Vec3<R>* acc = w.acc;
@@ -38,7 +55,7 @@ void integrate(World<R>& w) {
       }
     }
   };
-  for (uint32_t i = 0, n = w.n; i < n; ++i) {
+  for (uint32_t i = i0; i < i1; ++i) {
     Body<R>& b = body[i];
     if constexpr (kGlued) {
       if (w.glued[i]) {
@@ -48,6 +65,7 @@ void integrate(World<R>& w) {
         b.omega = R(0);
         acc[i] = Vec3<R>{R(0), R(0), R(0), acc[i].theta};
         if constexpr (kUnforced) w.unforced[i] = 0;
+        book_none(i);
         b.x += b.vx * dt;
         b.y += b.vy * dt;
         end_move(b);
@@ -78,8 +96,9 @@ void integrate(World<R>& w) {
       store2(&b.vx, v);
       if (!kUnforced || !w.unforced[i]) {
         const v2d t = v0 * (v0 + v);
-        lin = lin + (t[0] + t[1]);
-        rot = rot + w0 * (w0 + b.omega);
+        book(i, t[0] + t[1], w0 * (w0 + b.omega));
+      } else {
+        book_none(i);
       }
       if constexpr (kUnforced) w.unforced[i] = 0;
       store2(&b.x, load2(&b.x) + m);
@@ -104,15 +123,37 @@ void integrate(World<R>& w) {
     }
     acc[i] = Vec3<R>{R(0), R(0), R(0), theta};  // x, y, z: the force accumulator of step 2
     if (!kUnforced || !w.unforced[i]) {  // a disc added since the last force pass had no
-      lin = lin + (vx0 * (vx0 + b.vx) + vy0 * (vy0 + b.vy));  // viscous force in its a
-      rot = rot + w0 * (w0 + b.omega);
+      book(i, vx0 * (vx0 + b.vx) + vy0 * (vy0 + b.vy), w0 * (w0 + b.omega));  // viscous force in its a
+    } else {
+      book_none(i);
     }
     if constexpr (kUnforced) w.unforced[i] = 0;
     b.x += mx;
     b.y += my;
     end_move(b);
   }
-  const R half_dt = dt * Num<R>::from_ratio(1, 2);
+  *lin_out = lin;
+  *rot_out = rot;
+}
+
+// The parallel step's viscous sums: the terms of discs [0, n) added in disc order (a
+// disc without terms holds zeros: x + 0 = x, and the sums start at +0 and never become
+// -0 under round-to-nearest, so the zeros change no bit).
+template <class R>
+void integrate_sum(const R* terms, uint32_t n, R* lin_out, R* rot_out) {
+  R lin = R(0), rot = R(0);
+  for (uint32_t i = 0; i < n; ++i) {
+    lin = lin + terms[2 * i];
+    rot = rot + terms[2 * i + 1];
+  }
+  *lin_out = lin;
+  *rot_out = rot;
+}
+
+// The viscous dissipation of the step's kick (the sums of integrate).
+template <class R>
+void integrate_ledger(World<R>& w, R lin, R rot) {
+  const R half_dt = w.p.dt * Num<R>::from_ratio(1, 2);
   w.ledger.step_d_visc = (w.p.cv * lin + w.p.cv_rot * rot) * half_dt;
   w.ledger.d_visc = w.ledger.d_visc + w.ledger.step_d_visc;
 }
@@ -140,8 +181,18 @@ void move_walls(World<R>& w) {
 // the largest speed (rest criterion). Returns false when the state is no longer finite.
 // kGlued: a glued disc's force (its contacts with other discs) loads its belt, and it
 // has no acceleration of its own.
+//
+// Discs [i0, i1); the maxima and the check go to *out (finish_store keeps them). The
+// maxima do not depend on the order they are taken in, so chunks of discs combined in
+// any order give the serial pass's numbers.
+template <class R>
+struct FinishOut {
+  R pred, speed2;  // max squared move of the coming step, max disc_speed2
+  bool ok;
+};
+
 template <class R, bool kEuler, bool kRest, bool kLanes, bool kGlued = false>
-bool finish_pass(World<R>& w) {
+FinishOut<R> finish_pass(World<R>& w, uint32_t i0, uint32_t i1) {
   const R dt = w.p.dt, cv = w.p.cv, cvr = w.p.cv_rot, huge = Num<R>::huge();
   R pred = R(0), speed2 = R(0);
   bool ok = true;
@@ -149,7 +200,7 @@ bool finish_pass(World<R>& w) {
   // alias it and force a reload per disc).
   const Body<R>* const body = w.body;
   Vec3<R>* const acc = w.acc;
-  for (uint32_t i = 0, n = w.n; i < n; ++i) {
+  for (uint32_t i = i0; i < i1; ++i) {
     const Body<R>& b = body[i];
     Vec3<R>& a = acc[i];
     if constexpr (kGlued) {
@@ -203,9 +254,22 @@ bool finish_pass(World<R>& w) {
     pred = num_max(pred, p2);
     if constexpr (kRest) speed2 = num_max(speed2, disc_speed2(b));
   }
-  w.next_move = Num<R>::sqrt(pred);
-  if constexpr (kRest) w.max_speed2 = speed2;
-  return ok;
+  return FinishOut<R>{pred, speed2, ok};
+}
+
+// Two chunks' FinishOut as one.
+template <class R>
+FinishOut<R> finish_join(FinishOut<R> a, const FinishOut<R>& b) {
+  return FinishOut<R>{num_max(a.pred, b.pred), num_max(a.speed2, b.speed2), a.ok && b.ok};
+}
+
+// What the next step needs of the pass: its largest move, and in the rest phase the
+// largest speed. Returns whether the state is still finite.
+template <class R>
+bool finish_store(World<R>& w, const FinishOut<R>& o, bool rest) {
+  w.next_move = Num<R>::sqrt(o.pred);
+  if (rest) w.max_speed2 = o.speed2;
+  return o.ok;
 }
 
 }  // namespace

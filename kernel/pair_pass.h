@@ -32,7 +32,9 @@ inline LaneAcc<L> lane_acc_zero() {
   return LaneAcc<L>{none, none};
 }
 
-template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction>
+// kDefer: each touching pair's force goes to out[k] (pair_scatter adds them later)
+// instead of the accumulators; everything else (history, flags, counts) is the same.
+template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer = false>
 struct PairPass {
   LawConst<R> c;
   R period, half;
@@ -42,13 +44,14 @@ struct PairPass {
   uint8_t* flags;
   const Body<R>* body;
   Vec3<R>* f;
+  PairOut<R>* out;
   R plastic;
   uint32_t contacts, sliding;
 
-  explicit PairPass(World<R>& w)
+  PairPass(World<R>& w, PairOut<R>* deferred)
       : c(law_const<R>(w.p.disc, w.p.dt)), period(w.p.period), half(w.p.period * Num<R>::from_ratio(1, 2)),
         pairs(w.pairs[w.cur]), pfs(w.pair_fs[w.cur]), pdiss(w.pair_diss[w.cur]), flags(w.pair_flags[w.cur]),
-        body(w.body), f(w.acc), plastic(R(0)), contacts(0), sliding(0) {}
+        body(w.body), f(w.acc), out(deferred), plastic(R(0)), contacts(0), sliding(0) {}
 
   // Pair k is apart: its history is dropped (docs/model.md, eq 9).
   __attribute__((always_inline)) inline void apart(uint32_t k) {
@@ -132,6 +135,10 @@ struct PairPass {
       const bool slide = st != 0;
       const R work = slide ? plastic_work<L, kFriction>(cl, o) : R(0);
       book(k, slide, work);
+      if constexpr (kDefer) {
+        out[k] = PairOut<R>{gx, gy, ti, tj, work};
+        return;
+      }
       const uint32_t i = pk[0].i, j = pk[0].j;
       f[i].x -= gx;
       f[i].y -= gy;
@@ -165,9 +172,14 @@ struct PairPass {
       return;
     }
     pfs[k + l] = fs[l];
-    book(k + l, (st & (1 << l)) != 0, work[l]);
-    const uint32_t i = pairs[k + l].i, j = pairs[k + l].j;
+    const bool slide = (st & (1 << l)) != 0;
+    book(k + l, slide, work[l]);
     const v2d gl = g.template get<l>();
+    if constexpr (kDefer) {
+      out[k + l] = PairOut<R>{gl[0], gl[1], ti[l], tj[l], slide ? work[l] : R(0)};
+      return;
+    }
+    const uint32_t i = pairs[k + l].i, j = pairs[k + l].j;
     store2(&f[i].x, load2(&f[i].x) - gl);
     f[i].z += ti[l];
     store2(&f[j].x, load2(&f[j].x) + gl);
@@ -201,13 +213,13 @@ struct PairPass {
     }
   }
 
-  void finish(World<R>& w, PassCounts<R>* pc, bool deep, bool stiff) const {
-    (void)w;
-    pc->contacts = contacts;
+  // Adds this pass's counts to *pc (a deferred pass's friction work is pair_scatter's).
+  void finish(PassCounts<R>* pc, bool deep, bool stiff) const {
+    pc->contacts += contacts;
     pc->sliding += sliding;
     pc->deep |= deep;
     pc->stiff |= stiff;
-    pc->plastic_dd = plastic;
+    if constexpr (!kDefer) pc->plastic_dd = pc->plastic_dd + plastic;
   }
 };
 
@@ -216,12 +228,14 @@ struct PairPass {
 // ahead (the i come in increasing order, the j are scattered; past about 1e4 discs, 96
 // bytes each, they no longer fit in a 1 MB L2). Measured: -12% per step at 1e5 discs,
 // neutral at 1e4; in a small world it only adds instructions, so it is a separate loop.
-template <class L, class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kPrefetch>
-__attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc) {
-  PairPass<R, kPeriodic, kLaw, kLever, kFriction> pp(w);
+// Pairs [k0, np) of the list (the whole list, or a chunk of the parallel step); out:
+// the deferred pass's PairOut array (kDefer), else null.
+template <class L, class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kPrefetch, bool kDefer = false>
+__attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t np,
+                                         PairOut<R>* out) {
+  PairPass<R, kPeriodic, kLaw, kLever, kFriction, kDefer> pp(w, out);
   constexpr uint32_t kN = Lanes<L>::kN;
-  uint32_t k = 0;
-  const uint32_t np = w.np;
+  uint32_t k = k0;
   LaneAcc<L> acc = lane_acc_zero<L>();
   const LawConst<L> cl = pp.template splat_const<L>();
   if constexpr (kPrefetch && kN > 1) {
@@ -252,7 +266,32 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc) {
     deep |= acc1.deep;
     stiff |= acc1.stiff;
   }
-  pp.finish(w, pc, deep, stiff);
+  pp.finish(pc, deep, stiff);
+}
+
+// The deferred pass's forces added pair by pair in list order (the fused pass's
+// additions on the same operands, so the same bits), and the friction work summed in the
+// same order; pairs apart (flags 0) add nothing.
+template <class R>
+void pair_scatter(World<R>& w, const PairOut<R>* out, PassCounts<R>* pc) {
+  const PairIJ* pairs = w.pairs[w.cur];
+  const uint8_t* flags = w.pair_flags[w.cur];
+  Vec3<R>* f = w.acc;
+  R plastic = R(0);
+  for (uint32_t k = 0, np = w.np; k < np; ++k) {
+    const uint8_t fl = flags[k];
+    if (!fl) continue;
+    const PairOut<R>& o = out[k];
+    const uint32_t i = pairs[k].i, j = pairs[k].j;
+    f[i].x -= o.gx;
+    f[i].y -= o.gy;
+    f[i].z += o.ti;
+    f[j].x += o.gx;
+    f[j].y += o.gy;
+    f[j].z += o.tj;
+    if (fl & kSliding) plastic = plastic + o.work;
+  }
+  pc->plastic_dd = pc->plastic_dd + plastic;
 }
 
 }  // namespace

@@ -20,6 +20,15 @@ struct PassCounts {
   R released_ke;             // kinetic energy of the glued discs released this step
 };
 
+// What a deferred pass (the parallel step's) leaves for pair k instead of adding it to
+// the accumulators: the force on j (gx, gy), the torques on i and j, and the friction
+// work when it slides. pair_scatter (pair_pass.h) adds them in list order, as the fused
+// pass does.
+template <class R>
+struct PairOut {
+  R gx, gy, ti, tj, work;
+};
+
 template <class R>
 inline void pass_counts_zero(PassCounts<R>* pc) {
   pc->contacts = pc->wall_contacts = pc->sliding = 0;

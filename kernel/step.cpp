@@ -22,52 +22,132 @@ namespace dem {
 namespace {
 
 // ---- Step 1: the integrator on the world's level (SSE2 lanes or scalar) ----------------
+// Discs [i0, i1); terms, lin, rot: integrate's (integrate.h).
 template <class R, bool kLanes>
-void integrate_dispatch(World<R>& w) {
+void integrate_dispatch(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin, R* rot) {
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
+#define DEM_INTEGRATE(E, P, U, L, G) integrate<R, E, P, U, L, G>(w, i0, i1, terms, lin, rot)
   if (any_glued(w)) {  // one scalar path (the same bits as the lanes)
     if (w.any_unforced) {
-      if (w.p.periodic_x) euler ? integrate<R, true, true, true, false, true>(w) : integrate<R, false, true, true, false, true>(w);
-      else euler ? integrate<R, true, false, true, false, true>(w) : integrate<R, false, false, true, false, true>(w);
+      if (w.p.periodic_x) euler ? DEM_INTEGRATE(true, true, true, false, true) : DEM_INTEGRATE(false, true, true, false, true);
+      else euler ? DEM_INTEGRATE(true, false, true, false, true) : DEM_INTEGRATE(false, false, true, false, true);
     } else if (w.p.periodic_x) {
-      euler ? integrate<R, true, true, false, false, true>(w) : integrate<R, false, true, false, false, true>(w);
+      euler ? DEM_INTEGRATE(true, true, false, false, true) : DEM_INTEGRATE(false, true, false, false, true);
     } else {
-      euler ? integrate<R, true, false, false, false, true>(w) : integrate<R, false, false, false, false, true>(w);
+      euler ? DEM_INTEGRATE(true, false, false, false, true) : DEM_INTEGRATE(false, false, false, false, true);
     }
     return;
   }
   if (w.any_unforced) {  // first step after discs were added or changed
-    if (w.p.periodic_x) euler ? integrate<R, true, true, true, kLanes>(w) : integrate<R, false, true, true, kLanes>(w);
-    else euler ? integrate<R, true, false, true, kLanes>(w) : integrate<R, false, false, true, kLanes>(w);
+    if (w.p.periodic_x) euler ? DEM_INTEGRATE(true, true, true, kLanes, false) : DEM_INTEGRATE(false, true, true, kLanes, false);
+    else euler ? DEM_INTEGRATE(true, false, true, kLanes, false) : DEM_INTEGRATE(false, false, true, kLanes, false);
   } else if (w.p.periodic_x) {
-    euler ? integrate<R, true, true, false, kLanes>(w) : integrate<R, false, true, false, kLanes>(w);
+    euler ? DEM_INTEGRATE(true, true, false, kLanes, false) : DEM_INTEGRATE(false, true, false, kLanes, false);
   } else {
-    euler ? integrate<R, true, false, false, kLanes>(w) : integrate<R, false, false, false, kLanes>(w);
+    euler ? DEM_INTEGRATE(true, false, false, kLanes, false) : DEM_INTEGRATE(false, false, false, kLanes, false);
   }
+#undef DEM_INTEGRATE
+}
+
+template <class R>
+void integrate_range(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin, R* rot) {
+  if (w.simd >= kSimdSse2) integrate_dispatch<R, true>(w, i0, i1, terms, lin, rot);
+  else integrate_dispatch<R, false>(w, i0, i1, terms, lin, rot);
+}
+
+// ---- The parallel step's chunks (dem_step_parallel) ----------------------------------
+// A stage (the kick and drift, the contact law, the finishing) runs as chunks of
+// consecutive discs or pairs on the caller's executor; each chunk writes only its own
+// discs' or pairs' data and its own ChunkPart; the serial code between the stages adds
+// the chunks' results in the serial step's order. How the work is cut changes no bit.
+constexpr uint32_t kMaxChunks = 64;
+constexpr uint32_t kMinChunkItems = 256;  // below this a chunk costs more than it gives
+
+template <class R>
+union ChunkPart {  // one cache line per chunk: no false sharing between threads
+  struct {
+    PassCounts<R> pc;
+    FinishOut<R> fin;
+  } v;
+  unsigned char line[64];
+};
+static_assert(sizeof(ChunkPart<double>) == 64 && sizeof(ChunkPart<Fixed>) == 64, "a chunk's results per cache line");
+
+template <class R>
+struct Par {
+  const dem_executor* ex;
+  uint32_t min_items;
+  ChunkPart<R>* parts;  // kMaxChunks
+  R* terms;             // 2 per disc (integrate.h)
+  PairOut<R>* outs;     // 1 per near pair (pair_pass.h)
+};
+
+template <class F>
+struct ChunkTask {
+  const F* f;
+  uint32_t items, chunks;
+};
+
+template <class F>
+void chunk_run(void* task, uint32_t c) {
+  const ChunkTask<F>& t = *static_cast<const ChunkTask<F>*>(task);
+  if (c >= t.chunks) return;
+  const uint32_t b = static_cast<uint32_t>(uint64_t(t.items) * c / t.chunks);
+  const uint32_t e = static_cast<uint32_t>(uint64_t(t.items) * (c + 1) / t.chunks);
+  (*t.f)(c, b, e);
+}
+
+// Runs f(chunk, begin, end) over [0, items) in chunks; returns how many. One chunk runs
+// here, without the executor.
+template <class R, class F>
+uint32_t run_chunks(const Par<R>& par, uint32_t items, const F& f) {
+  const uint32_t threads = par.ex->threads < kMaxChunks ? par.ex->threads : kMaxChunks;
+  uint32_t chunks = (items + par.min_items - 1) / par.min_items;
+  if (chunks > 4 * threads) chunks = 4 * threads;  // some slack for uneven chunks
+  if (chunks > kMaxChunks) chunks = kMaxChunks;
+  if (chunks < 1) chunks = 1;
+  ChunkTask<F> t{&f, items, chunks};
+  if (chunks == 1) chunk_run<F>(&t, 0);
+  else par.ex->run(&chunk_run<F>, &t, chunks, par.ex->user);
+  return chunks;
 }
 
 // ---- Step 2: forces -------------------------------------------------------------------
 
 // The disc-disc pass on the world's vector level (pair_pass.h).
-template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction>
-void pair_pass(World<R>& w, PassCounts<R>* pc) {
+// Pairs [k0, k1); kDefer: their forces to out (pair_scatter adds them).
+template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
+void pair_pass(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t k1, PairOut<R>* out) {
   if constexpr (Num<R>::kFloatingPoint) {
 #if DEM_PAIR_AVX2
     if (w.simd == kSimdAvx2) {
-      pair_pass_avx2<kPeriodic, kLaw, kLever, kFriction>(w, pc);
+      pair_pass_avx2<kPeriodic, kLaw, kLever, kFriction, kDefer>(w, pc, k0, k1, out);
       return;
     }
 #endif
 #if DEM_PAIR_SIMD
     if (w.simd == kSimdSse2) {
       constexpr uint32_t kPrefetchDiscs = 8192;
-      if (w.n >= kPrefetchDiscs) pair_loop<v2d, R, kPeriodic, kLaw, kLever, kFriction, true>(w, pc);
-      else pair_loop<v2d, R, kPeriodic, kLaw, kLever, kFriction, false>(w, pc);
+      if (w.n >= kPrefetchDiscs) pair_loop<v2d, R, kPeriodic, kLaw, kLever, kFriction, true, kDefer>(w, pc, k0, k1, out);
+      else pair_loop<v2d, R, kPeriodic, kLaw, kLever, kFriction, false, kDefer>(w, pc, k0, k1, out);
       return;
     }
 #endif
   }
-  pair_loop<R, R, kPeriodic, kLaw, kLever, kFriction, false>(w, pc);
+  pair_loop<R, R, kPeriodic, kLaw, kLever, kFriction, false, kDefer>(w, pc, k0, k1, out);
+}
+
+// The finishing of discs [i0, i1) on the world's phase and level (no glued discs).
+template <class R>
+FinishOut<R> finish_range(World<R>& w, uint32_t i0, uint32_t i1) {
+  const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
+  const bool lanes = w.simd >= kSimdSse2;
+  if (w.phase == DEM_PHASE_REST) {
+    if (lanes) return euler ? finish_pass<R, true, true, true>(w, i0, i1) : finish_pass<R, false, true, true>(w, i0, i1);
+    return euler ? finish_pass<R, true, true, false>(w, i0, i1) : finish_pass<R, false, true, false>(w, i0, i1);
+  }
+  if (lanes) return euler ? finish_pass<R, true, false, true>(w, i0, i1) : finish_pass<R, false, false, true>(w, i0, i1);
+  return euler ? finish_pass<R, true, false, false>(w, i0, i1) : finish_pass<R, false, false, false>(w, i0, i1);
 }
 
 // The first contact whose rate-law dashpot is beyond its stability limit (the pass found
@@ -120,31 +200,52 @@ void find_stiff_contact(World<R>& w) {
 
 // The accumulators w.acc were zeroed by integrate(). Returns DEM_OK, DEM_ERR_UNSTABLE or
 // DEM_ERR_TIMESTEP.
+// par: the parallel step's chunks, or null for the serial step.
 template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction>
-dem_status force_pass_t(World<R>& w) {
+dem_status force_pass_t(World<R>& w, const Par<R>* par) {
   for (int k = 0; k < kWalls; ++k) {
     w.walls[k].fx = R(0);
     w.walls[k].fy = R(0);
   }
   PassCounts<R> pc;
   pass_counts_zero(&pc);
-  pair_pass<R, kPeriodic, kLaw, kLever, kFriction>(w, &pc);
+  if (!par) {
+    pair_pass<R, kPeriodic, kLaw, kLever, kFriction, false>(w, &pc, 0, w.np, nullptr);
+  } else {  // the law in chunks of pairs, then their forces added in list order
+    const uint32_t chunks = run_chunks(*par, w.np, [&w, par](uint32_t c, uint32_t b, uint32_t e) {
+      PassCounts<R>* p = &par->parts[c].v.pc;
+      pass_counts_zero(p);
+      pair_pass<R, kPeriodic, kLaw, kLever, kFriction, true>(w, p, b, e, par->outs);
+    });
+    for (uint32_t c = 0; c < chunks; ++c) {
+      const PassCounts<R>& p = par->parts[c].v.pc;
+      pc.contacts += p.contacts;
+      pc.sliding += p.sliding;
+      pc.deep |= p.deep;
+      pc.stiff |= p.stiff;
+    }
+    pair_scatter(w, par->outs, &pc);
+  }
   wall_pass<R, kPeriodic, kLaw, kLever>(w, &pc);
   w.n_contacts = pc.contacts;
   w.n_wall_contacts = pc.wall_contacts;
   w.n_sliding = pc.sliding;
   if (pc.deep) raise_warning(w, DEM_WARN_DEEP_OVERLAP);
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
-  const bool lanes = w.simd >= kSimdSse2;
   bool ok;
-  if (any_glued(w)) {
-    ok = euler ? finish_pass<R, true, false, false, true>(w) : finish_pass<R, false, false, false, true>(w);
-  } else if (w.phase == DEM_PHASE_REST) {
-    if (lanes) ok = euler ? finish_pass<R, true, true, true>(w) : finish_pass<R, false, true, true>(w);
-    else ok = euler ? finish_pass<R, true, true, false>(w) : finish_pass<R, false, true, false>(w);
+  if (any_glued(w)) {  // serial: the glued discs load their belt in disc order
+    const FinishOut<R> fo = euler ? finish_pass<R, true, false, false, true>(w, 0, w.n)
+                                  : finish_pass<R, false, false, false, true>(w, 0, w.n);
+    ok = finish_store(w, fo, false);
+  } else if (!par) {
+    ok = finish_store(w, finish_range<R>(w, 0, w.n), w.phase == DEM_PHASE_REST);
   } else {
-    if (lanes) ok = euler ? finish_pass<R, true, false, true>(w) : finish_pass<R, false, false, true>(w);
-    else ok = euler ? finish_pass<R, true, false, false>(w) : finish_pass<R, false, false, false>(w);
+    const uint32_t chunks = run_chunks(*par, w.n, [&w, par](uint32_t c, uint32_t b, uint32_t e) {
+      par->parts[c].v.fin = finish_range(w, b, e);
+    });
+    FinishOut<R> fo = par->parts[0].v.fin;
+    for (uint32_t c = 1; c < chunks; ++c) fo = finish_join(fo, par->parts[c].v.fin);
+    ok = finish_store(w, fo, w.phase == DEM_PHASE_REST);
   }
   // Ledger: friction of this step, and the work of the wall forces F_w (on the discs,
   // the opposite of the stored reaction, glued discs' forces included): the normal part
@@ -179,22 +280,22 @@ dem_status force_pass_t(World<R>& w) {
 }
 
 template <class R, bool kPeriodic, int kLaw, int kLever>
-dem_status force_pass_f(World<R>& w) {
-  if (w.p.disc.friction == DEM_FRICTION_COULOMB) return force_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb>(w);
-  return force_pass_t<R, kPeriodic, kLaw, kLever, kAnyLaw>(w);
+dem_status force_pass_f(World<R>& w, const Par<R>* par) {
+  if (w.p.disc.friction == DEM_FRICTION_COULOMB) return force_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb>(w, par);
+  return force_pass_t<R, kPeriodic, kLaw, kLever, kAnyLaw>(w, par);
 }
 
 template <class R>
-dem_status force_pass(World<R>& w) {
+dem_status force_pass(World<R>& w, const Par<R>* par) {
   const bool per = w.p.periodic_x != 0;
   const bool hertz = w.p.normal_law == DEM_NORMAL_HERTZ;
   const bool contact = w.p.lever == DEM_LEVER_CONTACT;
   if (per) {
-    if (hertz) return contact ? force_pass_f<R, true, 1, 1>(w) : force_pass_f<R, true, 1, 0>(w);
-    return contact ? force_pass_f<R, true, 0, 1>(w) : force_pass_f<R, true, 0, 0>(w);
+    if (hertz) return contact ? force_pass_f<R, true, 1, 1>(w, par) : force_pass_f<R, true, 1, 0>(w, par);
+    return contact ? force_pass_f<R, true, 0, 1>(w, par) : force_pass_f<R, true, 0, 0>(w, par);
   }
-  if (hertz) return contact ? force_pass_f<R, false, 1, 1>(w) : force_pass_f<R, false, 1, 0>(w);
-  return contact ? force_pass_f<R, false, 0, 1>(w) : force_pass_f<R, false, 0, 0>(w);
+  if (hertz) return contact ? force_pass_f<R, false, 1, 1>(w, par) : force_pass_f<R, false, 1, 0>(w, par);
+  return contact ? force_pass_f<R, false, 0, 1>(w, par) : force_pass_f<R, false, 0, 0>(w, par);
 }
 
 }  // namespace
@@ -213,8 +314,10 @@ bool walls_moved(const World<R>& w) {
   return false;
 }
 
+namespace {
+
 template <class R>
-dem_status world_step(World<R>& w) {
+dem_status world_step_t(World<R>& w, const Par<R>* par) {
   if (w.halted != DEM_OK) return w.halted;
   // The list holds every pair closer than r_i + r_j + skin at the rebuild; it stays
   // complete while no disc has moved half the skin (travel bounds every disc's
@@ -226,14 +329,23 @@ dem_status world_step(World<R>& w) {
   }
   if (!w.ledger.started) ledger_start(w);  // after the rebuild: every contact is listed
   drive_kick(w);  // the top wall as a body: its velocity first, as the discs'
-  if (w.simd >= kSimdSse2) integrate_dispatch<R, true>(w);
-  else integrate_dispatch<R, false>(w);
+  R lin, rot;
+  if (!par) {
+    integrate_range<R>(w, 0, w.n, nullptr, &lin, &rot);
+  } else {  // the kick and drift in chunks of discs, their viscous terms summed in disc order
+    run_chunks(*par, w.n, [&w, par](uint32_t, uint32_t b, uint32_t e) {
+      R l, r;
+      integrate_range(w, b, e, par->terms, &l, &r);
+    });
+    integrate_sum(par->terms, w.n, &lin, &rot);
+  }
+  integrate_ledger(w, lin, rot);
   w.any_unforced = 0;
   w.travel = w.travel + w.next_move;
   move_walls(w);
   ++w.step;
   ++w.epoch;
-  const dem_status fs = force_pass(w);
+  const dem_status fs = force_pass(w, par);
   if (fs != DEM_OK) {
     w.halted = fs;
     if (fs != DEM_ERR_TIMESTEP) w.halt.step = w.step;
@@ -243,7 +355,48 @@ dem_status world_step(World<R>& w) {
   return DEM_OK;
 }
 
+// The scratch of the parallel step: the chunks' results, the discs' terms, the pairs'
+// forces, each 64-aligned from a 64-aligned start.
+template <class R>
+uint64_t par_layout(const World<R>& w, uint64_t* terms_at, uint64_t* outs_at) {
+  *terms_at = round64(uint64_t(kMaxChunks) * sizeof(ChunkPart<R>));
+  *outs_at = round64(*terms_at + uint64_t(w.cap.discs) * 2 * sizeof(R));
+  return round64(*outs_at + uint64_t(w.cap.pairs) * sizeof(PairOut<R>)) + 64;  // + 64: the alignment
+}
+
+}  // namespace
+
+template <class R>
+dem_status world_step(World<R>& w) {
+  return world_step_t<R>(w, nullptr);
+}
+
+template <class R>
+uint64_t step_scratch_bytes(const World<R>& w) {
+  uint64_t t, o;
+  return par_layout(w, &t, &o);
+}
+
+template <class R>
+dem_status world_step_parallel(World<R>& w, const dem_executor& ex, void* scratch) {
+  uint64_t terms_at, outs_at;
+  par_layout(w, &terms_at, &outs_at);
+  unsigned char* base = static_cast<unsigned char*>(scratch);
+  base += (64 - reinterpret_cast<uintptr_t>(base) % 64) % 64;
+  Par<R> par;
+  par.ex = &ex;
+  par.min_items = ex.min_items ? ex.min_items : kMinChunkItems;
+  par.parts = reinterpret_cast<ChunkPart<R>*>(base);
+  par.terms = reinterpret_cast<R*>(base + terms_at);
+  par.outs = reinterpret_cast<PairOut<R>*>(base + outs_at);
+  return world_step_t<R>(w, &par);
+}
+
 template dem_status world_step<double>(World<double>&);
 template dem_status world_step<Fixed>(World<Fixed>&);
+template uint64_t step_scratch_bytes<double>(const World<double>&);
+template uint64_t step_scratch_bytes<Fixed>(const World<Fixed>&);
+template dem_status world_step_parallel<double>(World<double>&, const dem_executor&, void*);
+template dem_status world_step_parallel<Fixed>(World<Fixed>&, const dem_executor&, void*);
 
 }  // namespace dem

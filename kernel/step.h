@@ -13,5 +13,13 @@ namespace dem {
 template <class R>
 dem_status world_step(World<R>& w);
 
+// The same step with its independent parts run as chunks on ex (dem_step_parallel): the
+// same bits. scratch: step_scratch_bytes(w) bytes, 8-aligned (checked by the caller).
+template <class R>
+dem_status world_step_parallel(World<R>& w, const dem_executor& ex, void* scratch);
+
+template <class R>
+uint64_t step_scratch_bytes(const World<R>& w);
+
 }  // namespace dem
 #endif

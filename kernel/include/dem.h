@@ -427,6 +427,37 @@ uint32_t dem_world_warnings(const dem_world* w);
  * (DEM_ERR_UNSTABLE, kept for every later dem_step). */
 dem_status dem_step(dem_world* w, uint32_t n, uint32_t* out_done);
 
+/* ---- Stepping on several threads, with the same bits --------------------------------
+ * The kernel has no threads. dem_step_parallel takes the same steps as dem_step, with
+ * the parts of a step that are independent per disc or per near pair (the kick and
+ * drift, the contact law, the finishing) cut into chunks that the caller's executor
+ * runs on its threads; everything that sums across discs or pairs (the forces on a
+ * disc, the ledger) is added afterwards in dem_step's order. So the results are
+ * bit-identical to dem_step's for any number of threads and any chunking.
+ *
+ * The executor: run(fn, task, n_chunks, user) must call fn(task, c) once for every c in
+ * [0, n_chunks), in any order and on any threads (distinct chunks write distinct
+ * memory), and return when all calls have returned. threads and min_items only size
+ * the chunks (a stage of one chunk runs without the executor). The scratch is caller memory of dem_step_scratch_bytes(w) bytes, 8-aligned;
+ * it holds nothing between calls. */
+typedef void dem_chunk_fn(void* task, uint32_t chunk);
+typedef struct dem_executor {
+  void (*run)(dem_chunk_fn* fn, void* task, uint32_t n_chunks, void* user);
+  void* user;
+  uint32_t threads;    /* threads run() runs at once (>= 1) */
+  uint32_t min_items;  /* smallest chunk, in discs or pairs (0: 256) */
+} dem_executor;
+
+/* Scratch bytes dem_step_parallel needs for this world (0 for a pointer that is no
+ * world): 40 per near pair and 16 per disc of its capacities, plus 4 KiB. */
+size_t dem_step_scratch_bytes(const dem_world* w);
+
+/* dem_step's n steps and results; DEM_ERR_NULL for a null executor, run or scratch,
+ * DEM_ERR_RANGE for threads 0, DEM_ERR_BUFFER for scratch too small or misaligned (then
+ * nothing is done). */
+dem_status dem_step_parallel(dem_world* w, uint32_t n, uint32_t* out_done, const dem_executor* ex, void* scratch,
+                             size_t scratch_bytes);
+
 /* ---- Diagnostics --------------------------------------------------------------------- */
 enum {
   DEM_WARN_DEEP_OVERLAP = 1u, /* an overlap exceeded a disc radius: the run is unstable */

@@ -1,0 +1,52 @@
+// step_threads.h - the host's executor for dem_step_parallel: T threads (the caller's
+// included) that run a stage's chunks and return when all are done. The kernel decides
+// what a chunk is and adds their results in a fixed order, so T changes the speed and
+// never the bits (dem.h, "Stepping on several threads").
+#ifndef DEMSIM_STEP_THREADS_H
+#define DEMSIM_STEP_THREADS_H
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "dem.h"
+
+class StepThreads {
+ public:
+  // threads >= 1: the calling thread and threads - 1 workers.
+  explicit StepThreads(unsigned threads, uint32_t min_items = 0);
+  ~StepThreads();
+  StepThreads(const StepThreads&) = delete;
+  StepThreads& operator=(const StepThreads&) = delete;
+
+  const dem_executor* executor() const { return &ex_; }
+  unsigned threads() const { return ex_.threads; }
+
+  // dem_step_parallel with this pool and a scratch sized for w (grown on demand).
+  dem_status step(dem_world* w, uint32_t n, uint32_t* out_done);
+
+ private:
+  static void run(dem_chunk_fn* fn, void* task, uint32_t n_chunks, void* user);
+  void drain();
+  void work();
+
+  dem_executor ex_;
+  std::vector<std::thread> workers_;
+  std::vector<uint64_t> scratch_;  // 8-aligned
+  std::mutex m_;
+  std::condition_variable wake_;
+  // The job of the current stage, published by gen_ (release) and read after it (acquire).
+  dem_chunk_fn* fn_ = nullptr;
+  void* task_ = nullptr;
+  uint32_t n_ = 0;
+  std::atomic<uint64_t> gen_{0};
+  std::atomic<uint32_t> next_{0};     // the next chunk to take
+  std::atomic<uint32_t> done_{0};     // chunks finished
+  std::atomic<uint32_t> arrived_{0};  // workers done with this stage
+  bool stop_ = false;
+};
+
+#endif
