@@ -165,9 +165,9 @@ $(CTINY): port/c_tiny/main.c kernel/include/dem.h kernel/include/dem_config.h $(
 	@mkdir -p $(dir $@)
 	$(CC) $(C_FLAGS) port/c_tiny/main.c $(LIB) -lstdc++ -o $@
 
-$(BENCH): $(BENCH_SRC) $(LIB) $(KERNEL_HDR)
+$(BENCH): $(BENCH_SRC) port/host/step_threads.cpp port/host/step_threads.h $(LIB) $(KERNEL_HDR)
 	@mkdir -p $(dir $@)
-	$(CXX) $(HOST_FLAGS) -Ikernel $(BENCH_SRC) $(LIB) -lbenchmark -pthread -o $@
+	$(CXX) $(HOST_FLAGS) -Ikernel -Iport/host $(BENCH_SRC) port/host/step_threads.cpp $(LIB) -lbenchmark -pthread -o $@
 
 # Only the CSV on stdout (make run > out.csv is a CSV): the build talks on stderr.
 run:

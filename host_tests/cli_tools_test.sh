@@ -112,4 +112,32 @@ done
 if [ $fails = 0 ]; then ok "export-lammps: a file for DIR, unknown keys, keys or at= with from=, outputs, a bad at=, a missing checkpoint, Euler, a run LAMMPS cannot take: refused, no deck"
 else bad "export-lammps: bad arguments refused" "$fails"; fi
 
+# ---- threads=T: the same bytes, faster ---------------------------------------------------------
+# 1200 discs in a periodic box: several chunks a stage (the kernel's chunks are >= 256).
+TH='periodic_x=1 box0=80 box1=70 shear_time=0.2 rest_max_time=0.2 compact_speed=5 output_every=20'
+fails=0
+# shellcheck disable=SC2086
+"$DEMSIM" run $TH series=t1.csv discs=t1.d.csv checkpoint=t1.ck >/dev/null 2>t1.err || fails=$((fails + 1))
+for t in 2 3; do
+  # shellcheck disable=SC2086
+  "$DEMSIM" run $TH threads=$t series=t$t.csv discs=t$t.d.csv checkpoint=t$t.ck >/dev/null 2>t$t.err || fails=$((fails + 1))
+  cmp -s t1.csv t$t.csv && cmp -s t1.d.csv t$t.d.csv || fails=$((fails + 1))
+  # The sidecars differ only in the file names: threads is not recorded.
+  [ "$(sed "s/t$t\./t1./" t$t.csv.run | diff - t1.csv.run)" = "" ] || fails=$((fails + 1))
+done
+n=$(awk -F, 'NR == 2 { print $4 }' t1.csv)
+if [ $fails = 0 ] && [ "${n:-0}" -gt 900 ]; then ok "threads=2, threads=3: the series and discs of threads=1, byte for byte ($n discs), threads not in the sidecar"
+else bad "threads=2, threads=3: the same bytes as threads=1" "fails=$fails n=$n $(head -c 200 t2.err)"; fi
+fails=0
+for a in threads=0 threads=65 threads=x; do
+  # shellcheck disable=SC2086
+  "$DEMSIM" run $TH $a series=tb.csv >/dev/null 2>tb.err; rc=$?
+  if [ $rc != 2 ] || ! grep -q threads tb.err || [ -e tb.csv ]; then fails=$((fails + 1)); echo "  $a: rc=$rc $(head -c 200 tb.err)"; fi
+done
+# A resume on two threads continues the one-thread run's files to the same bytes.
+"$DEMSIM" run $TH series=tr.csv checkpoint=tr.ck checkpoint_every=100 max_steps=300 >/dev/null 2>&1
+"$DEMSIM" resume tr.ck threads=2 max_steps=10000000 >/dev/null 2>tr.err || true
+if [ $fails = 0 ] && cmp -s tr.csv t1.csv; then ok "threads=0, 65, x refused (exit 2, nothing written); resume tr.ck threads=2 finishes to threads=1's bytes"
+else bad "threads: refusals and resume" "fails=$fails $(head -c 200 tr.err)"; fi
+
 cli_finish

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <new>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "progress.h"
 #include "replay.h"
 #include "signals.h"
+#include "step_threads.h"
 
 namespace demsim {
 namespace {
@@ -403,10 +405,12 @@ LoopEnd run_loop(const RunPlan& plan, dem_world* w, Sinks& out, LoopPoint& at, P
     if (stop) return LoopEnd::Stopped;
   }
   LoopEnd end;
+  std::unique_ptr<StepThreads> pool;  // threads=T: the same steps, on T threads
+  if (plan.threads > 1) pool.reset(new StepThreads(plan.threads));
   while ((end = end_now(plan, w)) == LoopEnd::Stopped) {
     const dem_phase phase = dem_world_phase(w);
     uint32_t done = 0;
-    dem_status s = dem_step(w, 1, &done);
+    dem_status s = pool ? pool->step(w, 1, &done) : dem_step(w, 1, &done);
     step += done;
     // A step that halts the world was taken (its number is step); a refused one was not.
     check(s, "dem_step", (s == DEM_ERR_UNSTABLE || s == DEM_ERR_TIMESTEP) ? step : step + 1, w);
@@ -580,6 +584,7 @@ RunPlan plan_run(const Settings& k, bool read_init) {
   p.shear_time = k.real("shear_time");
   p.output_every = static_cast<uint32_t>(k.whole("output_every"));
   p.max_steps = k.whole("max_steps");
+  p.threads = static_cast<uint32_t>(k.whole("threads"));
   p.stop_on_deep_overlap = k.choice("on_deep_overlap") == 0;
   // The shear phase alone takes shear_time / dt steps: a run that cannot end within
   // max_steps is refused now, not after hours of output.
@@ -798,8 +803,8 @@ OpenedCheckpoint open_checkpoint(const std::string& checkpoint_path, const std::
 
 int execute_resume(const std::string& checkpoint_path, const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides) {
-    if (o.compare(0, 10, "max_steps=") != 0) {
-      throw UsageError("resume accepts only max_steps=N after the checkpoint, not " + quoted(o));
+    if (o.compare(0, 10, "max_steps=") != 0 && o.compare(0, 8, "threads=") != 0) {
+      throw UsageError("resume accepts only max_steps=N and threads=T after the checkpoint, not " + quoted(o));
     }
   }
   OpenedCheckpoint oc = open_checkpoint(checkpoint_path, overrides);

@@ -44,6 +44,7 @@ struct RunPlan {
   double shear_time = 0.0;
   uint32_t output_every = 1;
   uint64_t max_steps = 0;
+  uint32_t threads = 1;         // dem_step_parallel on this many threads when > 1
   bool stop_on_deep_overlap = true;  // on_deep_overlap=stop
   std::string discs_path;       // "" : no per-disc output
   std::string stress_path;      // "" : no stress output

@@ -139,6 +139,8 @@ std::vector<KeySpec> make_table() {
                "write a checkpoint here every checkpoint_every steps and at the end (demsim resume)"),
       whole_key("checkpoint_every", "0", 0, kU64 >> 1,
                 "steps between checkpoints, 0 = only at the end (needs checkpoint=FILE)"),
+      whole_key("threads", "1", 1, 64,
+                "threads that step the kernel (dem_step_parallel): the same bits for any number, a speed choice only (not recorded in the sidecar or checkpoint)"),
       whole_key("max_steps", "10000000", 1, kU64 >> 1,
                 "safety cap on the steps of a run; reaching it is an error (refused at once if the shear alone needs more)"),
       choice_key("on_deep_overlap", "stop", "stop|warn",
@@ -358,6 +360,7 @@ std::vector<std::string> Settings::assignments() const {
   const std::vector<KeySpec>& t = *table_;
   for (size_t i = 0; i < t.size(); ++i) {
     if (t[i].kind == KeyKind::Path && !values_[i].given) continue;
+    if (!std::strcmp(t[i].name, "threads")) continue;  // how fast, not what: never changes a result
     out.push_back(std::string(t[i].name) + "=" + values_[i].text);
   }
   return out;

@@ -2,7 +2,7 @@
 //   demsim run [exp=NAME|FILE] [key=value ...]   the experiment (exp_file.h: a named or
 //                                a file's set of keys first); time-series CSV on stdout or series=FILE
 //   demsim verify FILE.csv       re-run the settings of FILE.csv.run, compare state_hash
-//   demsim resume FILE [max_steps=N]  continue the run of a checkpoint
+//   demsim resume FILE [max_steps=N] [threads=T]  continue the run of a checkpoint
 //   demsim analyze FILE.csv [key=value ...]  stick-slip statistics of a time series (CSV)
 //   demsim help | --help | -h    usage and every key with its default
 // Exit codes: 0 ok, 1 kernel or run error (verify: a difference), 2 bad command line
@@ -33,7 +33,7 @@ void print_usage(std::FILE* out) {
       "                                    run the experiment (CSV on stdout or series=FILE)\n"
       "       demsim verify FILE.csv       re-run the run of FILE.csv (its sidecar FILE.csv.run)\n"
       "                                    and compare state_hash row by row\n"
-      "       demsim resume FILE [max_steps=N]  continue the run of checkpoint FILE\n"
+      "       demsim resume FILE [max_steps=N] [threads=T]  continue the run of checkpoint FILE\n"
       "       demsim analyze FILE.csv [key=value ...]  stick-slip statistics of a series (CSV)\n"
       "       demsim lyapunov [key=value ...]  separation of two runs, one disc moved by eps\n"
       "       demsim sweep [-j N] [out=DIR] [runs=FILE] KEY=a,b|a:b|a:b:n ...\n"
@@ -131,7 +131,7 @@ int verify_command(int argc, char** argv) {
 }
 
 int resume_command(int argc, char** argv) {
-  if (argc < 3) throw demsim::UsageError("usage: demsim resume FILE [max_steps=N]");
+  if (argc < 3) throw demsim::UsageError("usage: demsim resume FILE [max_steps=N] [threads=T]");
   std::vector<std::string> overrides(argv + 3, argv + argc);
   return demsim::execute_resume(argv[2], overrides);
 }

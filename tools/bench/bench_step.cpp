@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "bench_prep.h"
+#include "step_threads.h"
 #include "dem.h"
 
 namespace {
@@ -89,7 +90,9 @@ std::string check_copy(const Prepared& p) {
   return err;
 }
 
-void bm_step(benchmark::State& state, CaseDef def, uint32_t k) {
+// threads 0: dem_step; T >= 1: dem_step_parallel on T threads (port/host/step_threads.h),
+// timed in wall-clock time (UseRealTime) like the serial reference it is compared with.
+void bm_step(benchmark::State& state, CaseDef def, uint32_t k, unsigned threads = 0) {
   const Prepared& p = prepared(def);
   if (!p.error().empty()) { state.SkipWithError(p.error().c_str()); return; }
   const std::string copy_err = check_copy(p);
@@ -100,9 +103,11 @@ void bm_step(benchmark::State& state, CaseDef def, uint32_t k) {
   dem_get_stats(w, &s0);
   const double n = s0.n_discs;
   uint64_t steps = 0;
+  std::unique_ptr<StepThreads> pool;
+  if (threads) pool.reset(new StepThreads(threads));
   for (auto _ : state) {
     uint32_t done = 0;
-    dem_status st = dem_step(w, k, &done);
+    dem_status st = pool ? pool->step(w, k, &done) : dem_step(w, k, &done);
     benchmark::DoNotOptimize(st);
     benchmark::DoNotOptimize(done);
     steps += done;
@@ -255,6 +260,18 @@ int main(int argc, char** argv) {
     uint32_t k = r.k;
     benchmark::RegisterBenchmark(name.c_str(), [def, k](benchmark::State& s) { bm_step(s, def, k); })
         ->Unit(r.unit);
+  }
+  // Threads that keep the bits (dem_step_parallel): wall-clock time per step, serial
+  // first, then 1 and 2 threads, on the large cases. The same hashes (host_tests/
+  // test_threads.cpp); here only the speed.
+  for (int c : {2, 3, 6}) {
+    for (unsigned t : {0u, 1u, 2u}) {
+      const std::string name = "BM_StepThreads/" + cases[c].name + (t ? "/threads:" + std::to_string(t) : "/serial");
+      CaseDef def = cases[c];
+      benchmark::RegisterBenchmark(name.c_str(), [def, t](benchmark::State& s) { bm_step(s, def, 1, t); })
+          ->Unit(c == 2 ? benchmark::kMicrosecond : benchmark::kMillisecond)
+          ->UseRealTime();
+    }
   }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
