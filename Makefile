@@ -215,10 +215,18 @@ test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM) $(SHLIB) $(ABI_LAYOUT)
 # About 6 minutes to build and 2 to run on 2 cores.
 SAN_OPT := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
 .PHONY: sanitize test-suites
-sanitize:
+sanitize: tsan
 	ASAN_OPTIONS=exitcode=86:verify_asan_link_order=0:detect_leaks=1 \
 	UBSAN_OPTIONS=exitcode=87:print_stacktrace=1 \
 	$(MAKE) --no-print-directory BUILD=build-san OPT="$(SAN_OPT)" test-suites
+
+# ThreadSanitizer on the threaded step (dem_step_parallel and port/host/step_threads.*):
+# any data race between a stage's chunks, or between the pool's threads, fails.
+TSAN_OPT := -O1 -g -fno-omit-frame-pointer -fsanitize=thread
+.PHONY: tsan
+tsan:
+	$(MAKE) --no-print-directory BUILD=build-tsan OPT="$(TSAN_OPT)" build-tsan/host_tests
+	TSAN_OPTIONS=halt_on_error=1:exitcode=88 ./build-tsan/host_tests --gtest_brief=1 --gtest_filter='Threads.*'
 
 # libFuzzer targets (clang, ASan + UBSan, the kernel instrumented too) built into
 # build-fuzz/, each run FUZZ_SECONDS from the seeds of tools/fuzz/corpus/ (tools/fuzz/run.sh);
