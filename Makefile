@@ -290,12 +290,25 @@ CROSS_TARGETS ?=
 .PHONY: cross cortex-m
 cross:
 	bash tools/cross/cross.sh $(CROSS_TARGETS)
-	$(if $(CROSS_TARGETS),,bash port/cortex_m/build.sh build-cortex-m --run)
+	$(if $(CROSS_TARGETS),,$(MAKE) --no-print-directory cortex-m)
 
 # The bare-metal Cortex-M3 program alone (port/cortex_m: arm-none-eabi-gcc, newlib,
 # qemu-system-arm's mps2-an385 with semihosting): the fixed golden file, code size, RAM.
-cortex-m:
+cortex-m: tiny-check
 	bash port/cortex_m/build.sh build-cortex-m --run
+
+# The DEM_TINY kernel (kernel/world.h: fixed point and the paper's laws only, the
+# Cortex-M's build) on the host: every other choice refused by name, the parallel step
+# refused, and port/cortex_m/main.c (the Cortex-M3 program) reproducing paper_fixed_u5.
+TINY_BUILD := build-tiny
+.PHONY: tiny-check
+tiny-check:
+	$(MAKE) --no-print-directory BUILD=$(TINY_BUILD) OPT="-O2 -DDEM_TINY=1" $(TINY_BUILD)/libdem.a
+	$(CC) $(C_FLAGS) port/cortex_m/tiny_check.c $(TINY_BUILD)/libdem.a -lstdc++ -o $(TINY_BUILD)/tiny_check
+	./$(TINY_BUILD)/tiny_check
+	bash port/cortex_m/golden_h.sh host_tests/golden/paper_fixed_u5.txt 5 >$(TINY_BUILD)/golden.h
+	$(CC) $(C_FLAGS) -I$(TINY_BUILD) port/cortex_m/main.c $(TINY_BUILD)/libdem.a -lstdc++ -o $(TINY_BUILD)/cortex_m_host
+	./$(TINY_BUILD)/cortex_m_host >$(TINY_BUILD)/cortex_m_host.log && tail -n 1 $(TINY_BUILD)/cortex_m_host.log
 
 # The paper's figures (README "Reproducing the paper", docs/paper.md): runs the named
 # experiments paper-u5, paper-u0.5, paper-u0.05 and poly-lognormal (with paper-u0.5 for

@@ -21,6 +21,14 @@ namespace {
 using WorldD = World<double>;
 using WorldF = World<Fixed>;
 
+// A DEM_TINY build (world.h) has fixed-point worlds only: no double code is reached, so
+// the linker drops it.
+#if DEM_TINY
+#define DEM_IF_DOUBLE(...)
+#else
+#define DEM_IF_DOUBLE(...) __VA_ARGS__
+#endif
+
 // ---- Dispatch on the number type ------------------------------------------------------
 // Every World<R> starts with magic and number at the same offsets (static_asserts in
 // world.h), so a handle is told apart before its type is known. Each C function is one
@@ -40,7 +48,7 @@ template <class F>
 inline dem_status with_world(dem_world* h, F&& f) {
   if (!h) return DEM_ERR_NULL;
   switch (world_number(h)) {
-    case DEM_NUMBER_DOUBLE: return f(*reinterpret_cast<WorldD*>(h));
+    DEM_IF_DOUBLE(case DEM_NUMBER_DOUBLE: return f(*reinterpret_cast<WorldD*>(h));)
     case DEM_NUMBER_FIXED: return f(*reinterpret_cast<WorldF*>(h));
     default: return DEM_ERR_NOT_WORLD;
   }
@@ -49,7 +57,7 @@ template <class F>
 inline dem_status with_world(const dem_world* h, F&& f) {
   if (!h) return DEM_ERR_NULL;
   switch (world_number(h)) {
-    case DEM_NUMBER_DOUBLE: return f(*reinterpret_cast<const WorldD*>(h));
+    DEM_IF_DOUBLE(case DEM_NUMBER_DOUBLE: return f(*reinterpret_cast<const WorldD*>(h));)
     case DEM_NUMBER_FIXED: return f(*reinterpret_cast<const WorldF*>(h));
     default: return DEM_ERR_NOT_WORLD;
   }
@@ -59,7 +67,7 @@ template <class T, class F>
 inline T with_world_or(const dem_world* h, T none, F&& f) {
   if (!h) return none;
   switch (world_number(h)) {
-    case DEM_NUMBER_DOUBLE: return f(*reinterpret_cast<const WorldD*>(h));
+    DEM_IF_DOUBLE(case DEM_NUMBER_DOUBLE: return f(*reinterpret_cast<const WorldD*>(h));)
     case DEM_NUMBER_FIXED: return f(*reinterpret_cast<const WorldF*>(h));
     default: return none;
   }
@@ -431,7 +439,8 @@ dem_status snapshot_load_any(void* mem, size_t bytes, const Caps* want, const vo
   const dem_status s = snapshot_definition(in, len, &def);
   if (s != DEM_OK) return s;
   if (enum_int(def.number) == DEM_NUMBER_FIXED) return load_as<Fixed>(mem, bytes, in, len, def, want, out);
-  return load_as<double>(mem, bytes, in, len, def, want, out);
+  DEM_IF_DOUBLE(return load_as<double>(mem, bytes, in, len, def, want, out);)
+  return DEM_ERR_VERSION;  // DEM_TINY: a double snapshot is another number type
 }
 
 // A dem_rsa_def checked and converted (every size it can draw a valid disc).
@@ -527,8 +536,13 @@ dem_status dem_params_check(const dem_params* params, dem_refusal* out) {
   if (s == DEM_OK) {
     const bool fixed = enum_int(params->number) == DEM_NUMBER_FIXED;
     uint8_t scratch[sizeof(Params<double>) > sizeof(Params<Fixed>) ? sizeof(Params<double>) : sizeof(Params<Fixed>)];
+#if DEM_TINY
+    (void)fixed;  // params_check refused the double type
+    s = params_convert(*params, reinterpret_cast<Params<Fixed>*>(scratch), &why);
+#else
     s = fixed ? params_convert(*params, reinterpret_cast<Params<Fixed>*>(scratch), &why)
               : params_convert(*params, reinterpret_cast<Params<double>*>(scratch), &why);
+#endif
     if (s == DEM_OK && !simd_level(*params)) {
       refuse(&why, "simd", "this processor lacks that vector level");
       s = DEM_ERR_RANGE;
@@ -580,8 +594,9 @@ dem_status dem_world_init_caps(void* mem, size_t bytes, const dem_params* params
   if (!caps_in(caps, &c)) return DEM_ERR_RANGE;
   const dem_status s = params_check(params, nullptr);
   if (s != DEM_OK) return s;
-  if (enum_int(params->number) == DEM_NUMBER_FIXED) return init_as<Fixed>(mem, bytes, *params, c, out, nullptr);
-  return init_as<double>(mem, bytes, *params, c, out, nullptr);
+  if (DEM_TINY || enum_int(params->number) == DEM_NUMBER_FIXED) return init_as<Fixed>(mem, bytes, *params, c, out, nullptr);
+  DEM_IF_DOUBLE(return init_as<double>(mem, bytes, *params, c, out, nullptr);)
+  return DEM_ERR_RANGE;  // not reached: params_check refused the number
 }
 
 dem_status dem_world_init(void* mem, size_t bytes, const dem_params* params, dem_world** out) {
@@ -846,6 +861,7 @@ dem_status dem_step_parallel(dem_world* h, uint32_t n, uint32_t* out_done, const
   return with_world(h, [&](auto& w) {
     if (!ex || !ex->run || !scratch) return DEM_ERR_NULL;
     if (ex->threads == 0) return DEM_ERR_RANGE;
+    if (DEM_TINY) return DEM_ERR_STATE;  // a build without the parallel step (world.h)
     if (scratch_bytes < step_scratch_bytes(w) || reinterpret_cast<uintptr_t>(scratch) % 8 != 0) return DEM_ERR_BUFFER;
     if (w.halted != DEM_OK) return w.halted;  // nothing done
     uint32_t done = 0;
@@ -1045,7 +1061,12 @@ dem_status dem_snapshot_capacities(const void* snap, size_t len, dem_capacities*
   dem_status s = snapshot_definition(in, len, &def);
   if (s != DEM_OK) return s;
   SnapshotCaps sc;
-  s = enum_int(def.number) == DEM_NUMBER_FIXED ? snapshot_caps_of<Fixed>(in, len, &sc) : snapshot_caps_of<double>(in, len, &sc);
+  if (enum_int(def.number) == DEM_NUMBER_FIXED) s = snapshot_caps_of<Fixed>(in, len, &sc);
+#if DEM_TINY
+  else s = DEM_ERR_VERSION;  // a double snapshot: another number type for this build
+#else
+  else s = snapshot_caps_of<double>(in, len, &sc);
+#endif
   if (s != DEM_OK) return s;
   if (saved) *saved = dem_capacities{sc.saved.discs, sc.saved.pairs, sc.saved.cells};
   if (needed) *needed = dem_capacities{sc.needed.discs, sc.needed.pairs, sc.needed.cells};

@@ -228,6 +228,30 @@ dem_status params_check(const dem_params* p, dem_refusal* why) {
     refuse(why, "wall.ck_kinetic", "must be <= wall.ck (kinetic friction is not above static)");
     return DEM_ERR_RANGE;
   }
+#if DEM_TINY
+  {  // world.h: what this build has
+    struct Need {
+      const char* field;
+      int value, want;
+      const char* why;
+    };
+    const Need need[] = {
+        {"number", read_int(&p->number, 0), DEM_NUMBER_FIXED, "must be fixed: this build (DEM_TINY) has fixed point only"},
+        {"normal_law", read_int(&p->normal_law, 0), DEM_NORMAL_LINEAR, "must be linear in this build (DEM_TINY)"},
+        {"lever", read_int(&p->lever, 0), DEM_LEVER_RADIUS, "must be radius in this build (DEM_TINY)"},
+        {"disc.friction_law", read_int(&p->disc.friction_law, 0), DEM_FRICTION_COULOMB,
+         "must be coulomb in this build (DEM_TINY)"},
+        {"wall.friction_law", own_walls ? read_int(&p->wall.friction_law, 0) : DEM_FRICTION_COULOMB,
+         DEM_FRICTION_COULOMB, "must be coulomb in this build (DEM_TINY)"},
+    };
+    for (const Need& n : need) {
+      if (n.value != n.want) {
+        refuse(why, n.field, n.why);
+        return DEM_ERR_RANGE;
+      }
+    }
+  }
+#endif
   if (read_int(&p->number, 0) == DEM_NUMBER_FIXED) {
     const int simd = read_int(&p->simd, 0);
     if (simd == DEM_SIMD_SSE2 || simd == DEM_SIMD_AVX2) {

@@ -51,7 +51,7 @@ void integrate_dispatch(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin,
 
 template <class R>
 void integrate_range(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin, R* rot) {
-  if (w.simd >= kSimdSse2) integrate_dispatch<R, true>(w, i0, i1, terms, lin, rot);
+  if (!DEM_TINY && w.simd >= kSimdSse2) integrate_dispatch<R, !DEM_TINY>(w, i0, i1, terms, lin, rot);
   else integrate_dispatch<R, false>(w, i0, i1, terms, lin, rot);
 }
 
@@ -141,12 +141,13 @@ void pair_pass(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t k1, PairOut
 template <class R>
 FinishOut<R> finish_range(World<R>& w, uint32_t i0, uint32_t i1) {
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
-  const bool lanes = w.simd >= kSimdSse2;
+  constexpr bool kLanes = !DEM_TINY;  // DEM_TINY: fixed point, which has no lanes
+  const bool lanes = kLanes && w.simd >= kSimdSse2;
   if (w.phase == DEM_PHASE_REST) {
-    if (lanes) return euler ? finish_pass<R, true, true, true>(w, i0, i1) : finish_pass<R, false, true, true>(w, i0, i1);
+    if (lanes) return euler ? finish_pass<R, true, true, kLanes>(w, i0, i1) : finish_pass<R, false, true, kLanes>(w, i0, i1);
     return euler ? finish_pass<R, true, true, false>(w, i0, i1) : finish_pass<R, false, true, false>(w, i0, i1);
   }
-  if (lanes) return euler ? finish_pass<R, true, false, true>(w, i0, i1) : finish_pass<R, false, false, true>(w, i0, i1);
+  if (lanes) return euler ? finish_pass<R, true, false, kLanes>(w, i0, i1) : finish_pass<R, false, false, kLanes>(w, i0, i1);
   return euler ? finish_pass<R, true, false, false>(w, i0, i1) : finish_pass<R, false, false, false>(w, i0, i1);
 }
 
@@ -209,9 +210,11 @@ dem_status force_pass_t(World<R>& w, const Par<R>* par) {
   }
   PassCounts<R> pc;
   pass_counts_zero(&pc);
-  if (!par) {
+  if (DEM_TINY || !par) {
     pair_pass<R, kPeriodic, kLaw, kLever, kFriction, false>(w, &pc, 0, w.np, nullptr);
-  } else {  // the law in chunks of pairs, then their forces added in list order
+  }
+#if !DEM_TINY
+  else {  // the law in chunks of pairs, then their forces added in list order
     const uint32_t chunks = run_chunks(*par, w.np, [&w, par](uint32_t c, uint32_t b, uint32_t e) {
       PassCounts<R>* p = &par->parts[c].v.pc;
       pass_counts_zero(p);
@@ -226,6 +229,7 @@ dem_status force_pass_t(World<R>& w, const Par<R>* par) {
     }
     pair_scatter(w, par->outs, &pc);
   }
+#endif
   wall_pass<R, kPeriodic, kLaw, kLever>(w, &pc);
   w.n_contacts = pc.contacts;
   w.n_wall_contacts = pc.wall_contacts;
@@ -237,7 +241,7 @@ dem_status force_pass_t(World<R>& w, const Par<R>* par) {
     const FinishOut<R> fo = euler ? finish_pass<R, true, false, false, true>(w, 0, w.n)
                                   : finish_pass<R, false, false, false, true>(w, 0, w.n);
     ok = finish_store(w, fo, false);
-  } else if (!par) {
+  } else if (DEM_TINY || !par) {
     ok = finish_store(w, finish_range<R>(w, 0, w.n), w.phase == DEM_PHASE_REST);
   } else {
     const uint32_t chunks = run_chunks(*par, w.n, [&w, par](uint32_t c, uint32_t b, uint32_t e) {
@@ -281,13 +285,16 @@ dem_status force_pass_t(World<R>& w, const Par<R>* par) {
 
 template <class R, bool kPeriodic, int kLaw, int kLever>
 dem_status force_pass_f(World<R>& w, const Par<R>* par) {
-  if (w.p.disc.friction == DEM_FRICTION_COULOMB) return force_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb>(w, par);
-  return force_pass_t<R, kPeriodic, kLaw, kLever, kAnyLaw>(w, par);
+  if (DEM_TINY || w.p.disc.friction == DEM_FRICTION_COULOMB) return force_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb>(w, par);
+  return force_pass_t<R, kPeriodic, kLaw, kLever, DEM_TINY ? kCoulomb : kAnyLaw>(w, par);
 }
 
 template <class R>
 dem_status force_pass(World<R>& w, const Par<R>* par) {
   const bool per = w.p.periodic_x != 0;
+#if DEM_TINY  // the paper's laws only (world.h)
+  return per ? force_pass_f<R, true, 0, 0>(w, par) : force_pass_f<R, false, 0, 0>(w, par);
+#else
   const bool hertz = w.p.normal_law == DEM_NORMAL_HERTZ;
   const bool contact = w.p.lever == DEM_LEVER_CONTACT;
   if (per) {
@@ -296,6 +303,7 @@ dem_status force_pass(World<R>& w, const Par<R>* par) {
   }
   if (hertz) return contact ? force_pass_f<R, false, 1, 1>(w, par) : force_pass_f<R, false, 1, 0>(w, par);
   return contact ? force_pass_f<R, false, 0, 1>(w, par) : force_pass_f<R, false, 0, 0>(w, par);
+#endif
 }
 
 }  // namespace
@@ -379,6 +387,11 @@ uint64_t step_scratch_bytes(const World<R>& w) {
 
 template <class R>
 dem_status world_step_parallel(World<R>& w, const dem_executor& ex, void* scratch) {
+#if DEM_TINY  // no parallel step in this build (world.h)
+  (void)ex;
+  (void)scratch;
+  return w.halted != DEM_OK ? w.halted : DEM_ERR_STATE;
+#else
   uint64_t terms_at, outs_at;
   par_layout(w, &terms_at, &outs_at);
   unsigned char* base = static_cast<unsigned char*>(scratch);
@@ -390,6 +403,7 @@ dem_status world_step_parallel(World<R>& w, const dem_executor& ex, void* scratc
   par.terms = reinterpret_cast<R*>(base + terms_at);
   par.outs = reinterpret_cast<PairOut<R>*>(base + outs_at);
   return world_step_t<R>(w, &par);
+#endif
 }
 
 template dem_status world_step<double>(World<double>&);

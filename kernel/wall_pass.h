@@ -153,13 +153,14 @@ void wall_pass_t(World<R>& w, PassCounts<R>* pc) {
 // The coulomb law compiled alone (the default), or the material's law at run time.
 template <class R, bool kPeriodic, int kLaw, int kLever>
 void wall_pass(World<R>& w, PassCounts<R>* pc) {
-  const bool coulomb = w.p.wall.friction == DEM_FRICTION_COULOMB;
+  const bool coulomb = DEM_TINY || w.p.wall.friction == DEM_FRICTION_COULOMB;
+  constexpr int kAny = DEM_TINY ? kCoulomb : kAnyLaw;  // DEM_TINY: coulomb only (world.h)
   if (any_glued(w)) {
     if (coulomb) wall_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb, true>(w, pc);
-    else wall_pass_t<R, kPeriodic, kLaw, kLever, kAnyLaw, true>(w, pc);
+    else wall_pass_t<R, kPeriodic, kLaw, kLever, kAny, true>(w, pc);
   } else {
     if (coulomb) wall_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb, false>(w, pc);
-    else wall_pass_t<R, kPeriodic, kLaw, kLever, kAnyLaw, false>(w, pc);
+    else wall_pass_t<R, kPeriodic, kLaw, kLever, kAny, false>(w, pc);
   }
 }
 

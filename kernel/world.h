@@ -22,6 +22,15 @@
 #include "num.h"
 #include "rng.h"
 
+// DEM_TINY: the build for a microcontroller's flash (port/cortex_m, docs/embedded.md):
+// fixed-point worlds only, the paper's laws only (linear normal force, radius lever,
+// coulomb friction on discs and walls), no dem_step_parallel. Everything else is
+// refused by name at dem_params_check, so the code of the other template instances is
+// never reached and the linker drops it. The same bits as every other build.
+#ifndef DEM_TINY
+#define DEM_TINY 0
+#endif
+
 namespace dem {
 
 constexpr uint64_t kWorldMagic = 0x444953434B524E32ull;  // "DISCKRN2"

@@ -453,8 +453,9 @@ typedef struct dem_executor {
 size_t dem_step_scratch_bytes(const dem_world* w);
 
 /* dem_step's n steps and results; DEM_ERR_NULL for a null executor, run or scratch,
- * DEM_ERR_RANGE for threads 0, DEM_ERR_BUFFER for scratch too small or misaligned (then
- * nothing is done). */
+ * DEM_ERR_RANGE for threads 0, DEM_ERR_BUFFER for scratch too small or misaligned,
+ * DEM_ERR_STATE in a kernel built with DEM_TINY (it has no parallel step); then nothing
+ * is done. */
 dem_status dem_step_parallel(dem_world* w, uint32_t n, uint32_t* out_done, const dem_executor* ex, void* scratch,
                              size_t scratch_bytes);
 

@@ -18,7 +18,7 @@ mkdir -p "$B"
 # sections per function so the link keeps only what the program calls. The Makefile's
 # objects do not depend on the flags, so a change of flags starts the kernel's build
 # afresh (objects of two enum sizes in one program give garbage: seen once).
-KFLAGS="${KOPT:--Os} $CPU -ffunction-sections -fdata-sections"
+KFLAGS="${KOPT:--Os -DDEM_TINY=1} $CPU -ffunction-sections -fdata-sections"
 if [ "$(cat "$B/k/.flags" 2>/dev/null)" != "$KFLAGS" ]; then rm -rf "$B/k"; mkdir -p "$B/k"; fi
 make -s -j"${JOBS:-2}" BUILD="$B/k" CXX=arm-none-eabi-g++ CC=arm-none-eabi-gcc \
   OPT="$KFLAGS" "$B/k/libdem.a" >"$B/build.log" 2>&1 ||
@@ -28,14 +28,7 @@ printf '%s' "$KFLAGS" >"$B/k/.flags"
 # requires); the fixed-point path calls nothing. -Wl,--no-enum-size-warning: newlib is
 # built with short enums; no enum crosses between it and the kernel.
 # The golden hashes as C.
-g=host_tests/golden/paper_fixed_u5.txt
-{
-  echo "/* made by port/cortex_m/build.sh from $g */"
-  echo "#define GOLDEN_U 5"
-  echo "#define GOLDEN_N $(grep -cv '^#' "$g")"
-  echo "static const uint64_t golden_step[] = {$(grep -v '^#' "$g" | awk '{printf "%s%su", (NR>1?", ":""), $1}')};"
-  echo "static const uint64_t golden_hash[] = {$(grep -v '^#' "$g" | awk '{printf "%s0x%sull", (NR>1?", ":""), $2}')};"
-} >"$B/golden.h"
+bash port/cortex_m/golden_h.sh host_tests/golden/paper_fixed_u5.txt 5 >"$B/golden.h"
 arm-none-eabi-gcc $CPU -Os -std=c99 -Wall -Wextra -ffunction-sections -fdata-sections --specs=rdimon.specs \
   -Ikernel/include -I"$B" -T port/cortex_m/mps2.ld -Wl,--gc-sections -Wl,-Map="$B/cortex_m.map" \
   -Wl,--no-enum-size-warning port/cortex_m/startup.c port/cortex_m/main.c "$B/k/libdem.a" -lm -o "$B/cortex_m.elf"
