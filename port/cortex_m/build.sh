@@ -48,7 +48,9 @@ arm-none-eabi-size "$B/cortex_m.elf" | sed 's/^/  /'
 if [ $RUN = 1 ]; then
   command -v qemu-system-arm >/dev/null || { echo "cortex-m: skip the run: qemu-system-arm not installed (make deps)"; exit 0; }
   set +e
-  timeout 600 qemu-system-arm -M mps2-an385 -nographic -monitor none -serial none \
+  # -icount shift=0: one instruction per virtual nanosecond, so the program's SysTick
+  # counts instructions (main.c calibrates it on a loop of known length).
+  timeout 600 qemu-system-arm -M mps2-an385 -icount shift=0 -nographic -monitor none -serial none \
     -semihosting-config enable=on,target=native -kernel "$B/cortex_m.elf" | tee "$B/run.log"
   rc=${PIPESTATUS[0]}
   set -e

@@ -22,6 +22,24 @@
 
 static unsigned char mem[DEM_WORLD_BYTES(M_DISCS, M_PAIRS, M_CELLS)] DEM_ALIGN_64;
 
+#if defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__) /* the Cortex-M3 (not the host: make tiny-check) */
+/* SysTick, the Cortex-M's 24-bit down counter, on the processor clock, no interrupt. Under
+ * qemu-system-arm -icount shift=0 the clock is virtual: it advances with the instructions
+ * executed, so ticks over a loop of known length convert ticks to instructions. */
+#define SYST_CSR (*(volatile uint32_t*)0xE000E010u)
+#define SYST_RVR (*(volatile uint32_t*)0xE000E014u)
+#define SYST_CVR (*(volatile uint32_t*)0xE000E018u)
+
+static inline uint32_t ticks_since(uint32_t t0) { return (t0 - SYST_CVR) & 0xFFFFFFu; }
+
+/* 2 n instructions (subs, bne) and the ticks they took. */
+static inline uint32_t calibrate(uint32_t n) {
+  const uint32_t t0 = SYST_CVR;
+  __asm__ volatile("1: subs %0, %0, #1\n bne 1b\n" : "+r"(n) : : "cc");
+  return ticks_since(t0);
+}
+#endif
+
 static int ok(dem_status s, const char* what) {
   if (s == DEM_OK) return 1;
   printf("cortex_m: %s: %s\n", what, dem_status_str(s));
@@ -61,5 +79,33 @@ int main(void) {
   }
   printf("cortex_m: %d state hashes of the fixed golden file reproduced (%u discs)\n", matched,
          (unsigned)dem_disc_count(w));
+#if defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__)
+  {  /* Instructions per step of the shear that follows (meaningful under -icount only). */
+    const uint32_t n_cal = 1u << 20, n_steps = 200;
+    uint64_t ticks = 0;
+    uint32_t cal, s, most = 0;
+    SYST_RVR = 0xFFFFFFu;
+    SYST_CVR = 0;
+    SYST_CSR = 5u; /* enable, processor clock, no interrupt */
+    cal = calibrate(n_cal);
+    for (s = 0; s < n_steps; ++s) {
+      const uint32_t t0 = SYST_CVR;
+      uint32_t done = 0, dt;
+      if (!ok(dem_step(w, 1, &done), "dem_step")) exit(1);
+      dt = ticks_since(t0);
+      ticks += dt;
+      if (dt > most) most = dt;
+    }
+    if (cal > 0) {
+      const double per_tick = 2.0 * n_cal / cal;
+      dem_stats st;
+      if (!ok(dem_get_stats(w, &st), "dem_get_stats")) exit(1);
+      printf("cortex_m: instructions per shear step (qemu -icount, %u steps from step %lu): mean %.0f, max %.0f; "
+             "%u contacts at the end (calibration: %lu ticks for %lu instructions)\n",
+             (unsigned)n_steps, (unsigned long)at, (double)ticks / n_steps * per_tick, most * per_tick,
+             (unsigned)(st.n_contacts + st.n_wall_contacts), (unsigned long)cal, (unsigned long)(2u * n_cal));
+    }
+  }
+#endif
   return 0;
 }
