@@ -63,7 +63,7 @@
 // The small operations are forced inline: GCC otherwise calls operator* out of line in
 // the pair loop (measured: 25% of a step's time in the calls). A build for size (-Os, a
 // microcontroller's flash) leaves the choice to the compiler: the same integer
-// operations, so the same bits, in a fraction of the code (docs/embedded.md).
+// operations, so the same bits, in a fraction of the code (docs/replay.md "Other ISAs").
 #if defined(__OPTIMIZE_SIZE__) || defined(DEM_FIXED_OUTLINE)
 #define DEM_FIXED_INLINE inline
 #else

@@ -22,7 +22,7 @@
 #include "num.h"
 #include "rng.h"
 
-// DEM_TINY: the build for a microcontroller's flash (port/cortex_m, docs/embedded.md):
+// DEM_TINY: the build for a microcontroller's flash (port/cortex_m; docs/replay.md, "Other ISAs"):
 // fixed-point worlds only, the paper's laws only (linear normal force, radius lever,
 // coulomb friction on discs and walls), no dem_step_parallel. Everything else is
 // refused by name at dem_params_check, so the code of the other template instances is
