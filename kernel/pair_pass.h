@@ -44,14 +44,14 @@ struct PairPass {
   uint8_t* flags;
   const Body<R>* body;
   Vec3<R>* f;
-  PairOut<R>* out;
+  PairOuts<R> out;
   R plastic;
   uint32_t contacts, sliding;
 
-  PairPass(World<R>& w, PairOut<R>* deferred)
+  PairPass(World<R>& w, const PairOuts<R>* deferred)
       : c(law_const<R>(w.p.disc, w.p.dt)), period(w.p.period), half(w.p.period * Num<R>::from_ratio(1, 2)),
         pairs(w.pairs[w.cur]), pfs(w.pair_fs[w.cur]), pdiss(w.pair_diss[w.cur]), flags(w.pair_flags[w.cur]),
-        body(w.body), f(w.acc), out(deferred), plastic(R(0)), contacts(0), sliding(0) {}
+        body(w.body), f(w.acc), out(deferred ? *deferred : PairOuts<R>{nullptr, nullptr}), plastic(R(0)), contacts(0), sliding(0) {}
 
   // Pair k is apart: its history is dropped (docs/model.md, eq 9).
   __attribute__((always_inline)) inline void apart(uint32_t k) {
@@ -136,7 +136,8 @@ struct PairPass {
       const R work = slide ? plastic_work<L, kFriction>(cl, o) : R(0);
       book(k, slide, work);
       if constexpr (kDefer) {
-        out[k] = PairOut<R>{gx, gy, ti, tj, work};
+        out.f[k] = PairOut<R>{gx, gy, ti, tj};
+        if (slide) out.work[k] = work;
         return;
       }
       const uint32_t i = pk[0].i, j = pk[0].j;
@@ -176,7 +177,8 @@ struct PairPass {
     book(k + l, slide, work[l]);
     const v2d gl = g.template get<l>();
     if constexpr (kDefer) {
-      out[k + l] = PairOut<R>{gl[0], gl[1], ti[l], tj[l], slide ? work[l] : R(0)};
+      out.f[k + l] = PairOut<R>{gl[0], gl[1], ti[l], tj[l]};
+      if (slide) out.work[k + l] = work[l];
       return;
     }
     const uint32_t i = pairs[k + l].i, j = pairs[k + l].j;
@@ -232,7 +234,7 @@ struct PairPass {
 // the deferred pass's PairOut array (kDefer), else null.
 template <class L, class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kPrefetch, bool kDefer = false>
 __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t np,
-                                         PairOut<R>* out) {
+                                         const PairOuts<R>* out) {
   PairPass<R, kPeriodic, kLaw, kLever, kFriction, kDefer> pp(w, out);
   constexpr uint32_t kN = Lanes<L>::kN;
   uint32_t k = k0;
@@ -269,11 +271,15 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
   pp.finish(pc, deep, stiff);
 }
 
-// The deferred pass's forces added pair by pair in list order (the fused pass's
-// additions on the same operands, so the same bits), and the friction work summed in the
-// same order; pairs apart (flags 0) add nothing.
+// The deferred pass's forces added to the discs in the fused pass's order, in two
+// sweeps. A disc m receives, in list order, first its pairs (k, m), k < m (all listed
+// before any pair (m, .): the list is sorted by (i, j)), then its pairs (m, j). So the
+// j sides of all pairs first (pair_scatter_j, in list order: serial), then the i sides
+// (pair_scatter_i, for pairs [k0, k1): chunks of consecutive i, in parallel) make every
+// disc's additions the fused pass's, on the same operands: the same bits. The friction
+// work is summed in list order too; pairs apart (flags 0) add nothing.
 template <class R>
-void pair_scatter(World<R>& w, const PairOut<R>* out, PassCounts<R>* pc) {
+void pair_scatter_j(World<R>& w, const PairOuts<R>& out, PassCounts<R>* pc) {
   const PairIJ* pairs = w.pairs[w.cur];
   const uint8_t* flags = w.pair_flags[w.cur];
   Vec3<R>* f = w.acc;
@@ -281,17 +287,40 @@ void pair_scatter(World<R>& w, const PairOut<R>* out, PassCounts<R>* pc) {
   for (uint32_t k = 0, np = w.np; k < np; ++k) {
     const uint8_t fl = flags[k];
     if (!fl) continue;
-    const PairOut<R>& o = out[k];
-    const uint32_t i = pairs[k].i, j = pairs[k].j;
-    f[i].x -= o.gx;
-    f[i].y -= o.gy;
-    f[i].z += o.ti;
+    const PairOut<R>& o = out.f[k];
+    const uint32_t j = pairs[k].j;
     f[j].x += o.gx;
     f[j].y += o.gy;
     f[j].z += o.tj;
-    if (fl & kSliding) plastic = plastic + o.work;
+    if (fl & kSliding) plastic = plastic + out.work[k];
   }
   pc->plastic_dd = pc->plastic_dd + plastic;
+}
+
+template <class R>
+void pair_scatter_i(World<R>& w, const PairOuts<R>& out, uint32_t k0, uint32_t k1) {
+  const PairIJ* pairs = w.pairs[w.cur];
+  const uint8_t* flags = w.pair_flags[w.cur];
+  Vec3<R>* f = w.acc;
+  for (uint32_t k = k0; k < k1; ++k) {
+    if (!flags[k]) continue;
+    const PairOut<R>& o = out.f[k];
+    const uint32_t i = pairs[k].i;
+    f[i].x -= o.gx;
+    f[i].y -= o.gy;
+    f[i].z += o.ti;
+  }
+}
+
+// The first pair of the list whose i is >= disc (np when none).
+inline uint32_t first_pair_of(const PairIJ* pairs, uint32_t np, uint32_t disc) {
+  uint32_t lo = 0, hi = np;
+  while (lo < hi) {
+    const uint32_t mid = lo + (hi - lo) / 2;
+    if (pairs[mid].i < disc) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
 }
 
 }  // namespace

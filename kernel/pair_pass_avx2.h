@@ -14,7 +14,7 @@ namespace dem {
 #if DEM_PAIR_AVX2
 // Pairs [k0, k1) of the list; kDefer: their forces to out (pair_pass.h's PairOut).
 template <bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
-void pair_pass_avx2(World<double>& w, PassCounts<double>* pc, uint32_t k0, uint32_t k1, PairOut<double>* out);
+void pair_pass_avx2(World<double>& w, PassCounts<double>* pc, uint32_t k0, uint32_t k1, const PairOuts<double>* out);
 #endif
 
 }  // namespace dem

@@ -20,13 +20,20 @@ struct PassCounts {
   R released_ke;             // kinetic energy of the glued discs released this step
 };
 
-// What a deferred pass (the parallel step's) leaves for pair k instead of adding it to
-// the accumulators: the force on j (gx, gy), the torques on i and j, and the friction
-// work when it slides. pair_scatter (pair_pass.h) adds them in list order, as the fused
-// pass does.
+// What a deferred pass (the parallel step's) leaves for touching pair k instead of
+// adding it to the accumulators: f[k], the force on j (gx, gy) and the torques on i and
+// j (32 bytes: the traffic of the deferral is most of its cost), and work[k], the
+// friction work, written and read only when the pair slides. pair_scatter_j and
+// pair_scatter_i (pair_pass.h) add them in the fused pass's order.
 template <class R>
 struct PairOut {
-  R gx, gy, ti, tj, work;
+  R gx, gy, ti, tj;
+};
+
+template <class R>
+struct PairOuts {
+  PairOut<R>* f;
+  R* work;
 };
 
 template <class R>

@@ -79,7 +79,7 @@ struct Par {
   uint32_t min_items;
   ChunkPart<R>* parts;  // kMaxChunks
   R* terms;             // 2 per disc (integrate.h)
-  PairOut<R>* outs;     // 1 per near pair (pair_pass.h)
+  PairOuts<R> outs;     // 1 per near pair (pass_counts.h)
 };
 
 template <class F>
@@ -117,7 +117,7 @@ uint32_t run_chunks(const Par<R>& par, uint32_t items, const F& f) {
 // The disc-disc pass on the world's vector level (pair_pass.h).
 // Pairs [k0, k1); kDefer: their forces to out (pair_scatter adds them).
 template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
-void pair_pass(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t k1, PairOut<R>* out) {
+void pair_pass(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t k1, const PairOuts<R>* out) {
   if constexpr (Num<R>::kFloatingPoint) {
 #if DEM_PAIR_AVX2
     if (w.simd == kSimdAvx2) {
@@ -218,7 +218,7 @@ dem_status force_pass_t(World<R>& w, const Par<R>* par) {
     const uint32_t chunks = run_chunks(*par, w.np, [&w, par](uint32_t c, uint32_t b, uint32_t e) {
       PassCounts<R>* p = &par->parts[c].v.pc;
       pass_counts_zero(p);
-      pair_pass<R, kPeriodic, kLaw, kLever, kFriction, true>(w, p, b, e, par->outs);
+      pair_pass<R, kPeriodic, kLaw, kLever, kFriction, true>(w, p, b, e, &par->outs);
     });
     for (uint32_t c = 0; c < chunks; ++c) {
       const PassCounts<R>& p = par->parts[c].v.pc;
@@ -227,7 +227,11 @@ dem_status force_pass_t(World<R>& w, const Par<R>* par) {
       pc.deep |= p.deep;
       pc.stiff |= p.stiff;
     }
-    pair_scatter(w, par->outs, &pc);
+    pair_scatter_j(w, par->outs, &pc);
+    run_chunks(*par, w.n, [&w, par](uint32_t, uint32_t b, uint32_t e) {  // chunks of discs i
+      const PairIJ* pairs = w.pairs[w.cur];
+      pair_scatter_i(w, par->outs, first_pair_of(pairs, w.np, b), first_pair_of(pairs, w.np, e));
+    });
   }
 #endif
   wall_pass<R, kPeriodic, kLaw, kLever>(w, &pc);
@@ -366,10 +370,11 @@ dem_status world_step_t(World<R>& w, const Par<R>* par) {
 // The scratch of the parallel step: the chunks' results, the discs' terms, the pairs'
 // forces, each 64-aligned from a 64-aligned start.
 template <class R>
-uint64_t par_layout(const World<R>& w, uint64_t* terms_at, uint64_t* outs_at) {
+uint64_t par_layout(const World<R>& w, uint64_t* terms_at, uint64_t* outs_at, uint64_t* work_at) {
   *terms_at = round64(uint64_t(kMaxChunks) * sizeof(ChunkPart<R>));
   *outs_at = round64(*terms_at + uint64_t(w.cap.discs) * 2 * sizeof(R));
-  return round64(*outs_at + uint64_t(w.cap.pairs) * sizeof(PairOut<R>)) + 64;  // + 64: the alignment
+  *work_at = round64(*outs_at + uint64_t(w.cap.pairs) * sizeof(PairOut<R>));
+  return round64(*work_at + uint64_t(w.cap.pairs) * sizeof(R)) + 64;  // + 64: the alignment
 }
 
 }  // namespace
@@ -381,8 +386,8 @@ dem_status world_step(World<R>& w) {
 
 template <class R>
 uint64_t step_scratch_bytes(const World<R>& w) {
-  uint64_t t, o;
-  return par_layout(w, &t, &o);
+  uint64_t t, o, k;
+  return par_layout(w, &t, &o, &k);
 }
 
 template <class R>
@@ -392,8 +397,8 @@ dem_status world_step_parallel(World<R>& w, const dem_executor& ex, void* scratc
   (void)scratch;
   return w.halted != DEM_OK ? w.halted : DEM_ERR_STATE;
 #else
-  uint64_t terms_at, outs_at;
-  par_layout(w, &terms_at, &outs_at);
+  uint64_t terms_at, outs_at, work_at;
+  par_layout(w, &terms_at, &outs_at, &work_at);
   unsigned char* base = static_cast<unsigned char*>(scratch);
   base += (64 - reinterpret_cast<uintptr_t>(base) % 64) % 64;
   Par<R> par;
@@ -401,7 +406,8 @@ dem_status world_step_parallel(World<R>& w, const dem_executor& ex, void* scratc
   par.min_items = ex.min_items ? ex.min_items : kMinChunkItems;
   par.parts = reinterpret_cast<ChunkPart<R>*>(base);
   par.terms = reinterpret_cast<R*>(base + terms_at);
-  par.outs = reinterpret_cast<PairOut<R>*>(base + outs_at);
+  par.outs.f = reinterpret_cast<PairOut<R>*>(base + outs_at);
+  par.outs.work = reinterpret_cast<R*>(base + work_at);
   return world_step_t<R>(w, &par);
 #endif
 }

@@ -449,7 +449,7 @@ typedef struct dem_executor {
 } dem_executor;
 
 /* Scratch bytes dem_step_parallel needs for this world (0 for a pointer that is no
- * world): 40 per near pair and 16 per disc of its capacities, plus 4 KiB. */
+ * world): 40 per near pair and 16 per disc of its capacities, plus about 4 KiB. */
 size_t dem_step_scratch_bytes(const dem_world* w);
 
 /* dem_step's n steps and results; DEM_ERR_NULL for a null executor, run or scratch,

@@ -1,8 +1,8 @@
-// step_threads.cpp - StepThreads: a stage is published by bumping a generation counter;
-// every thread takes chunks from a shared counter until none is left; the caller
-// returns when all chunks are done and every worker has checked in (so no worker still
-// reads this stage's job when the next one is written). Workers spin a little between
-// stages (a step's serial parts are short) and then sleep.
+// step_threads.cpp - StepThreads: a stage is published in claim_ (its number and the
+// next chunk); every thread takes chunks by compare-and-swap until none is left; the
+// caller returns when all of the stage's chunks are done. A worker that is late (this
+// machine's other core busy) costs nothing: a stage needs no thread but the caller.
+// Workers spin a little between stages (a step's serial parts are short), then sleep.
 #include "step_threads.h"
 
 StepThreads::StepThreads(unsigned threads, uint32_t min_items) {
@@ -18,7 +18,7 @@ StepThreads::~StepThreads() {
   {
     std::lock_guard<std::mutex> lock(m_);
     stop_ = true;
-    gen_.fetch_add(1, std::memory_order_release);
+    claim_.fetch_add(uint64_t(1) << 32, std::memory_order_release);
   }
   wake_.notify_all();
   for (std::thread& t : workers_) t.join();
@@ -30,53 +30,64 @@ dem_status StepThreads::step(dem_world* w, uint32_t n, uint32_t* out_done) {
   return dem_step_parallel(w, n, out_done, &ex_, scratch_.data(), scratch_.size() * sizeof(uint64_t));
 }
 
+// Takes and runs the chunks of the stage published in claim_ until none is left.
 void StepThreads::drain() {
+  uint64_t s = claim_.load(std::memory_order_acquire);
   for (;;) {
-    const uint32_t c = next_.fetch_add(1, std::memory_order_relaxed);
-    if (c >= n_) return;
-    fn_(task_, c);
+    // The job's fields are the stage's of s while its chunk (uint32_t)s is unclaimed: the
+    // stage cannot end, and the next be written, before that chunk is done.
+    dem_chunk_fn* fn = fn_.load(std::memory_order_relaxed);
+    void* task = task_.load(std::memory_order_relaxed);
+    const uint32_t n = n_.load(std::memory_order_relaxed);
+    const uint32_t c = static_cast<uint32_t>(s);
+    if (c >= n) return;
+    if (!claim_.compare_exchange_weak(s, s + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
+    fn(task, c);
     done_.fetch_add(1, std::memory_order_release);
+    s = claim_.load(std::memory_order_acquire);
   }
 }
 
 void StepThreads::run(dem_chunk_fn* fn, void* task, uint32_t n_chunks, void* user) {
   StepThreads& p = *static_cast<StepThreads*>(user);
-  p.fn_ = fn;
-  p.task_ = task;
-  p.n_ = n_chunks;
-  p.next_.store(0, std::memory_order_relaxed);
+  p.fn_.store(fn, std::memory_order_relaxed);
+  p.task_.store(task, std::memory_order_relaxed);
+  p.n_.store(n_chunks, std::memory_order_relaxed);
   p.done_.store(0, std::memory_order_relaxed);
-  p.arrived_.store(0, std::memory_order_relaxed);
-  {
-    std::lock_guard<std::mutex> lock(p.m_);  // a sleeping worker sees the new generation
-    p.gen_.fetch_add(1, std::memory_order_release);
+  const uint64_t stage = (p.claim_.load(std::memory_order_relaxed) >> 32) + 1;
+  // Publishes the fields above. Sequentially consistent with the sleepers count: either
+  // a worker going to sleep sees this stage, or this sees the worker and wakes it.
+  p.claim_.store(stage << 32, std::memory_order_seq_cst);
+  if (p.sleepers_.load(std::memory_order_seq_cst) != 0) {
+    std::lock_guard<std::mutex> lock(p.m_);
+    p.wake_.notify_all();
   }
-  p.wake_.notify_all();
   p.drain();
-  const uint32_t workers = static_cast<uint32_t>(p.workers_.size());
-  for (unsigned spin = 0; p.done_.load(std::memory_order_acquire) < n_chunks ||
-                          p.arrived_.load(std::memory_order_acquire) < workers;
-       ++spin) {
+  for (unsigned spin = 0; p.done_.load(std::memory_order_acquire) < n_chunks; ++spin) {
     if (spin > 64) std::this_thread::yield();
   }
 }
 
 void StepThreads::work() {
-  uint64_t seen = 0;
+  uint64_t seen = claim_.load(std::memory_order_acquire) >> 32;
   for (;;) {
-    uint64_t g = gen_.load(std::memory_order_acquire);
-    for (unsigned spin = 0; g == seen && spin < 20000; ++spin) {
+    uint64_t stage = claim_.load(std::memory_order_acquire) >> 32;
+    for (unsigned spin = 0; stage == seen && spin < 4096; ++spin) {
       if (spin > 256) std::this_thread::yield();
-      g = gen_.load(std::memory_order_acquire);
+      stage = claim_.load(std::memory_order_acquire) >> 32;
     }
-    if (g == seen) {
+    if (stage == seen) {  // a long serial part, or no steps: sleep
       std::unique_lock<std::mutex> lock(m_);
-      wake_.wait(lock, [&] { return gen_.load(std::memory_order_acquire) != seen; });
-      g = gen_.load(std::memory_order_acquire);
+      sleepers_.fetch_add(1, std::memory_order_seq_cst);
+      wake_.wait(lock, [&] { return stop_ || (claim_.load(std::memory_order_seq_cst) >> 32) != seen; });
+      sleepers_.fetch_sub(1, std::memory_order_seq_cst);
+      stage = claim_.load(std::memory_order_acquire) >> 32;
     }
-    seen = g;
-    if (stop_) return;
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      if (stop_) return;
+    }
+    seen = stage;
     drain();
-    arrived_.fetch_add(1, std::memory_order_release);
   }
 }

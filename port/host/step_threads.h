@@ -38,15 +38,17 @@ class StepThreads {
   std::vector<uint64_t> scratch_;  // 8-aligned
   std::mutex m_;
   std::condition_variable wake_;
-  // The job of the current stage, published by gen_ (release) and read after it (acquire).
-  dem_chunk_fn* fn_ = nullptr;
-  void* task_ = nullptr;
-  uint32_t n_ = 0;
-  std::atomic<uint64_t> gen_{0};
-  std::atomic<uint32_t> next_{0};     // the next chunk to take
-  std::atomic<uint32_t> done_{0};     // chunks finished
-  std::atomic<uint32_t> arrived_{0};  // workers done with this stage
-  bool stop_ = false;
+  // The job of the current stage. claim_ holds (stage << 32 | next chunk): a thread takes
+  // chunk c by moving it from (s, c) to (s, c + 1), which fails once a later stage is
+  // published, so a thread that comes late never runs another stage's chunk and no
+  // stage waits for a thread that takes none.
+  std::atomic<dem_chunk_fn*> fn_{nullptr};
+  std::atomic<void*> task_{nullptr};
+  std::atomic<uint32_t> n_{0};
+  std::atomic<uint64_t> claim_{0};
+  std::atomic<uint32_t> done_{0};      // chunks finished in this stage
+  std::atomic<uint32_t> sleepers_{0};  // workers waiting on wake_
+  bool stop_ = false;                  // under m_
 };
 
 #endif
