@@ -145,6 +145,36 @@ constexpr uint64_t udiv128_64(uint64_t u1, uint64_t u0, uint64_t v, uint64_t* re
   return udiv128_64_portable(u1, u0, v, rem);
 }
 
+// The product's rounding on x86-64 at run time, the same formula as operator*'s portable
+// code in five instructions: imul gives p in (rdx, rax), bt copies bit 32 of p into the
+// carry, the two adc add c = 2^31 - 1 + that bit to the 128 bits, shrd takes bits 32 ..
+// 95, and the sign extension of edx against rdx is the range test (poison when it
+// fails). GCC compiles the portable code to 17 instructions (the multiplication is half
+// of a fixed-point step's instructions). Not with DEM_NO_INT128, which tests the
+// two-word path.
+#if defined(__x86_64__) && defined(__SIZEOF_INT128__) && !defined(DEM_NO_INT128)
+#define DEM_FIXED_X86_MUL 1
+__attribute__((always_inline)) inline int64_t mul_round_x86(int64_t a, int64_t b) {
+  int64_t q = 0, t = 0;
+  uint64_t hi = 0;
+  bool out = false;
+  __asm__(
+      "imulq %[b]\n\t"
+      "btq $32, %%rax\n\t"
+      "adcq $0x7fffffff, %%rax\n\t"
+      "adcq $0, %%rdx\n\t"
+      "shrdq $32, %%rdx, %%rax\n\t"
+      "movslq %%edx, %[t]\n\t"
+      "cmpq %[t], %%rdx"
+      : "=a"(q), "=&d"(hi), [t] "=&r"(t), "=@ccne"(out)
+      : "0"(a), [b] "rm"(b)
+      : "cc");
+  return out ? kPoison : q;
+}
+#else
+#define DEM_FIXED_X86_MUL 0
+#endif
+
 // floor(sqrt(x)), bit by bit.
 constexpr uint64_t isqrt64(uint64_t x) {
   if (x == 0) return 0;
@@ -342,7 +372,11 @@ class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members
   friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a) { return a.is_poison() ? a : from_raw(-a.v_); }
   friend DEM_FIXED_INLINE constexpr Fixed operator*(Fixed a, Fixed b) {
     using fixed_detail::i128;
-    if (a.is_poison() || b.is_poison()) return poison();
+    if (__builtin_expect(a.is_poison(), 0)) return poison();
+    if (__builtin_expect(b.is_poison(), 0)) return poison();
+#if DEM_FIXED_X86_MUL
+    if (!__builtin_is_constant_evaluated()) return from_raw(fixed_detail::mul_round_x86(a.v_, b.v_));
+#endif
     // p / 2^32 rounded to nearest, ties to even, is floor((p + c) / 2^32) with
     // c = 2^31 - 1 + (bit 32 of p): with p = q 2^32 + rem, rem + c carries into q when
     // rem > 2^31, or rem = 2^31 and q odd. Valid for either sign; |p| <= 2^126, so
@@ -481,6 +515,7 @@ constexpr bool is_finite(Fixed v) { return !v.is_poison(); }
 constexpr bool is_finite(FixedWide v) { return !v.is_poison(); }
 
 #undef DEM_FIXED_INLINE
+#undef DEM_FIXED_X86_MUL
 
 }  // namespace dem
 #endif
