@@ -356,20 +356,25 @@ class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members
   }
 
   // ---- arithmetic ------------------------------------------------------------------
-  // The overflow test is the CPU's (the overflow flag of the add or sub).
+  // The overflow test is the CPU's (the overflow flag of the add or sub). The poison
+  // tests come first, one predicted branch each: GCC merges them with the overflow
+  // test otherwise (sete, sete, or, seto: twice the instructions).
   friend DEM_FIXED_INLINE constexpr Fixed operator+(Fixed a, Fixed b) {
+    if (__builtin_expect(a.is_poison(), 0)) return poison();
+    if (__builtin_expect(b.is_poison(), 0)) return poison();
     int64_t r = 0;
     if (__builtin_add_overflow(a.v_, b.v_, &r)) return poison();
-    if (a.is_poison() || b.is_poison()) return poison();
     return from_raw(r);
   }
   friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a, Fixed b) {
+    if (__builtin_expect(a.is_poison(), 0)) return poison();
+    if (__builtin_expect(b.is_poison(), 0)) return poison();
     int64_t r = 0;
     if (__builtin_sub_overflow(a.v_, b.v_, &r)) return poison();
-    if (a.is_poison() || b.is_poison()) return poison();
     return from_raw(r);
   }
-  friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a) { return a.is_poison() ? a : from_raw(-a.v_); }
+  // Modulo 2^64, so -poison = poison without a test (the range is symmetric).
+  friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a) { return from_raw(static_cast<int64_t>(0 - static_cast<uint64_t>(a.v_))); }
   friend DEM_FIXED_INLINE constexpr Fixed operator*(Fixed a, Fixed b) {
     using fixed_detail::i128;
     if (__builtin_expect(a.is_poison(), 0)) return poison();
@@ -405,7 +410,8 @@ class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members
   friend DEM_FIXED_INLINE constexpr bool operator!=(Fixed a, Fixed b) { return !(a == b); }
   friend DEM_FIXED_INLINE constexpr bool operator<(Fixed a, Fixed b) { return a.v_ < b.v_ && !a.is_poison(); }
   friend DEM_FIXED_INLINE constexpr bool operator>(Fixed a, Fixed b) { return b < a; }
-  friend DEM_FIXED_INLINE constexpr bool operator<=(Fixed a, Fixed b) { return a.v_ <= b.v_ && !a.is_poison() && !b.is_poison(); }
+  // b poison: a <= b only for a poison too, so one test suffices.
+  friend DEM_FIXED_INLINE constexpr bool operator<=(Fixed a, Fixed b) { return a.v_ <= b.v_ && !a.is_poison(); }
   friend DEM_FIXED_INLINE constexpr bool operator>=(Fixed a, Fixed b) { return b <= a; }
 
   DEM_FIXED_INLINE static constexpr Fixed abs(Fixed a) { return a.v_ < 0 ? -a : a; }  // poison stays poison
