@@ -229,6 +229,75 @@ TEST(FixedRounding, MultiplicationAgainst128BitReference) {
     for (int64_t b : edge) ASSERT_EQ((R(a) * R(b)).raw(), ref_mul(a, b)) << a << " * " << b;
 }
 
+// operator* has two paths: the x86-64 instructions at run time (fixed.h mul_round_x86)
+// and the portable code in constant evaluation (and on every other target). The same
+// operands through both: a table computed by the compiler against the run-time products,
+// random operands of every length and the range's ends (results next to +-(2^63 - 1),
+// exactly -2^63 = poison, ties at the ends).
+namespace {
+struct MulCase {
+  int64_t a, b, p;
+};
+struct MulCases {
+  MulCase v[600];
+};
+constexpr uint64_t cx_next(uint64_t* s) {
+  *s ^= *s << 13;
+  *s ^= *s >> 7;
+  *s ^= *s << 17;
+  return *s;
+}
+constexpr MulCases make_mul_cases() {
+  MulCases c{};
+  const int64_t edge[] = {0, 1, -1, 3, kOne / 2, kOne - 1, kOne, kOne + 1, -kOne, -kOne - 1, kMax, -kMax, kMax - 1,
+                          int64_t(1) << 62, -(int64_t(1) << 62), int64_t(1) << 33, (int64_t(1) << 33) + 1,
+                          -(int64_t(1) << 33), (int64_t(1) << 31) + 1, int64_t(3037000499), -int64_t(3037000500)};
+  const int ne = sizeof edge / sizeof edge[0];
+  uint64_t s = 0x9e3779b97f4a7c15ull;
+  for (int k = 0; k < 600; ++k) {
+    int64_t a = 0, b = 0;
+    if (k < ne * ne) {
+      a = edge[k / ne];
+      b = edge[k % ne];
+    } else {
+      const int la = static_cast<int>(cx_next(&s) % 64), lb = static_cast<int>(cx_next(&s) % 64);
+      a = la == 0 ? 0 : static_cast<int64_t>(cx_next(&s) >> (64 - la));
+      b = lb == 0 ? 0 : static_cast<int64_t>(cx_next(&s) >> (64 - lb));
+      if (cx_next(&s) & 1) a = -a;
+      if (cx_next(&s) & 1) b = -b;
+    }
+    c.v[k] = MulCase{a, b, (Fixed::from_raw(a) * Fixed::from_raw(b)).raw()};
+  }
+  return c;
+}
+constexpr MulCases kMulCases = make_mul_cases();
+}  // namespace
+
+TEST(FixedRounding, MultiplicationRunTimeEqualsConstantEvaluation) {
+  for (const MulCase& m : kMulCases.v) {
+    ASSERT_EQ((R(m.a) * R(m.b)).raw(), m.p) << m.a << " * " << m.b;
+    ASSERT_EQ(m.p, ref_mul(m.a, m.b)) << m.a << " * " << m.b;
+  }
+  // Results at the range's ends: q 2^32 + rem over q near +-2^63, rem around the tie.
+  std::mt19937_64 g(43);
+  for (int k = 0; k < 200000; ++k) {
+    const int64_t b = static_cast<int64_t>((g() >> 33) | 1) * ((g() & 1) ? 1 : -1);  // up to 2^31 raw (< 1.0)
+    const int64_t q = (g() & 1) ? kMax - static_cast<int64_t>(g() % 4) : -kMax + static_cast<int64_t>(g() % 4) - 1;
+    // a ~ q 2^32 / b: a b / 2^32 lands next to q (or beyond the range).
+    const i128 a0 = (static_cast<i128>(q) << 32) / b;
+    for (int d = -2; d <= 2; ++d) {
+      const i128 a = a0 + d;
+      if (a > kMax || a < -kMax) continue;
+      ASSERT_EQ((R(static_cast<int64_t>(a)) * R(b)).raw(), ref_mul(static_cast<int64_t>(a), b)) << static_cast<int64_t>(a) << " * " << b;
+    }
+  }
+  EXPECT_TRUE((R(-(int64_t(1) << 62)) * R(int64_t(1) << 33)).is_poison());  // exactly -2^63
+  EXPECT_EQ((R(kMax) * R(kOne)).raw(), kMax);
+  EXPECT_TRUE((R(kMax) * R(kOne + 1)).is_poison());
+  EXPECT_TRUE((Fixed::poison() * R(0)).is_poison());
+  EXPECT_TRUE((R(0) * Fixed::poison()).is_poison());
+}
+
 TEST(FixedRounding, DivisionTies) {
   const Fixed two = N::from_int(2);
   EXPECT_EQ((R(1) / two).raw(), 0);
@@ -353,6 +422,85 @@ TEST(FixedSqrt, EdgesAndNearSquares) {
   EXPECT_TRUE(N::sqrt(R(-1)).is_poison());
   EXPECT_TRUE(N::sqrt(F(-4.0)).is_poison());
   EXPECT_TRUE(N::sqrt(Fixed::poison()).is_poison());
+}
+
+// The fast square root (fixed_detail::sqrt_scaled_nearest: chord seed, two Newton steps,
+// one correction) against a bit-by-bit reference and the former three-step Newton
+// (isqrt128_nearest), raw by raw: on random radicands of every length, at every
+// normalisation boundary (powers of 4), at every seed interval's ends for every
+// normalisation shift, next to perfect squares and next to (r + 1/2)^2.
+namespace {
+u128 ref_isqrt_floor(u128 n) {  // bit by bit
+  u128 r = 0, bit = static_cast<u128>(1) << 126;
+  while (bit > n) bit >>= 2;
+  while (bit) {
+    if (n >= r + bit) {
+      n -= r + bit;
+      r = (r >> 1) + bit;
+    } else {
+      r >>= 1;
+    }
+    bit >>= 2;
+  }
+  return r;
+}
+uint64_t ref_sqrt_nearest(uint64_t raw) {
+  const u128 n = static_cast<u128>(raw) << 32, f = ref_isqrt_floor(n);
+  return static_cast<uint64_t>(n - f * f > f ? f + 1 : f);  // n > (f + 1/2)^2 = f^2 + f + 1/4
+}
+void expect_fast_sqrt(int64_t raw) {
+  if (raw < 0) return;
+  const uint64_t u = static_cast<uint64_t>(raw);
+  const uint64_t r = dem::fixed_detail::sqrt_scaled_nearest(u);
+  ASSERT_EQ(r, ref_sqrt_nearest(u)) << raw;
+  ASSERT_EQ(r, dem::fixed_detail::isqrt128_nearest(static_cast<KU>(u) << 32)) << raw;
+  ASSERT_EQ(N::sqrt(R(raw)).raw(), static_cast<int64_t>(r)) << raw;
+}
+}  // namespace
+
+static_assert(dem::fixed_detail::sqrt_scaled_nearest(0) == 0, "");
+static_assert(dem::fixed_detail::sqrt_scaled_nearest(1) == 65536, "");  // sqrt(2^32)
+static_assert(dem::fixed_detail::sqrt_scaled_nearest(uint64_t(4) << 32) == uint64_t(2) << 32, "");
+static_assert(dem::fixed_detail::sqrt_scaled_nearest(uint64_t(INT64_MAX)) == 199032864766430ull, "");
+
+TEST(FixedSqrt, FastAgainstBitByBitReference) {
+  RawGen g(41);
+  for (int k = 0; k < 300000; ++k) expect_fast_sqrt(g.nonneg());
+  std::mt19937_64 h(42);
+  for (int k = 0; k < 300000; ++k) expect_fast_sqrt(static_cast<int64_t>(h() >> 1));  // 2^62 .. 2^63: e = 48
+  for (int64_t raw = 0; raw < 20000; ++raw) expect_fast_sqrt(raw);
+  for (int64_t raw = kMax; raw > kMax - 20000; --raw) expect_fast_sqrt(raw);
+  // Powers of 2 and 4 (the normalisation shift changes there) and their neighbours.
+  for (int sh = 0; sh < 63; ++sh) {
+    const int64_t p = int64_t(1) << sh;
+    for (int64_t d = -3; d <= 3; ++d) expect_fast_sqrt(p + d);
+    for (int64_t d = -3; d <= 3; ++d) expect_fast_sqrt(p + p / 2 + d);
+  }
+  // Every seed interval's ends, x = k 2^56 (k = 64 .. 256), for every shift 2t: raw = x 4^-t.
+  for (int t = 0; t < 32; ++t) {
+    for (uint64_t k = 64; k <= 256; ++k) {
+      const u128 x = static_cast<u128>(k) << 56;
+      const u128 raw = x >> (2 * t);
+      for (int d = -2; d <= 2; ++d) {
+        const i128 v = static_cast<i128>(raw) + d;
+        if (v >= 0 && v <= kMax) expect_fast_sqrt(static_cast<int64_t>(v));
+      }
+    }
+  }
+  // Next to perfect squares s^2 and to (s + 1/2)^2 (in ulp^2: raw 2^32), results of every size.
+  for (int k = 0; k < 300000; ++k) {
+    const uint64_t s = h() >> (16 + h() % 48);  // 1 .. 48 bits
+    const u128 sq = static_cast<u128>(s) * s, mid = sq + s;  // floor((s + 1/2)^2)
+    for (const u128 m : {sq, mid}) {
+      const u128 raw = m >> 32;
+      for (int d = -1; d <= 1; ++d) {
+        const i128 v = static_cast<i128>(raw) + d;
+        if (v >= 0 && v <= kMax) expect_fast_sqrt(static_cast<int64_t>(v));
+      }
+    }
+  }
+  // Radicands the paper case takes (squared distances of touching unit discs, ~4).
+  for (int k = 0; k < 200000; ++k) expect_fast_sqrt((int64_t(15) << 30) + static_cast<int64_t>(h() % (uint64_t(1) << 32)));
 }
 
 // ---- conversions ---------------------------------------------------------------------------

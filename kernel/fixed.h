@@ -231,6 +231,74 @@ constexpr uint64_t isqrt128_nearest(u128 n) {
   return r;
 }
 
+// The seed of sqrt_scaled_nearest: 1/sqrt(X) on each of the 192 intervals X in
+// [k/256, (k+1)/256), k = 64 .. 255, as the chord between the interval's ends:
+// a = 2^30 / sqrt(k/256) and b = a - (the same at k + 1), so that a - b f is 2^30 / sqrt(X)
+// within 2^-14.4 relative for X = (k + f)/256, f in [0, 1) (the chord of a convex
+// function: h^2/8 max|f''| = 2^-19 24 at X = 1/4). Computed at compile time, from
+// floor(sqrt(k 2^56)) = floor(sqrt(k) 2^28) with 64-bit integers (k = 256: 2^32).
+struct RsqrtChord {
+  uint32_t a, b;
+};
+struct RsqrtChordTable {
+  RsqrtChord v[192];
+};
+constexpr uint32_t rsqrt_chord_end(uint64_t k) {  // 64 <= k <= 256
+  return k == 256 ? uint32_t(1) << 30 : static_cast<uint32_t>((uint64_t(1) << 62) / isqrt64(k << 56));
+}
+constexpr RsqrtChordTable make_rsqrt_chord_table() {
+  RsqrtChordTable t{};
+  for (uint64_t k = 64; k < 256; ++k) {
+    t.v[k - 64].a = rsqrt_chord_end(k);
+    t.v[k - 64].b = rsqrt_chord_end(k) - rsqrt_chord_end(k + 1);
+  }
+  return t;
+}
+inline constexpr RsqrtChordTable kRsqrtChord = make_rsqrt_chord_table();
+
+// sqrt(raw 2^32) rounded to nearest, for 0 <= raw < 2^63: the same result as
+// isqrt128_nearest(raw << 32), with two Newton steps instead of three and one product
+// for the correction instead of three to five (the step's square roots are on the pair
+// loop's critical path). Normalise x = raw 4^t into [2^62, 2^64) (exact: raw has 63
+// bits), X = x 2^-64 in [1/4, 1), so sqrt(raw 2^32) = sqrt(X) 2^e with e = 48 - t; the
+// chord seed (2^-14.4) and two Newton steps Y <- Y (3 - X Y^2) / 2 give Y = 1/sqrt(X)
+// within 2^-55 (2^-14.4 -> 2^-28 -> the truncations), r = X Y 2^e rounded is within
+// one unit of sqrt(raw 2^32) (e <= 48); then rem = raw 2^32 - r^2, exact, and r moves
+// until -r < rem <= r, which is r - 1/2 < sqrt(raw 2^32) < r + 1/2 in integers
+// (whatever the estimate was: the loops are the proof of exactness, the error bound
+// only says they rarely run).
+constexpr uint64_t sqrt_scaled_nearest(uint64_t raw) {
+  if (raw == 0) return 0;
+  const int t = clz64(raw) >> 1;
+  const uint64_t x = raw << (2 * t);                    // X 2^64, >= 2^62
+  const RsqrtChord c = kRsqrtChord.v[(x >> 56) - 64];
+  const uint64_t f = (x >> 24) & 0xffffffffu;           // position in the interval, 2^-32
+  uint64_t y = (c.a - ((static_cast<uint64_t>(c.b) * f) >> 32)) << 31;  // Y 2^61, Y in (1, 2]
+  {  // one Newton step
+    const uint64_t y2 = static_cast<uint64_t>((static_cast<u128>(y) * y) >> 64);    // Y^2 2^58
+    const uint64_t xy2 = static_cast<uint64_t>((static_cast<u128>(x) * y2) >> 64);  // X Y^2 2^58
+    y = static_cast<uint64_t>((static_cast<u128>(y) * ((uint64_t(3) << 58) - xy2)) >> 59);  // Y (3 - X Y^2) / 2
+  }
+  // The second one multiplied by X, as S <- S (3 - S Y) / 2 for S = X Y ~ sqrt(X): one
+  // product fewer on the critical path than a step on Y and then X Y.
+  const uint64_t s1 = static_cast<uint64_t>((static_cast<u128>(x) * y) >> 64);    // X Y 2^61
+  const uint64_t sy = static_cast<uint64_t>((static_cast<u128>(s1) * y) >> 64);   // X Y^2 2^58
+  const uint64_t s = static_cast<uint64_t>((static_cast<u128>(s1) * ((uint64_t(3) << 58) - sy)) >> 59);  // sqrt(X) 2^61
+  const int sh = 13 + t;                                                       // 61 - e
+  uint64_t r = (s + (uint64_t(1) << (sh - 1))) >> sh;                          // < 2^48
+  const u128 n = static_cast<u128>(raw) << 32;
+  i128 rem = static_cast<i128>(n - static_cast<u128>(r) * r);  // |rem| < 2^97 whatever r
+  while (rem > static_cast<i128>(r)) {
+    rem = rem - static_cast<i128>(2 * r + 1);
+    ++r;
+  }
+  while (rem <= -static_cast<i128>(r)) {
+    rem = rem + static_cast<i128>(2 * r - 1);
+    --r;
+  }
+  return r;
+}
+
 // round(a / b) to nearest, ties to even, for a = ua * 2^32 (as magnitudes), and the
 // sign; poison when the result leaves the range or b = 0.
 constexpr int64_t div_scaled(bool neg, uint64_t ua, uint64_t ub) {
@@ -418,8 +486,7 @@ class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members
   // Exactly rounded square root; poison for negative arguments.
   static constexpr Fixed sqrt(Fixed a) {
     if (a.v_ < 0) return poison();  // poison is negative
-    const fixed_detail::u128 n = static_cast<fixed_detail::u128>(static_cast<uint64_t>(a.v_)) << fixed_detail::kFrac;
-    return from_raw(static_cast<int64_t>(fixed_detail::isqrt128_nearest(n)));
+    return from_raw(static_cast<int64_t>(fixed_detail::sqrt_scaled_nearest(static_cast<uint64_t>(a.v_))));
   }
 
  private:
