@@ -175,6 +175,22 @@ __attribute__((always_inline)) inline int64_t mul_round_x86(int64_t a, int64_t b
 #define DEM_FIXED_X86_MUL 0
 #endif
 
+#if defined(__x86_64__)
+// Either operand poison, on x86-64 at run time as two compare-and-branch pairs (each one
+// macro-op): GCC merges two plain tests into sete, sete, or, jne, and with the overflow
+// test of + and - before them. Measured: -8% per paper_60_fixed step.
+__attribute__((always_inline)) inline bool either_poison_x86(int64_t a, int64_t b) {
+  __asm__ goto("cmpq %[p], %[a]\n\tje %l[yes]\n\tcmpq %[p], %[b]\n\tje %l[yes]"
+               :
+               : [a] "r"(a), [b] "r"(b), [p] "r"(kPoison)
+               : "cc"
+               : yes);
+  return false;
+yes:
+  return true;
+}
+#endif
+
 // floor(sqrt(x)), bit by bit.
 constexpr uint64_t isqrt64(uint64_t x) {
   if (x == 0) return 0;
@@ -424,19 +440,22 @@ class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members
   }
 
   // ---- arithmetic ------------------------------------------------------------------
-  // The overflow test is the CPU's (the overflow flag of the add or sub). The poison
-  // tests come first, one predicted branch each: GCC merges them with the overflow
-  // test otherwise (sete, sete, or, seto: twice the instructions).
+  static DEM_FIXED_INLINE constexpr bool either_poison(Fixed a, Fixed b) {
+#if defined(__x86_64__)
+    if (!__builtin_is_constant_evaluated()) return fixed_detail::either_poison_x86(a.v_, b.v_);
+#endif
+    return a.is_poison() || b.is_poison();
+  }
+  // The overflow test is the CPU's (the overflow flag of the add or sub); the poison
+  // tests come first.
   friend DEM_FIXED_INLINE constexpr Fixed operator+(Fixed a, Fixed b) {
-    if (__builtin_expect(a.is_poison(), 0)) return poison();
-    if (__builtin_expect(b.is_poison(), 0)) return poison();
+    if (either_poison(a, b)) return poison();
     int64_t r = 0;
     if (__builtin_add_overflow(a.v_, b.v_, &r)) return poison();
     return from_raw(r);
   }
   friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a, Fixed b) {
-    if (__builtin_expect(a.is_poison(), 0)) return poison();
-    if (__builtin_expect(b.is_poison(), 0)) return poison();
+    if (either_poison(a, b)) return poison();
     int64_t r = 0;
     if (__builtin_sub_overflow(a.v_, b.v_, &r)) return poison();
     return from_raw(r);
@@ -445,8 +464,7 @@ class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members
   friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a) { return from_raw(static_cast<int64_t>(0 - static_cast<uint64_t>(a.v_))); }
   friend DEM_FIXED_INLINE constexpr Fixed operator*(Fixed a, Fixed b) {
     using fixed_detail::i128;
-    if (__builtin_expect(a.is_poison(), 0)) return poison();
-    if (__builtin_expect(b.is_poison(), 0)) return poison();
+    if (either_poison(a, b)) return poison();
 #if DEM_FIXED_X86_MUL
     if (!__builtin_is_constant_evaluated()) return from_raw(fixed_detail::mul_round_x86(a.v_, b.v_));
 #endif
@@ -465,7 +483,7 @@ class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members
     return from_raw(static_cast<int64_t>((hi << (64 - fixed_detail::kFrac)) | (lo >> fixed_detail::kFrac)));
   }
   friend constexpr Fixed operator/(Fixed a, Fixed b) {
-    if (a.is_poison() || b.is_poison()) return poison();
+    if (either_poison(a, b)) return poison();
     return from_raw(fixed_detail::div_scaled((a.v_ < 0) != (b.v_ < 0), fixed_detail::magnitude(a.v_), fixed_detail::magnitude(b.v_)));
   }
   DEM_FIXED_INLINE constexpr Fixed& operator+=(Fixed b) { return *this = *this + b; }
