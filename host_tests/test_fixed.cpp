@@ -424,7 +424,7 @@ TEST(FixedSqrt, EdgesAndNearSquares) {
   EXPECT_TRUE(N::sqrt(Fixed::poison()).is_poison());
 }
 
-// The fast square root (fixed_detail::sqrt_scaled_nearest: chord seed, two Newton steps,
+// The fast square root (fixed_detail::sqrt_scaled_nearest: a chord-and-parabola seed, one Newton step,
 // one correction) against a bit-by-bit reference and the former three-step Newton
 // (isqrt128_nearest), raw by raw: on random radicands of every length, at every
 // normalisation boundary (powers of 4), at every seed interval's ends for every

@@ -248,55 +248,51 @@ constexpr uint64_t isqrt128_nearest(u128 n) {
 }
 
 // The seed of sqrt_scaled_nearest: 1/sqrt(X) on each of the 192 intervals X in
-// [k/256, (k+1)/256), k = 64 .. 255, as the chord between the interval's ends:
-// a = 2^30 / sqrt(k/256) and b = a - (the same at k + 1), so that a - b f is 2^30 / sqrt(X)
-// within 2^-14.4 relative for X = (k + f)/256, f in [0, 1) (the chord of a convex
-// function: h^2/8 max|f''| = 2^-19 24 at X = 1/4). Computed at compile time, from
-// floor(sqrt(k 2^56)) = floor(sqrt(k) 2^28) with 64-bit integers (k = 256: 2^32).
-struct RsqrtChord {
-  uint32_t a, b;
+// [k/256, (k+1)/256), k = 64 .. 255, as the chord between the interval's ends plus a
+// parabola through the interval's middle: with a = 2^30 / sqrt(k/256), b = a - (the same
+// at k + 1) and c = 4 (a - b/2 - 2^30 / sqrt((k + 1/2)/256)) (4 times the chord's height
+// above the curve at the middle), a - b f - c f (1 - f) is 2^30 / sqrt(X) within 2^-24.1
+// relative for X = (k + f)/256, f in [0, 1) (worst at k = 64). Computed at compile time
+// from floor(sqrt(m 2^55)) with 64-bit integers.
+struct RsqrtSeed {
+  uint32_t a, b, c;
 };
-struct RsqrtChordTable {
-  RsqrtChord v[192];
+struct RsqrtSeedTable {
+  RsqrtSeed v[192];
 };
-constexpr uint32_t rsqrt_chord_end(uint64_t k) {  // 64 <= k <= 256
-  return k == 256 ? uint32_t(1) << 30 : static_cast<uint32_t>((uint64_t(1) << 62) / isqrt64(k << 56));
+constexpr uint64_t rsqrt_seed_at(uint64_t m) {  // 2^30 / sqrt(m/512), 128 <= m <= 512
+  return m == 512 ? uint64_t(1) << 30 : (uint64_t(1) << 62) / isqrt64(m << 55);
 }
-constexpr RsqrtChordTable make_rsqrt_chord_table() {
-  RsqrtChordTable t{};
+constexpr RsqrtSeedTable make_rsqrt_seed_table() {
+  RsqrtSeedTable t{};
   for (uint64_t k = 64; k < 256; ++k) {
-    t.v[k - 64].a = rsqrt_chord_end(k);
-    t.v[k - 64].b = rsqrt_chord_end(k) - rsqrt_chord_end(k + 1);
+    const uint64_t a = rsqrt_seed_at(2 * k), e = rsqrt_seed_at(2 * k + 2), mid = rsqrt_seed_at(2 * k + 1);
+    t.v[k - 64] = RsqrtSeed{static_cast<uint32_t>(a), static_cast<uint32_t>(a - e), static_cast<uint32_t>(4 * a - 2 * (a - e) - 4 * mid)};
   }
   return t;
 }
-inline constexpr RsqrtChordTable kRsqrtChord = make_rsqrt_chord_table();
+inline constexpr RsqrtSeedTable kRsqrtSeed = make_rsqrt_seed_table();
 
 // sqrt(raw 2^32) rounded to nearest, for 0 <= raw < 2^63: the same result as
-// isqrt128_nearest(raw << 32), with two Newton steps instead of three and one product
-// for the correction instead of three to five (the step's square roots are on the pair
+// isqrt128_nearest(raw << 32), with one Newton step instead of three and one product for
+// the correction instead of three to five (the step's square roots are on the pair
 // loop's critical path). Normalise x = raw 4^t into [2^62, 2^64) (exact: raw has 63
-// bits), X = x 2^-64 in [1/4, 1), so sqrt(raw 2^32) = sqrt(X) 2^e with e = 48 - t; the
-// chord seed (2^-14.4) and two Newton steps Y <- Y (3 - X Y^2) / 2 give Y = 1/sqrt(X)
-// within 2^-55 (2^-14.4 -> 2^-28 -> the truncations), r = X Y 2^e rounded is within
-// one unit of sqrt(raw 2^32) (e <= 48); then rem = raw 2^32 - r^2, exact, and r moves
-// until -r < rem <= r, which is r - 1/2 < sqrt(raw 2^32) < r + 1/2 in integers
-// (whatever the estimate was: the loops are the proof of exactness, the error bound
-// only says they rarely run).
+// bits), X = x 2^-64 in [1/4, 1), so sqrt(raw 2^32) = sqrt(X) 2^e with e = 48 - t; from
+// the seed Y ~ 1/sqrt(X) (2^-24.1), one Newton step on S = X Y ~ sqrt(X),
+// S <- S (3 - S Y) / 2, gives sqrt(X) within 2^-47.6 and the truncations, so
+// r = S 2^e rounded is within a unit or two of sqrt(raw 2^32) (e <= 48; nearly always
+// the result itself); then rem = raw 2^32 - r^2, exact, and r moves until
+// -r < rem <= r, which is r - 1/2 < sqrt(raw 2^32) < r + 1/2 in integers (whatever the
+// estimate was: the loops are the proof of exactness, the error bound only says they
+// rarely run).
 constexpr uint64_t sqrt_scaled_nearest(uint64_t raw) {
   if (raw == 0) return 0;
   const int t = clz64(raw) >> 1;
-  const uint64_t x = raw << (2 * t);                    // X 2^64, >= 2^62
-  const RsqrtChord c = kRsqrtChord.v[(x >> 56) - 64];
-  const uint64_t f = (x >> 24) & 0xffffffffu;           // position in the interval, 2^-32
-  uint64_t y = (c.a - ((static_cast<uint64_t>(c.b) * f) >> 32)) << 31;  // Y 2^61, Y in (1, 2]
-  {  // one Newton step
-    const uint64_t y2 = static_cast<uint64_t>((static_cast<u128>(y) * y) >> 64);    // Y^2 2^58
-    const uint64_t xy2 = static_cast<uint64_t>((static_cast<u128>(x) * y2) >> 64);  // X Y^2 2^58
-    y = static_cast<uint64_t>((static_cast<u128>(y) * ((uint64_t(3) << 58) - xy2)) >> 59);  // Y (3 - X Y^2) / 2
-  }
-  // The second one multiplied by X, as S <- S (3 - S Y) / 2 for S = X Y ~ sqrt(X): one
-  // product fewer on the critical path than a step on Y and then X Y.
+  const uint64_t x = raw << (2 * t);                     // X 2^64, >= 2^62
+  const RsqrtSeed c = kRsqrtSeed.v[(x >> 56) - 64];
+  const uint64_t f = (x >> 24) & 0xffffffffu;            // position in the interval, 2^-32
+  const uint64_t g = (f * ((uint64_t(1) << 32) - f)) >> 32;  // f (1 - f) 2^32
+  const uint64_t y = (c.a - ((static_cast<uint64_t>(c.b) * f) >> 32) - ((static_cast<uint64_t>(c.c) * g) >> 32)) << 31;  // Y 2^61
   const uint64_t s1 = static_cast<uint64_t>((static_cast<u128>(x) * y) >> 64);    // X Y 2^61
   const uint64_t sy = static_cast<uint64_t>((static_cast<u128>(s1) * y) >> 64);   // X Y^2 2^58
   const uint64_t s = static_cast<uint64_t>((static_cast<u128>(s1) * ((uint64_t(3) << 58) - sy)) >> 59);  // sqrt(X) 2^61
