@@ -221,8 +221,9 @@ constexpr RsqrtTable make_rsqrt_table() {
 }
 inline constexpr RsqrtTable kRsqrt = make_rsqrt_table();
 
-// sqrt(n) rounded to nearest, 0 < n < 2^96, multiplications only. Normalise m = n 4^t
-// into [2^126, 2^128); with X = (m >> 64) 2^-64 in [1/4, 1), three Newton steps
+// sqrt(n) rounded to nearest, 0 < n < 2^96, multiplications only: the former
+// Fixed::sqrt, now the tests' second reference for sqrt_scaled_nearest (below).
+// Normalise m = n 4^t into [2^126, 2^128); with X = (m >> 64) 2^-64 in [1/4, 1), three Newton steps
 // Y <- Y (3 - X Y^2) / 2 from the table (relative error 2^-8 -> 2^-15 -> 2^-29 -> ~2^-56)
 // give sqrt(m) ~ X Y 2^64 and r ~ sqrt(n) = sqrt(m) 2^-t within a few units (t >= 16);
 // then an exact integer correction makes r = floor(sqrt(n)) whatever the estimate was.
