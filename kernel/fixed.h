@@ -273,6 +273,14 @@ constexpr RsqrtSeedTable make_rsqrt_seed_table() {
   return t;
 }
 inline constexpr RsqrtSeedTable kRsqrtSeed = make_rsqrt_seed_table();
+// The parabola's coefficient is the chord's height, positive (the curve is convex) and
+// small: an unsigned wrap-around in the table would still give exact roots, slowly.
+constexpr bool rsqrt_seed_table_ok() {
+  for (const RsqrtSeed& e : kRsqrtSeed.v)
+    if (e.c == 0 || e.c > (uint32_t(1) << 19) || e.b > (uint32_t(1) << 24)) return false;
+  return true;
+}
+static_assert(rsqrt_seed_table_ok(), "sqrt seed table");
 
 // sqrt(raw 2^32) rounded to nearest, for 0 <= raw < 2^63: the same result as
 // isqrt128_nearest(raw << 32), with one Newton step instead of three and one product for
@@ -437,12 +445,6 @@ class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members
   }
 
   // ---- arithmetic ------------------------------------------------------------------
-  static DEM_FIXED_INLINE constexpr bool either_poison(Fixed a, Fixed b) {
-#if defined(__x86_64__)
-    if (!__builtin_is_constant_evaluated()) return fixed_detail::either_poison_x86(a.v_, b.v_);
-#endif
-    return a.is_poison() || b.is_poison();
-  }
   // The overflow test is the CPU's (the overflow flag of the add or sub); the poison
   // tests come first.
   friend DEM_FIXED_INLINE constexpr Fixed operator+(Fixed a, Fixed b) {
@@ -505,6 +507,13 @@ class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members
   }
 
  private:
+  static DEM_FIXED_INLINE constexpr bool either_poison(Fixed a, Fixed b) {
+#if defined(__x86_64__)
+    if (!__builtin_is_constant_evaluated()) return fixed_detail::either_poison_x86(a.v_, b.v_);
+#endif
+    return a.is_poison() || b.is_poison();
+  }
+
   int64_t v_;
 };
 
