@@ -151,6 +151,52 @@ constexpr uint64_t udiv128_64(uint64_t u1, uint64_t u0, uint64_t v, uint64_t* re
   return udiv128_64_portable(u1, u0, v, rem);
 }
 
+// The product's rounding on x86-64 at run time, the same formula as operator*'s portable
+// code in five instructions: imul gives p in (rdx, rax), bt copies bit 32 of p into the
+// carry, the two adc add c = 2^31 - 1 + that bit to the 128 bits, shrd takes bits 32 ..
+// 95, and the sign extension of edx against rdx is the range test (poison when it
+// fails). GCC compiles the portable code to 17 instructions (the multiplication is half
+// of a fixed-point step's instructions). Not with DEM_NO_INT128, which tests the
+// two-word path.
+#if defined(__x86_64__) && defined(__SIZEOF_INT128__) && !defined(DEM_NO_INT128)
+#define DEM_FIXED_X86_MUL 1
+__attribute__((always_inline)) inline int64_t mul_round_x86(int64_t a, int64_t b) {
+  int64_t q = 0, t = 0;
+  uint64_t hi = 0;
+  bool out = false;
+  __asm__(
+      "imulq %[b]\n\t"
+      "btq $32, %%rax\n\t"
+      "adcq $0x7fffffff, %%rax\n\t"
+      "adcq $0, %%rdx\n\t"
+      "shrdq $32, %%rdx, %%rax\n\t"
+      "movslq %%edx, %[t]\n\t"
+      "cmpq %[t], %%rdx"
+      : "=a"(q), "=&d"(hi), [t] "=&r"(t), "=@ccne"(out)
+      : "0"(a), [b] "rm"(b)
+      : "cc");
+  return out ? kPoison : q;
+}
+#else
+#define DEM_FIXED_X86_MUL 0
+#endif
+
+#if defined(__x86_64__)
+// Either operand poison, on x86-64 at run time as two compare-and-branch pairs (each one
+// macro-op): GCC merges two plain tests into sete, sete, or, jne, and with the overflow
+// test of + and - before them. Measured: -8% per paper_60_fixed step.
+__attribute__((always_inline)) inline bool either_poison_x86(int64_t a, int64_t b) {
+  __asm__ goto("cmpq %[p], %[a]\n\tje %l[yes]\n\tcmpq %[p], %[b]\n\tje %l[yes]"
+               :
+               : [a] "r"(a), [b] "r"(b), [p] "r"(kPoison)
+               : "cc"
+               : yes);
+  return false;
+yes:
+  return true;
+}
+#endif
+
 // floor(sqrt(x)), bit by bit.
 constexpr uint64_t isqrt64(uint64_t x) {
   if (x == 0) return 0;
@@ -181,8 +227,9 @@ constexpr RsqrtTable make_rsqrt_table() {
 }
 inline constexpr RsqrtTable kRsqrt = make_rsqrt_table();
 
-// sqrt(n) rounded to nearest, 0 < n < 2^96, multiplications only. Normalise m = n 4^t
-// into [2^126, 2^128); with X = (m >> 64) 2^-64 in [1/4, 1), three Newton steps
+// sqrt(n) rounded to nearest, 0 < n < 2^96, multiplications only: the former
+// Fixed::sqrt, now the tests' second reference for sqrt_scaled_nearest (below).
+// Normalise m = n 4^t into [2^126, 2^128); with X = (m >> 64) 2^-64 in [1/4, 1), three Newton steps
 // Y <- Y (3 - X Y^2) / 2 from the table (relative error 2^-8 -> 2^-15 -> 2^-29 -> ~2^-56)
 // give sqrt(m) ~ X Y 2^64 and r ~ sqrt(n) = sqrt(m) 2^-t within a few units (t >= 16);
 // then an exact integer correction makes r = floor(sqrt(n)) whatever the estimate was.
@@ -204,6 +251,78 @@ constexpr uint64_t isqrt128_nearest(u128 n) {
   while (static_cast<u128>(r + 1) * (r + 1) <= n) ++r;
   // r = floor(sqrt(n)); round up when n > (r + 1/2)^2 = r^2 + r + 1/4, i.e. n - r^2 > r.
   if (n - static_cast<u128>(r) * r > r) ++r;
+  return r;
+}
+
+// The seed of sqrt_scaled_nearest: 1/sqrt(X) on each of the 192 intervals X in
+// [k/256, (k+1)/256), k = 64 .. 255, as the chord between the interval's ends plus a
+// parabola through the interval's middle: with a = 2^30 / sqrt(k/256), b = a - (the same
+// at k + 1) and c = 4 (a - b/2 - 2^30 / sqrt((k + 1/2)/256)) (4 times the chord's height
+// above the curve at the middle), a - b f - c f (1 - f) is 2^30 / sqrt(X) within 2^-24.1
+// relative for X = (k + f)/256, f in [0, 1) (worst at k = 64). Computed at compile time
+// from floor(sqrt(m 2^55)) with 64-bit integers.
+struct RsqrtSeed {
+  uint32_t a, b, c;
+};
+struct RsqrtSeedTable {
+  RsqrtSeed v[192];
+};
+constexpr uint64_t rsqrt_seed_at(uint64_t m) {  // 2^30 / sqrt(m/512), 128 <= m <= 512
+  return m == 512 ? uint64_t(1) << 30 : (uint64_t(1) << 62) / isqrt64(m << 55);
+}
+constexpr RsqrtSeedTable make_rsqrt_seed_table() {
+  RsqrtSeedTable t{};
+  for (uint64_t k = 64; k < 256; ++k) {
+    const uint64_t a = rsqrt_seed_at(2 * k), e = rsqrt_seed_at(2 * k + 2), mid = rsqrt_seed_at(2 * k + 1);
+    t.v[k - 64] = RsqrtSeed{static_cast<uint32_t>(a), static_cast<uint32_t>(a - e), static_cast<uint32_t>(4 * a - 2 * (a - e) - 4 * mid)};
+  }
+  return t;
+}
+inline constexpr RsqrtSeedTable kRsqrtSeed = make_rsqrt_seed_table();
+// The parabola's coefficient is the chord's height, positive (the curve is convex) and
+// small: an unsigned wrap-around in the table would still give exact roots, slowly.
+constexpr bool rsqrt_seed_table_ok() {
+  for (const RsqrtSeed& e : kRsqrtSeed.v)
+    if (e.c == 0 || e.c > (uint32_t(1) << 19) || e.b > (uint32_t(1) << 24)) return false;
+  return true;
+}
+static_assert(rsqrt_seed_table_ok(), "sqrt seed table");
+
+// sqrt(raw 2^32) rounded to nearest, for 0 <= raw < 2^63: the same result as
+// isqrt128_nearest(raw << 32), with one Newton step instead of three and one product for
+// the correction instead of three to five (the step's square roots are on the pair
+// loop's critical path). Normalise x = raw 4^t into [2^62, 2^64) (exact: raw has 63
+// bits), X = x 2^-64 in [1/4, 1), so sqrt(raw 2^32) = sqrt(X) 2^e with e = 48 - t; from
+// the seed Y ~ 1/sqrt(X) (2^-24.1), one Newton step on S = X Y ~ sqrt(X),
+// S <- S (3 - S Y) / 2, gives sqrt(X) within 2^-47.6 and the truncations, so
+// r = S 2^e rounded is within a unit or two of sqrt(raw 2^32) (e <= 48; nearly always
+// the result itself); then rem = raw 2^32 - r^2, exact, and r moves until
+// -r < rem <= r, which is r - 1/2 < sqrt(raw 2^32) < r + 1/2 in integers (whatever the
+// estimate was: the loops are the proof of exactness, the error bound only says they
+// rarely run).
+constexpr uint64_t sqrt_scaled_nearest(uint64_t raw) {
+  if (raw == 0) return 0;
+  const int t = clz64(raw) >> 1;
+  const uint64_t x = raw << (2 * t);                     // X 2^64, >= 2^62
+  const RsqrtSeed c = kRsqrtSeed.v[(x >> 56) - 64];
+  const uint64_t f = (x >> 24) & 0xffffffffu;            // position in the interval, 2^-32
+  const uint64_t g = (f * ((uint64_t(1) << 32) - f)) >> 32;  // f (1 - f) 2^32
+  const uint64_t y = (c.a - ((static_cast<uint64_t>(c.b) * f) >> 32) - ((static_cast<uint64_t>(c.c) * g) >> 32)) << 31;  // Y 2^61
+  const uint64_t s1 = static_cast<uint64_t>((static_cast<u128>(x) * y) >> 64);    // X Y 2^61
+  const uint64_t sy = static_cast<uint64_t>((static_cast<u128>(s1) * y) >> 64);   // X Y^2 2^58
+  const uint64_t s = static_cast<uint64_t>((static_cast<u128>(s1) * ((uint64_t(3) << 58) - sy)) >> 59);  // sqrt(X) 2^61
+  const int sh = 13 + t;                                                       // 61 - e
+  uint64_t r = (s + (uint64_t(1) << (sh - 1))) >> sh;                          // < 2^48
+  const u128 n = static_cast<u128>(raw) << 32;
+  i128 rem = static_cast<i128>(n - static_cast<u128>(r) * r);  // |rem| < 2^97 whatever r
+  while (rem > static_cast<i128>(r)) {
+    rem = rem - static_cast<i128>(2 * r + 1);
+    ++r;
+  }
+  while (rem <= -static_cast<i128>(r)) {
+    rem = rem + static_cast<i128>(2 * r - 1);
+    --r;
+  }
   return r;
 }
 
@@ -332,23 +451,28 @@ class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members
   }
 
   // ---- arithmetic ------------------------------------------------------------------
-  // The overflow test is the CPU's (the overflow flag of the add or sub).
+  // The overflow test is the CPU's (the overflow flag of the add or sub); the poison
+  // tests come first.
   friend DEM_FIXED_INLINE constexpr Fixed operator+(Fixed a, Fixed b) {
+    if (either_poison(a, b)) return poison();
     int64_t r = 0;
     if (__builtin_add_overflow(a.v_, b.v_, &r)) return poison();
-    if (a.is_poison() || b.is_poison()) return poison();
     return from_raw(r);
   }
   friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a, Fixed b) {
+    if (either_poison(a, b)) return poison();
     int64_t r = 0;
     if (__builtin_sub_overflow(a.v_, b.v_, &r)) return poison();
-    if (a.is_poison() || b.is_poison()) return poison();
     return from_raw(r);
   }
-  friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a) { return a.is_poison() ? a : from_raw(-a.v_); }
+  // Modulo 2^64, so -poison = poison without a test (the range is symmetric).
+  friend DEM_FIXED_INLINE constexpr Fixed operator-(Fixed a) { return from_raw(static_cast<int64_t>(0 - static_cast<uint64_t>(a.v_))); }
   friend DEM_FIXED_INLINE constexpr Fixed operator*(Fixed a, Fixed b) {
     using fixed_detail::i128;
-    if (a.is_poison() || b.is_poison()) return poison();
+    if (either_poison(a, b)) return poison();
+#if DEM_FIXED_X86_MUL
+    if (!__builtin_is_constant_evaluated()) return from_raw(fixed_detail::mul_round_x86(a.v_, b.v_));
+#endif
     // p / 2^32 rounded to nearest, ties to even, is floor((p + c) / 2^32) with
     // c = 2^31 - 1 + (bit 32 of p): with p = q 2^32 + rem, rem + c carries into q when
     // rem > 2^31, or rem = 2^31 and q odd. Valid for either sign; |p| <= 2^126, so
@@ -364,7 +488,7 @@ class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members
     return from_raw(static_cast<int64_t>((hi << (64 - fixed_detail::kFrac)) | (lo >> fixed_detail::kFrac)));
   }
   friend constexpr Fixed operator/(Fixed a, Fixed b) {
-    if (a.is_poison() || b.is_poison()) return poison();
+    if (either_poison(a, b)) return poison();
     return from_raw(fixed_detail::div_scaled((a.v_ < 0) != (b.v_ < 0), fixed_detail::magnitude(a.v_), fixed_detail::magnitude(b.v_)));
   }
   DEM_FIXED_INLINE constexpr Fixed& operator+=(Fixed b) { return *this = *this + b; }
@@ -377,18 +501,25 @@ class alignas(8) Fixed {  // alignas: 8 on 32-bit x86 too, where int64_t members
   friend DEM_FIXED_INLINE constexpr bool operator!=(Fixed a, Fixed b) { return !(a == b); }
   friend DEM_FIXED_INLINE constexpr bool operator<(Fixed a, Fixed b) { return a.v_ < b.v_ && !a.is_poison(); }
   friend DEM_FIXED_INLINE constexpr bool operator>(Fixed a, Fixed b) { return b < a; }
-  friend DEM_FIXED_INLINE constexpr bool operator<=(Fixed a, Fixed b) { return a.v_ <= b.v_ && !a.is_poison() && !b.is_poison(); }
+  // b poison: a <= b only for a poison too, so one test suffices.
+  friend DEM_FIXED_INLINE constexpr bool operator<=(Fixed a, Fixed b) { return a.v_ <= b.v_ && !a.is_poison(); }
   friend DEM_FIXED_INLINE constexpr bool operator>=(Fixed a, Fixed b) { return b <= a; }
 
   DEM_FIXED_INLINE static constexpr Fixed abs(Fixed a) { return a.v_ < 0 ? -a : a; }  // poison stays poison
   // Exactly rounded square root; poison for negative arguments.
   static constexpr Fixed sqrt(Fixed a) {
     if (a.v_ < 0) return poison();  // poison is negative
-    const fixed_detail::u128 n = static_cast<fixed_detail::u128>(static_cast<uint64_t>(a.v_)) << fixed_detail::kFrac;
-    return from_raw(static_cast<int64_t>(fixed_detail::isqrt128_nearest(n)));
+    return from_raw(static_cast<int64_t>(fixed_detail::sqrt_scaled_nearest(static_cast<uint64_t>(a.v_))));
   }
 
  private:
+  static DEM_FIXED_INLINE constexpr bool either_poison(Fixed a, Fixed b) {
+#if defined(__x86_64__)
+    if (!__builtin_is_constant_evaluated()) return fixed_detail::either_poison_x86(a.v_, b.v_);
+#endif
+    return a.is_poison() || b.is_poison();
+  }
+
   int64_t v_;
 };
 
@@ -487,6 +618,7 @@ constexpr bool is_finite(Fixed v) { return !v.is_poison(); }
 constexpr bool is_finite(FixedWide v) { return !v.is_poison(); }
 
 #undef DEM_FIXED_INLINE
+#undef DEM_FIXED_X86_MUL
 
 }  // namespace dem
 #endif
