@@ -284,7 +284,10 @@ void pair_scatter_j(World<R>& w, const PairOuts<R>& out, PassCounts<R>* pc) {
   const uint8_t* flags = w.pair_flags[w.cur];
   Vec3<R>* f = w.acc;
   R plastic = R(0);
-  for (uint32_t k = 0, np = w.np; k < np; ++k) {
+  const uint32_t np = w.np;
+  constexpr uint32_t kAhead = 16;  // the j are scattered: fetch their accumulators ahead
+  for (uint32_t k = 0; k < np; ++k) {
+    if (k + kAhead < np) __builtin_prefetch(&f[pairs[k + kAhead].j], 1);
     const uint8_t fl = flags[k];
     if (!fl) continue;
     const PairOut<R>& o = out.f[k];

@@ -24,9 +24,13 @@ StepThreads::~StepThreads() {
   for (std::thread& t : workers_) t.join();
 }
 
-dem_status StepThreads::step(dem_world* w, uint32_t n, uint32_t* out_done) {
+void StepThreads::reserve(const dem_world* w) {
   const size_t need = dem_step_scratch_bytes(w);
   if (scratch_.size() * sizeof(uint64_t) < need) scratch_.assign((need + 7) / 8, 0);
+}
+
+dem_status StepThreads::step(dem_world* w, uint32_t n, uint32_t* out_done) {
+  reserve(w);
   return dem_step_parallel(w, n, out_done, &ex_, scratch_.data(), scratch_.size() * sizeof(uint64_t));
 }
 

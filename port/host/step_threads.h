@@ -27,6 +27,8 @@ class StepThreads {
 
   // dem_step_parallel with this pool and a scratch sized for w (grown on demand).
   dem_status step(dem_world* w, uint32_t n, uint32_t* out_done);
+  // Sizes (and touches) the scratch for w now, outside a timed loop.
+  void reserve(const dem_world* w);
 
  private:
   static void run(dem_chunk_fn* fn, void* task, uint32_t n_chunks, void* user);

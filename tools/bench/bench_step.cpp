@@ -104,7 +104,10 @@ void bm_step(benchmark::State& state, CaseDef def, uint32_t k, unsigned threads 
   const double n = s0.n_discs;
   uint64_t steps = 0;
   std::unique_ptr<StepThreads> pool;
-  if (threads) pool.reset(new StepThreads(threads));
+  if (threads) {
+    pool.reset(new StepThreads(threads));
+    pool->reserve(w);  // the scratch's allocation outside the timing
+  }
   for (auto _ : state) {
     uint32_t done = 0;
     dem_status st = pool ? pool->step(w, k, &done) : dem_step(w, k, &done);
