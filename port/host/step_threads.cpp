@@ -18,7 +18,7 @@ StepThreads::~StepThreads() {
   {
     std::lock_guard<std::mutex> lock(m_);
     stop_ = true;
-    claim_.fetch_add(uint64_t(1) << 32, std::memory_order_release);
+    claim_.store((((claim_.load() >> 32) + 1) << 32) | kClosed, std::memory_order_seq_cst);
   }
   wake_.notify_all();
   for (std::thread& t : workers_) t.join();
@@ -70,6 +70,9 @@ void StepThreads::run(dem_chunk_fn* fn, void* task, uint32_t n_chunks, void* use
   for (unsigned spin = 0; p.done_.load(std::memory_order_acquire) < n_chunks; ++spin) {
     if (spin > 64) std::this_thread::yield();
   }
+  // Closed: a thread that read this stage's claim with a chunk left (and then lost it)
+  // must not pair it with the next job's count while the fields are rewritten.
+  p.claim_.store((stage << 32) | kClosed, std::memory_order_seq_cst);
 }
 
 void StepThreads::work() {

@@ -43,11 +43,13 @@ class StepThreads {
   // The job of the current stage. claim_ holds (stage << 32 | next chunk): a thread takes
   // chunk c by moving it from (s, c) to (s, c + 1), which fails once a later stage is
   // published, so a thread that comes late never runs another stage's chunk and no
-  // stage waits for a thread that takes none.
+  // stage waits for a thread that takes none. Between stages claim_ is (s, kClosed), so
+  // while the next job's fields are written no chunk index can pass the test c < n.
   std::atomic<dem_chunk_fn*> fn_{nullptr};
   std::atomic<void*> task_{nullptr};
   std::atomic<uint32_t> n_{0};
-  std::atomic<uint64_t> claim_{0};
+  static constexpr uint32_t kClosed = 0xffffffffu;
+  std::atomic<uint64_t> claim_{kClosed};
   std::atomic<uint32_t> done_{0};      // chunks finished in this stage
   std::atomic<uint32_t> sleepers_{0};  // workers waiting on wake_
   bool stop_ = false;                  // under m_
