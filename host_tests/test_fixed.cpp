@@ -284,7 +284,7 @@ TEST(FixedRounding, MultiplicationRunTimeEqualsConstantEvaluation) {
     const int64_t b = static_cast<int64_t>((g() >> 33) | 1) * ((g() & 1) ? 1 : -1);  // up to 2^31 raw (< 1.0)
     const int64_t q = (g() & 1) ? kMax - static_cast<int64_t>(g() % 4) : -kMax + static_cast<int64_t>(g() % 4) - 1;
     // a ~ q 2^32 / b: a b / 2^32 lands next to q (or beyond the range).
-    const i128 a0 = (static_cast<i128>(q) << 32) / b;
+    const i128 a0 = (static_cast<i128>(q) * (static_cast<i128>(1) << 32)) / b;  // q 2^32 (no shift of a negative)
     for (int d = -2; d <= 2; ++d) {
       const i128 a = a0 + d;
       if (a > kMax || a < -kMax) continue;
