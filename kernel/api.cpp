@@ -491,6 +491,24 @@ dem_status rsa_sizes_in(const dem_rsa_def& def, RsaSizes<R>* out, dem_refusal* w
   return DEM_OK;
 }
 
+// n steps of one_step(w) (dem_step's and dem_step_parallel's loop); *out_done the steps
+// taken.
+template <class W, class F>
+dem_status step_n(W& w, uint32_t n, uint32_t* out_done, F&& one_step) {
+  if (w.halted != DEM_OK) return w.halted;  // nothing done
+  uint32_t done = 0;
+  dem_status s = DEM_OK;
+  while (done < n) {
+    s = one_step(w);
+    // The step was taken; its result is not finite, or beyond a stability limit.
+    if (s == DEM_ERR_UNSTABLE || s == DEM_ERR_TIMESTEP) ++done;
+    if (s != DEM_OK) break;
+    ++done;
+  }
+  if (out_done) *out_done = done;
+  return s;
+}
+
 }  // namespace
 
 extern "C" {
@@ -832,20 +850,7 @@ uint32_t dem_world_warnings(const dem_world* h) {
 
 dem_status dem_step(dem_world* h, uint32_t n, uint32_t* out_done) {
   if (out_done) *out_done = 0;
-  return with_world(h, [&](auto& w) {
-    if (w.halted != DEM_OK) return w.halted;  // nothing done
-    uint32_t done = 0;
-    dem_status s = DEM_OK;
-    while (done < n) {
-      s = world_step(w);
-      // The step was taken; its result is not finite, or beyond a stability limit.
-      if (s == DEM_ERR_UNSTABLE || s == DEM_ERR_TIMESTEP) ++done;
-      if (s != DEM_OK) break;
-      ++done;
-    }
-    if (out_done) *out_done = done;
-    return s;
-  });
+  return with_world(h, [&](auto& w) { return step_n(w, n, out_done, [](auto& x) { return world_step(x); }); });
 }
 
 size_t dem_step_scratch_bytes(const dem_world* h) {
@@ -863,17 +868,7 @@ dem_status dem_step_parallel(dem_world* h, uint32_t n, uint32_t* out_done, const
     if (ex->threads == 0) return DEM_ERR_RANGE;
     if (DEM_TINY) return DEM_ERR_STATE;  // a build without the parallel step (world.h)
     if (scratch_bytes < step_scratch_bytes(w) || reinterpret_cast<uintptr_t>(scratch) % 8 != 0) return DEM_ERR_BUFFER;
-    if (w.halted != DEM_OK) return w.halted;  // nothing done
-    uint32_t done = 0;
-    dem_status s = DEM_OK;
-    while (done < n) {  // dem_step's loop
-      s = world_step_parallel(w, *ex, scratch);
-      if (s == DEM_ERR_UNSTABLE || s == DEM_ERR_TIMESTEP) ++done;
-      if (s != DEM_OK) break;
-      ++done;
-    }
-    if (out_done) *out_done = done;
-    return s;
+    return step_n(w, n, out_done, [&](auto& x) { return world_step_parallel(x, *ex, scratch); });
   });
 }
 

@@ -32,7 +32,7 @@ inline LaneAcc<L> lane_acc_zero() {
   return LaneAcc<L>{none, none};
 }
 
-// kDefer: each touching pair's force goes to out[k] (pair_scatter adds them later)
+// kDefer: each touching pair's force goes to out (pair_scatter_j and _i add them later)
 // instead of the accumulators; everything else (history, flags, counts) is the same.
 template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer = false>
 struct PairPass {
@@ -215,12 +215,15 @@ struct PairPass {
     }
   }
 
-  // Adds this pass's counts to *pc (a deferred pass's friction work is pair_scatter's).
+  // Adds this pass's counts to *pc (a deferred pass's friction work is pair_scatter_j's).
   void finish(PassCounts<R>* pc, bool deep, bool stiff) const {
-    pc->contacts += contacts;
-    pc->sliding += sliding;
-    pc->deep |= deep;
-    pc->stiff |= stiff;
+    PassCounts<R> mine;
+    pass_counts_zero(&mine);
+    mine.contacts = contacts;
+    mine.sliding = sliding;
+    mine.deep = deep;
+    mine.stiff = stiff;
+    pass_counts_merge(pc, mine);
     if constexpr (!kDefer) pc->plastic_dd = pc->plastic_dd + plastic;
   }
 };

@@ -20,6 +20,16 @@ struct PassCounts {
   R released_ke;             // kinetic energy of the glued discs released this step
 };
 
+// Adds the disc-disc counts and flags of a chunk's pass (p) to *pc: integer sums and ors,
+// so in any order. The friction work is summed apart, in list order.
+template <class R>
+inline void pass_counts_merge(PassCounts<R>* pc, const PassCounts<R>& p) {
+  pc->contacts += p.contacts;
+  pc->sliding += p.sliding;
+  pc->deep |= p.deep;
+  pc->stiff |= p.stiff;
+}
+
 // What a deferred pass (the parallel step's) leaves for touching pair k instead of
 // adding it to the accumulators: f[k], the force on j (gx, gy) and the torques on i and
 // j (32 bytes: the traffic of the deferral is most of its cost), and work[k], the

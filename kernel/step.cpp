@@ -115,7 +115,7 @@ uint32_t run_chunks(const Par<R>& par, uint32_t items, const F& f) {
 // ---- Step 2: forces -------------------------------------------------------------------
 
 // The disc-disc pass on the world's vector level (pair_pass.h).
-// Pairs [k0, k1); kDefer: their forces to out (pair_scatter adds them).
+// Pairs [k0, k1); kDefer: their forces to out (pair_scatter_j and _i add them).
 template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
 void pair_pass(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t k1, const PairOuts<R>* out) {
   if constexpr (Num<R>::kFloatingPoint) {
@@ -220,13 +220,7 @@ dem_status force_pass_t(World<R>& w, const Par<R>* par) {
       pass_counts_zero(p);
       pair_pass<R, kPeriodic, kLaw, kLever, kFriction, true>(w, p, b, e, &par->outs);
     });
-    for (uint32_t c = 0; c < chunks; ++c) {
-      const PassCounts<R>& p = par->parts[c].v.pc;
-      pc.contacts += p.contacts;
-      pc.sliding += p.sliding;
-      pc.deep |= p.deep;
-      pc.stiff |= p.stiff;
-    }
+    for (uint32_t c = 0; c < chunks; ++c) pass_counts_merge(&pc, par->parts[c].v.pc);
     pair_scatter_j(w, par->outs, &pc);
     run_chunks(*par, w.n, [&w, par](uint32_t, uint32_t b, uint32_t e) {  // chunks of discs i
       const PairIJ* pairs = w.pairs[w.cur];
