@@ -32,8 +32,10 @@ inline LaneAcc<L> lane_acc_zero() {
   return LaneAcc<L>{none, none};
 }
 
-// kDefer: each touching pair's force goes to out (pair_scatter_j and _i add them later)
-// instead of the accumulators; everything else (history, flags, counts) is the same.
+// kDefer: the owner-computes pass of one chunk of the parallel step (pass_counts.h): a
+// touching pair's force goes to a disc's accumulator unless the disc is dirty, and to
+// out when either disc is; the sliding pairs' work goes to out; everything else
+// (history, flags, counts) is the same.
 template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer = false>
 struct PairPass {
   LawConst<R> c;
@@ -44,14 +46,32 @@ struct PairPass {
   uint8_t* flags;
   const Body<R>* body;
   Vec3<R>* f;
+  PairOuts<R>* outp;
   PairOuts<R> out;
   R plastic;
-  uint32_t contacts, sliding;
+  uint32_t contacts, sliding, n_work, n_list;
 
-  PairPass(World<R>& w, const PairOuts<R>* deferred)
+  PairPass(World<R>& w, PairOuts<R>* deferred)
       : c(law_const<R>(w.p.disc, w.p.dt)), period(w.p.period), half(w.p.period * Num<R>::from_ratio(1, 2)),
         pairs(w.pairs[w.cur]), pfs(w.pair_fs[w.cur]), pdiss(w.pair_diss[w.cur]), flags(w.pair_flags[w.cur]),
-        body(w.body), f(w.acc), out(deferred ? *deferred : PairOuts<R>{nullptr, nullptr}), plastic(R(0)), contacts(0), sliding(0) {}
+        body(w.body), f(w.acc), outp(deferred), out(deferred ? *deferred : PairOuts<R>{nullptr, nullptr, nullptr, nullptr, 0, 0}),
+        plastic(R(0)), contacts(0), sliding(0), n_work(0), n_list(0) {}
+
+  // Whether disc i is dirty (kDefer only: the serial pass has none).
+  __attribute__((always_inline)) inline bool dirty(uint32_t i) const {
+    if constexpr (kDefer) return out.dirty[i] != 0;
+    return false;
+  }
+
+  // Touching pair k's force when one of its discs is dirty (kDefer only).
+  __attribute__((always_inline)) inline void keep(uint32_t k, bool di, bool dj, R gx, R gy, R ti, R tj) {
+    if constexpr (kDefer) {
+      if (__builtin_expect(di || dj, 0)) {
+        out.f[k] = PairOut<R>{gx, gy, ti, tj};
+        out.list[n_list++] = k;
+      }
+    }
+  }
 
   // Pair k is apart: its history is dropped (docs/model.md, eq 9).
   __attribute__((always_inline)) inline void apart(uint32_t k) {
@@ -67,7 +87,8 @@ struct PairPass {
     if (slide) {
       ++sliding;
       pdiss[k] = pdiss[k] + work;
-      plastic = plastic + work;
+      if constexpr (kDefer) out.work[n_work++] = work;
+      else plastic = plastic + work;
     }
   }
 
@@ -135,18 +156,19 @@ struct PairPass {
       const bool slide = st != 0;
       const R work = slide ? plastic_work<L, kFriction>(cl, o) : R(0);
       book(k, slide, work);
-      if constexpr (kDefer) {
-        out.f[k] = PairOut<R>{gx, gy, ti, tj};
-        if (slide) out.work[k] = work;
-        return;
-      }
       const uint32_t i = pk[0].i, j = pk[0].j;
-      f[i].x -= gx;
-      f[i].y -= gy;
-      f[i].z += ti;
-      f[j].x += gx;
-      f[j].y += gy;
-      f[j].z += tj;
+      const bool di = dirty(i), dj = dirty(j);
+      keep(k, di, dj, gx, gy, ti, tj);
+      if (!di) {
+        f[i].x -= gx;
+        f[i].y -= gy;
+        f[i].z += ti;
+      }
+      if (!dj) {
+        f[j].x += gx;
+        f[j].y += gy;
+        f[j].z += tj;
+      }
     } else {
 #if DEM_PAIR_SIMD
       const L work = plastic_work<L, kFriction>(cl, o);  // read for the sliding lanes only
@@ -176,16 +198,17 @@ struct PairPass {
     const bool slide = (st & (1 << l)) != 0;
     book(k + l, slide, work[l]);
     const v2d gl = g.template get<l>();
-    if constexpr (kDefer) {
-      out.f[k + l] = PairOut<R>{gl[0], gl[1], ti[l], tj[l]};
-      if (slide) out.work[k + l] = work[l];
-      return;
-    }
     const uint32_t i = pairs[k + l].i, j = pairs[k + l].j;
-    store2(&f[i].x, load2(&f[i].x) - gl);
-    f[i].z += ti[l];
-    store2(&f[j].x, load2(&f[j].x) + gl);
-    f[j].z += tj[l];
+    const bool di = dirty(i), dj = dirty(j);
+    keep(k + l, di, dj, gl[0], gl[1], ti[l], tj[l]);
+    if (!di) {
+      store2(&f[i].x, load2(&f[i].x) - gl);
+      f[i].z += ti[l];
+    }
+    if (!dj) {
+      store2(&f[j].x, load2(&f[j].x) + gl);
+      f[j].z += tj[l];
+    }
   }
 #endif
 
@@ -215,7 +238,8 @@ struct PairPass {
     }
   }
 
-  // Adds this pass's counts to *pc (a deferred pass's friction work is pair_scatter_j's).
+  // Adds this pass's counts to *pc (a deferred pass's friction work is pair_fixup's, its
+  // lists' lengths go to out).
   void finish(PassCounts<R>* pc, bool deep, bool stiff) const {
     PassCounts<R> mine;
     pass_counts_zero(&mine);
@@ -224,7 +248,12 @@ struct PairPass {
     mine.deep = deep;
     mine.stiff = stiff;
     pass_counts_merge(pc, mine);
-    if constexpr (!kDefer) pc->plastic_dd = pc->plastic_dd + plastic;
+    if constexpr (kDefer) {
+      outp->n_work = n_work;
+      outp->n_list = n_list;
+    } else {
+      pc->plastic_dd = pc->plastic_dd + plastic;
+    }
   }
 };
 
@@ -233,11 +262,11 @@ struct PairPass {
 // ahead (the i come in increasing order, the j are scattered; past about 1e4 discs, 96
 // bytes each, they no longer fit in a 1 MB L2). Measured: -12% per step at 1e5 discs,
 // neutral at 1e4; in a small world it only adds instructions, so it is a separate loop.
-// Pairs [k0, np) of the list (the whole list, or a chunk of the parallel step); out:
-// the deferred pass's PairOut array (kDefer), else null.
+// Pairs [k0, np) of the list (the whole list, or a chunk's segment in the parallel
+// step); out: the chunk's part (kDefer), else null.
 template <class L, class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kPrefetch, bool kDefer = false>
 __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t np,
-                                         const PairOuts<R>* out) {
+                                         PairOuts<R>* out) {
   PairPass<R, kPeriodic, kLaw, kLever, kFriction, kDefer> pp(w, out);
   constexpr uint32_t kN = Lanes<L>::kN;
   uint32_t k = k0;
@@ -274,48 +303,36 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
   pp.finish(pc, deep, stiff);
 }
 
-// The deferred pass's forces added to the discs in the fused pass's order, in two
-// sweeps. A disc m receives, in list order, first its pairs (k, m), k < m (all listed
-// before any pair (m, .): the list is sorted by (i, j)), then its pairs (m, j). So the
-// j sides of all pairs first (pair_scatter_j, in list order: serial), then the i sides
-// (pair_scatter_i, for pairs [k0, k1): chunks of consecutive i, in parallel) make every
-// disc's additions the fused pass's, on the same operands: the same bits. The friction
-// work is summed in list order too; pairs apart (flags 0) add nothing.
+// The owner-computes pass's leftovers (pass_counts.h), chunk by chunk, so in list order:
+// the forces of the pairs with a dirty disc, added to their dirty discs only (a clean
+// disc's share was added by its chunk), and the friction work of the sliding pairs.
+// Every dirty disc receives all its pairs here, in list order, after nothing: the serial
+// pass's additions in its order; the work's sum is the serial pass's too.
 template <class R>
-void pair_scatter_j(World<R>& w, const PairOuts<R>& out, PassCounts<R>* pc) {
+void pair_fixup(World<R>& w, const PairOuts<R>* outs, uint32_t chunks, PassCounts<R>* pc) {
   const PairIJ* pairs = w.pairs[w.cur];
-  const uint8_t* flags = w.pair_flags[w.cur];
   Vec3<R>* f = w.acc;
   R plastic = R(0);
-  const uint32_t np = w.np;
-  constexpr uint32_t kAhead = 16;  // the j are scattered: fetch their accumulators ahead
-  for (uint32_t k = 0; k < np; ++k) {
-    if (k + kAhead < np) __builtin_prefetch(&f[pairs[k + kAhead].j], 1);
-    const uint8_t fl = flags[k];
-    if (!fl) continue;
-    const PairOut<R>& o = out.f[k];
-    const uint32_t j = pairs[k].j;
-    f[j].x += o.gx;
-    f[j].y += o.gy;
-    f[j].z += o.tj;
-    if (fl & kSliding) plastic = plastic + out.work[k];
+  for (uint32_t c = 0; c < chunks; ++c) {
+    const PairOuts<R>& o = outs[c];
+    for (uint32_t m = 0; m < o.n_list; ++m) {
+      const uint32_t k = o.list[m];
+      const PairOut<R>& po = o.f[k];
+      const uint32_t i = pairs[k].i, j = pairs[k].j;
+      if (o.dirty[i]) {
+        f[i].x -= po.gx;
+        f[i].y -= po.gy;
+        f[i].z += po.ti;
+      }
+      if (o.dirty[j]) {
+        f[j].x += po.gx;
+        f[j].y += po.gy;
+        f[j].z += po.tj;
+      }
+    }
+    for (uint32_t m = 0; m < o.n_work; ++m) plastic = plastic + o.work[m];
   }
   pc->plastic_dd = pc->plastic_dd + plastic;
-}
-
-template <class R>
-void pair_scatter_i(World<R>& w, const PairOuts<R>& out, uint32_t k0, uint32_t k1) {
-  const PairIJ* pairs = w.pairs[w.cur];
-  const uint8_t* flags = w.pair_flags[w.cur];
-  Vec3<R>* f = w.acc;
-  for (uint32_t k = k0; k < k1; ++k) {
-    if (!flags[k]) continue;
-    const PairOut<R>& o = out.f[k];
-    const uint32_t i = pairs[k].i;
-    f[i].x -= o.gx;
-    f[i].y -= o.gy;
-    f[i].z += o.ti;
-  }
 }
 
 // The first pair of the list whose i is >= disc (np when none).

@@ -29,7 +29,7 @@
 namespace dem {
 
 template <bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
-void pair_pass_avx2(World<double>& w, PassCounts<double>* pc, uint32_t k0, uint32_t k1, const PairOuts<double>* out) {
+void pair_pass_avx2(World<double>& w, PassCounts<double>* pc, uint32_t k0, uint32_t k1, PairOuts<double>* out) {
   constexpr uint32_t kPrefetchDiscs = 8192;
   if (w.n >= kPrefetchDiscs) pair_loop<v4d, double, kPeriodic, kLaw, kLever, kFriction, true, kDefer>(w, pc, k0, k1, out);
   else pair_loop<v4d, double, kPeriodic, kLaw, kLever, kFriction, false, kDefer>(w, pc, k0, k1, out);
@@ -37,9 +37,9 @@ void pair_pass_avx2(World<double>& w, PassCounts<double>* pc, uint32_t k0, uint3
 
 #define DEM_AVX2_INSTANCE(P, L, V, F)                                                                              \
   template void pair_pass_avx2<P, L, V, F, false>(World<double>&, PassCounts<double>*, uint32_t, uint32_t,        \
-                                                  const PairOuts<double>*);                                                \
+                                                  PairOuts<double>*);                                                \
   template void pair_pass_avx2<P, L, V, F, true>(World<double>&, PassCounts<double>*, uint32_t, uint32_t,         \
-                                                 const PairOuts<double>*);
+                                                 PairOuts<double>*);
 #define DEM_AVX2_INSTANCES(F)          \
   DEM_AVX2_INSTANCE(false, 0, 0, F)    \
   DEM_AVX2_INSTANCE(false, 0, 1, F)    \

@@ -12,9 +12,9 @@
 namespace dem {
 
 #if DEM_PAIR_AVX2
-// Pairs [k0, k1) of the list; kDefer: their forces to out (pair_pass.h's PairOut).
+// Pairs [k0, k1) of the list; kDefer: one chunk of the owner-computes pass (pass_counts.h).
 template <bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
-void pair_pass_avx2(World<double>& w, PassCounts<double>* pc, uint32_t k0, uint32_t k1, const PairOuts<double>* out);
+void pair_pass_avx2(World<double>& w, PassCounts<double>* pc, uint32_t k0, uint32_t k1, PairOuts<double>* out);
 #endif
 
 }  // namespace dem

@@ -21,7 +21,7 @@ struct PassCounts {
 };
 
 // Adds the disc-disc counts and flags of a chunk's pass (p) to *pc: integer sums and ors,
-// so in any order. The friction work is summed apart, in list order.
+// so in any order. The friction work is summed apart, in list order (pair_fixup).
 template <class R>
 inline void pass_counts_merge(PassCounts<R>* pc, const PassCounts<R>& p) {
   pc->contacts += p.contacts;
@@ -30,20 +30,31 @@ inline void pass_counts_merge(PassCounts<R>* pc, const PassCounts<R>& p) {
   pc->stiff |= p.stiff;
 }
 
-// What a deferred pass (the parallel step's) leaves for touching pair k instead of
-// adding it to the accumulators: f[k], the force on j (gx, gy) and the torques on i and
-// j (32 bytes: the traffic of the deferral is most of its cost), and work[k], the
-// friction work, written and read only when the pair slides. pair_scatter_j and
-// pair_scatter_i (pair_pass.h) add them in the fused pass's order.
+// The parallel step's disc-disc pass is owner-computes: the discs are cut into chunks of
+// consecutive indices, and a chunk runs the law on the pairs (i, j) of its discs i (a
+// segment of the list, which is sorted by (i, j), i < j) and adds their forces to the
+// accumulators at once, in list order, as the serial pass does. A disc is dirty when a
+// pair of another chunk touches it (its j lies in a later chunk than its i). A dirty
+// disc's forces cannot be added by any chunk in order, so every pair with a dirty disc
+// leaves its force in f[k] and its index in its chunk's list, and pair_fixup (pair_pass.h)
+// adds them to the dirty discs afterwards, in list order: every disc receives the serial
+// pass's additions in the serial pass's order. The friction work of the sliding pairs is
+// summed in list order the same way. PairOut is the force on j (gx, gy) and the torques
+// on i and j.
 template <class R>
 struct PairOut {
   R gx, gy, ti, tj;
 };
 
+// One chunk's part of the pass: f is the whole list's (indexed by pair), work and list
+// the chunk's own, filled from their start (n_work and n_list, set by the pass).
 template <class R>
 struct PairOuts {
   PairOut<R>* f;
-  R* work;
+  R* work;               // the sliding pairs' friction work, in list order
+  uint32_t* list;        // the touching pairs with a dirty disc, in list order
+  const uint8_t* dirty;  // per disc, 1 when dirty
+  uint32_t n_work, n_list;
 };
 
 template <class R>

@@ -73,14 +73,54 @@ union ChunkPart {  // one cache line per chunk: no false sharing between threads
 };
 static_assert(sizeof(ChunkPart<double>) == 64 && sizeof(ChunkPart<Fixed>) == 64, "a chunk's results per cache line");
 
+// A chunk of discs [d0, d1) in the owner-computes pair pass (pass_counts.h): its segment
+// of the list [k0, k1), and its part of the pass (its work and list from k0 on, since a
+// segment has at most k1 - k0 of either). Before the pass, list holds the n_cross discs
+// j of its pairs that lie in later chunks.
+template <class R>
+union PairChunk {
+  struct {
+    PairOuts<R> out;
+    uint32_t k0, k1, n_cross;
+  } v;
+  unsigned char line[64];
+};
+static_assert(sizeof(PairChunk<double>) == 64 && sizeof(PairChunk<Fixed>) == 64, "a chunk's part per cache line");
+
 template <class R>
 struct Par {
   const dem_executor* ex;
   uint32_t min_items;
-  ChunkPart<R>* parts;  // kMaxChunks
-  R* terms;             // 2 per disc (integrate.h)
-  PairOuts<R> outs;     // 1 per near pair (pass_counts.h)
+  ChunkPart<R>* parts;   // kMaxChunks
+  PairChunk<R>* pairc;   // kMaxChunks
+  uint32_t pair_chunks;  // the chunks of discs the kick and drift cut (pair_cross)
+  R* terms;              // 2 per disc (integrate.h)
+  PairOut<R>* f;         // 1 per near pair
+  R* work;               // 1 per near pair
+  uint32_t* list;        // 1 per near pair
+  uint8_t* dirty;        // 1 per disc
 };
+
+// Chunk c of discs [d0, d1), run with the kick and drift (the list is not rebuilt before
+// the pair pass): its segment of the list, its discs clean, and the discs j beyond d1 of
+// its pairs, which the serial code then marks dirty (pass_counts.h).
+template <class R>
+void pair_cross(const World<R>& w, const Par<R>* par, uint32_t c, uint32_t d0, uint32_t d1) {
+  const PairIJ* pairs = w.pairs[w.cur];
+  PairChunk<R>& pk = par->pairc[c];
+  const uint32_t k0 = first_pair_of(pairs, w.np, d0), k1 = first_pair_of(pairs, w.np, d1);
+  for (uint32_t i = d0; i < d1; ++i) par->dirty[i] = 0;
+  uint32_t* cross = par->list + k0;
+  uint32_t n = 0;
+  for (uint32_t k = k0; k < k1; ++k) {
+    const uint32_t j = pairs[k].j;
+    if (j >= d1) cross[n++] = j;
+  }
+  pk.v.out = PairOuts<R>{par->f, par->work + k0, par->list + k0, par->dirty, 0, 0};
+  pk.v.k0 = k0;
+  pk.v.k1 = k1;
+  pk.v.n_cross = n;
+}
 
 template <class F>
 struct ChunkTask {
@@ -115,9 +155,9 @@ uint32_t run_chunks(const Par<R>& par, uint32_t items, const F& f) {
 // ---- Step 2: forces -------------------------------------------------------------------
 
 // The disc-disc pass on the world's vector level (pair_pass.h).
-// Pairs [k0, k1); kDefer: their forces to out (pair_scatter_j and _i add them).
+// Pairs [k0, k1); kDefer: one chunk of the owner-computes pass (out: its part).
 template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
-void pair_pass(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t k1, const PairOuts<R>* out) {
+void pair_pass(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t k1, PairOuts<R>* out) {
   if constexpr (Num<R>::kFloatingPoint) {
 #if DEM_PAIR_AVX2
     if (w.simd == kSimdAvx2) {
@@ -214,18 +254,25 @@ dem_status force_pass_t(World<R>& w, const Par<R>* par) {
     pair_pass<R, kPeriodic, kLaw, kLever, kFriction, false>(w, &pc, 0, w.np, nullptr);
   }
 #if !DEM_TINY
-  else {  // the law in chunks of pairs, then their forces added in list order
-    const uint32_t chunks = run_chunks(*par, w.np, [&w, par](uint32_t c, uint32_t b, uint32_t e) {
+  else {  // owner-computes in the kick and drift's chunks of discs (pass_counts.h)
+    const uint32_t chunks = par->pair_chunks;
+    for (uint32_t c = 0; c < chunks; ++c) {
+      const PairChunk<R>& pk = par->pairc[c];
+      for (uint32_t m = 0; m < pk.v.n_cross; ++m) par->dirty[pk.v.out.list[m]] = 1;
+    }
+    const uint32_t again = run_chunks(*par, w.n, [&w, par](uint32_t c, uint32_t, uint32_t) {
+      PairChunk<R>& pk = par->pairc[c];
       PassCounts<R>* p = &par->parts[c].v.pc;
       pass_counts_zero(p);
-      pair_pass<R, kPeriodic, kLaw, kLever, kFriction, true>(w, p, b, e, &par->outs);
+      pair_pass<R, kPeriodic, kLaw, kLever, kFriction, true>(w, p, pk.v.k0, pk.v.k1, &pk.v.out);
     });
-    for (uint32_t c = 0; c < chunks; ++c) pass_counts_merge(&pc, par->parts[c].v.pc);
-    pair_scatter_j(w, par->outs, &pc);
-    run_chunks(*par, w.n, [&w, par](uint32_t, uint32_t b, uint32_t e) {  // chunks of discs i
-      const PairIJ* pairs = w.pairs[w.cur];
-      pair_scatter_i(w, par->outs, first_pair_of(pairs, w.np, b), first_pair_of(pairs, w.np, e));
-    });
+    (void)again;  // the same cut of the same discs: chunks
+    PairOuts<R> outs[kMaxChunks];
+    for (uint32_t c = 0; c < chunks; ++c) {
+      pass_counts_merge(&pc, par->parts[c].v.pc);
+      outs[c] = par->pairc[c].v.out;
+    }
+    pair_fixup(w, outs, chunks, &pc);
   }
 #endif
   wall_pass<R, kPeriodic, kLaw, kLever>(w, &pc);
@@ -323,7 +370,7 @@ bool walls_moved(const World<R>& w) {
 namespace {
 
 template <class R>
-dem_status world_step_t(World<R>& w, const Par<R>* par) {
+dem_status world_step_t(World<R>& w, Par<R>* par) {
   if (w.halted != DEM_OK) return w.halted;
   // The list holds every pair closer than r_i + r_j + skin at the rebuild; it stays
   // complete while no disc has moved half the skin (travel bounds every disc's
@@ -339,9 +386,10 @@ dem_status world_step_t(World<R>& w, const Par<R>* par) {
   if (!par) {
     integrate_range<R>(w, 0, w.n, nullptr, &lin, &rot);
   } else {  // the kick and drift in chunks of discs, their viscous terms summed in disc order
-    run_chunks(*par, w.n, [&w, par](uint32_t, uint32_t b, uint32_t e) {
+    par->pair_chunks = run_chunks(*par, w.n, [&w, par](uint32_t c, uint32_t b, uint32_t e) {
       R l, r;
       integrate_range(w, b, e, par->terms, &l, &r);
+      pair_cross(w, par, c, b, e);
     });
     integrate_sum(par->terms, w.n, &lin, &rot);
   }
@@ -361,14 +409,24 @@ dem_status world_step_t(World<R>& w, const Par<R>* par) {
   return DEM_OK;
 }
 
-// The scratch of the parallel step: the chunks' results, the discs' terms, the pairs'
-// forces, each 64-aligned from a 64-aligned start.
+// The scratch of the parallel step, each part 64-aligned from a 64-aligned start: the
+// chunks' results and pair parts, the discs' terms, the pairs' forces, work and list,
+// the discs' dirty flags.
+struct ParLayout {
+  uint64_t pairc, terms, f, work, list, dirty, bytes;
+};
+
 template <class R>
-uint64_t par_layout(const World<R>& w, uint64_t* terms_at, uint64_t* outs_at, uint64_t* work_at) {
-  *terms_at = round64(uint64_t(kMaxChunks) * sizeof(ChunkPart<R>));
-  *outs_at = round64(*terms_at + uint64_t(w.cap.discs) * 2 * sizeof(R));
-  *work_at = round64(*outs_at + uint64_t(w.cap.pairs) * sizeof(PairOut<R>));
-  return round64(*work_at + uint64_t(w.cap.pairs) * sizeof(R)) + 64;  // + 64: the alignment
+ParLayout par_layout(const World<R>& w) {
+  ParLayout l;
+  l.pairc = round64(uint64_t(kMaxChunks) * sizeof(ChunkPart<R>));
+  l.terms = round64(l.pairc + uint64_t(kMaxChunks) * sizeof(PairChunk<R>));
+  l.f = round64(l.terms + uint64_t(w.cap.discs) * 2 * sizeof(R));
+  l.work = round64(l.f + uint64_t(w.cap.pairs) * sizeof(PairOut<R>));
+  l.list = round64(l.work + uint64_t(w.cap.pairs) * sizeof(R));
+  l.dirty = round64(l.list + uint64_t(w.cap.pairs) * sizeof(uint32_t));
+  l.bytes = round64(l.dirty + w.cap.discs) + 64;  // + 64: the alignment
+  return l;
 }
 
 }  // namespace
@@ -380,8 +438,7 @@ dem_status world_step(World<R>& w) {
 
 template <class R>
 uint64_t step_scratch_bytes(const World<R>& w) {
-  uint64_t t, o, k;
-  return par_layout(w, &t, &o, &k);
+  return par_layout(w).bytes;
 }
 
 template <class R>
@@ -391,17 +448,20 @@ dem_status world_step_parallel(World<R>& w, const dem_executor& ex, void* scratc
   (void)scratch;
   return w.halted != DEM_OK ? w.halted : DEM_ERR_STATE;
 #else
-  uint64_t terms_at, outs_at, work_at;
-  par_layout(w, &terms_at, &outs_at, &work_at);
+  const ParLayout l = par_layout(w);
   unsigned char* base = static_cast<unsigned char*>(scratch);
   base += (64 - reinterpret_cast<uintptr_t>(base) % 64) % 64;
   Par<R> par;
   par.ex = &ex;
   par.min_items = ex.min_items ? ex.min_items : kMinChunkItems;
   par.parts = reinterpret_cast<ChunkPart<R>*>(base);
-  par.terms = reinterpret_cast<R*>(base + terms_at);
-  par.outs.f = reinterpret_cast<PairOut<R>*>(base + outs_at);
-  par.outs.work = reinterpret_cast<R*>(base + work_at);
+  par.pairc = reinterpret_cast<PairChunk<R>*>(base + l.pairc);
+  par.pair_chunks = 0;
+  par.terms = reinterpret_cast<R*>(base + l.terms);
+  par.f = reinterpret_cast<PairOut<R>*>(base + l.f);
+  par.work = reinterpret_cast<R*>(base + l.work);
+  par.list = reinterpret_cast<uint32_t*>(base + l.list);
+  par.dirty = base + l.dirty;
   return world_step_t<R>(w, &par);
 #endif
 }
