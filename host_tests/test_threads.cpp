@@ -3,9 +3,10 @@
 // chunking: the paper's case, a periodic lattice of 1e4 discs under shear, polydisperse
 // Hertz discs with the contact lever, glued belts, every friction law, fixed point,
 // every vector level; the same halt (DEM_ERR_TIMESTEP); and refuses bad arguments
-// without stepping.
+// without stepping; the host pool runs every chunk once.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -273,3 +274,25 @@ TEST(Threads, RefusesBadArgumentsWithoutStepping) {
 }
 
 }  // namespace
+
+// The pool itself: every chunk of a run exactly once, for counts below, at and beyond a
+// stage's 32 (a run of more is several stages), and none for zero; the results land
+// whichever thread took a chunk (its own share first, then the others').
+TEST(Threads, PoolRunsEveryChunkOnce) {
+  struct Task {
+    std::atomic<uint32_t> hits[100];
+  };
+  for (unsigned t : {1u, 2u, 3u}) {
+    StepThreads pool(t);
+    const dem_executor* ex = pool.executor();
+    for (uint32_t n : {0u, 1u, 2u, 7u, 31u, 32u, 33u, 64u, 100u}) {
+      for (int round = 0; round < 20; ++round) {
+        Task task;
+        for (auto& h : task.hits) h.store(0);
+        ex->run([](void* p, uint32_t c) { static_cast<Task*>(p)->hits[c].fetch_add(1); }, &task, n, ex->user);
+        for (uint32_t c = 0; c < 100; ++c)
+          ASSERT_EQ(task.hits[c].load(), c < n ? 1u : 0u) << "threads " << t << ", " << n << " chunks, chunk " << c;
+      }
+    }
+  }
+}

@@ -1,8 +1,9 @@
-// step_threads.cpp - StepThreads: a stage is published in claim_ (its number and the
-// next chunk); every thread takes chunks by compare-and-swap until none is left; the
-// caller returns when all of the stage's chunks are done. A worker that is late (this
-// machine's other core busy) costs nothing: a stage needs no thread but the caller.
-// Workers spin a little between stages (a step's serial parts are short), then sleep.
+// step_threads.cpp - StepThreads: a stage is published in claim_ (its number and a bit per
+// chunk taken); every thread takes chunks by compare-and-swap, its own share first, until
+// none is left; the caller returns when all of the stage's chunks are done. A worker that
+// is late (this machine's other core busy) costs nothing: a stage needs no thread but the
+// caller. Workers spin a little between stages (a step's serial parts are short), then
+// sleep.
 #include "step_threads.h"
 
 StepThreads::StepThreads(unsigned threads, uint32_t min_items) {
@@ -11,14 +12,14 @@ StepThreads::StepThreads(unsigned threads, uint32_t min_items) {
   ex_.user = this;
   ex_.threads = threads;
   ex_.min_items = min_items;
-  for (unsigned t = 1; t < threads; ++t) workers_.emplace_back([this] { work(); });
+  for (unsigned t = 1; t < threads; ++t) workers_.emplace_back([this, t] { work(t); });
 }
 
 StepThreads::~StepThreads() {
   {
     std::lock_guard<std::mutex> lock(m_);
     stop_ = true;
-    claim_.store((((claim_.load() >> 32) + 1) << 32) | kClosed, std::memory_order_seq_cst);
+    claim_.store((((claim_.load() >> 32) + 1) << 32) | kAllTaken, std::memory_order_seq_cst);
   }
   wake_.notify_all();
   for (std::thread& t : workers_) t.join();
@@ -34,48 +35,67 @@ dem_status StepThreads::step(dem_world* w, uint32_t n, uint32_t* out_done) {
   return dem_step_parallel(w, n, out_done, &ex_, scratch_.data(), scratch_.size() * sizeof(uint64_t));
 }
 
-// Takes and runs the chunks of the stage published in claim_ until none is left.
-void StepThreads::drain() {
+// Takes and runs the chunks of the stage published in claim_ until none is left: thread
+// t's share [n t / T, n (t + 1) / T) first, in order, then the others' from the last.
+void StepThreads::drain(unsigned t) {
   uint64_t s = claim_.load(std::memory_order_acquire);
   for (;;) {
-    // The job's fields are the stage's of s while its chunk (uint32_t)s is unclaimed: the
-    // stage cannot end, and the next be written, before that chunk is done.
+    const uint32_t taken = static_cast<uint32_t>(s);
+    if (taken == kAllTaken) return;
+    // The job's fields are the stage's of s while one of its chunks is untaken: the stage
+    // cannot end, and the next be written, before that chunk is done.
     dem_chunk_fn* fn = fn_.load(std::memory_order_relaxed);
     void* task = task_.load(std::memory_order_relaxed);
+    const uint32_t base = base_.load(std::memory_order_relaxed);
     const uint32_t n = n_.load(std::memory_order_relaxed);
-    const uint32_t c = static_cast<uint32_t>(s);
-    if (c >= n) return;
-    if (!claim_.compare_exchange_weak(s, s + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
-    fn(task, c);
+    const unsigned threads = ex_.threads;
+    const uint32_t own0 = static_cast<uint32_t>(uint64_t(n) * t / threads);
+    const uint32_t own1 = static_cast<uint32_t>(uint64_t(n) * (t + 1) / threads);
+    const uint32_t own = (own1 > own0 ? ((own1 - own0 == 32 ? kAllTaken : (1u << (own1 - own0)) - 1) << own0) : 0);
+    const uint32_t free_own = ~taken & own, free_any = ~taken;
+    const uint32_t c = free_own ? static_cast<uint32_t>(__builtin_ctz(free_own))
+                                : 31u - static_cast<uint32_t>(__builtin_clz(free_any));
+    if (!claim_.compare_exchange_weak(s, s | (uint64_t(1) << c), std::memory_order_acq_rel, std::memory_order_acquire))
+      continue;
+    fn(task, base + c);
     done_.fetch_add(1, std::memory_order_release);
     s = claim_.load(std::memory_order_acquire);
   }
 }
 
-void StepThreads::run(dem_chunk_fn* fn, void* task, uint32_t n_chunks, void* user) {
-  StepThreads& p = *static_cast<StepThreads*>(user);
-  p.fn_.store(fn, std::memory_order_relaxed);
-  p.task_.store(task, std::memory_order_relaxed);
-  p.n_.store(n_chunks, std::memory_order_relaxed);
-  p.done_.store(0, std::memory_order_relaxed);
-  const uint64_t stage = (p.claim_.load(std::memory_order_relaxed) >> 32) + 1;
+void StepThreads::run_stage(dem_chunk_fn* fn, void* task, uint32_t base, uint32_t n) {
+  fn_.store(fn, std::memory_order_relaxed);
+  task_.store(task, std::memory_order_relaxed);
+  base_.store(base, std::memory_order_relaxed);
+  n_.store(n, std::memory_order_relaxed);
+  done_.store(0, std::memory_order_relaxed);
+  const uint64_t stage = (claim_.load(std::memory_order_relaxed) >> 32) + 1;
+  const uint32_t untaken = n == kStageChunks ? 0 : kAllTaken << n;  // bits beyond n: taken
   // Publishes the fields above. Sequentially consistent with the sleepers count: either
   // a worker going to sleep sees this stage, or this sees the worker and wakes it.
-  p.claim_.store(stage << 32, std::memory_order_seq_cst);
-  if (p.sleepers_.load(std::memory_order_seq_cst) != 0) {
-    std::lock_guard<std::mutex> lock(p.m_);
-    p.wake_.notify_all();
+  claim_.store(stage << 32 | untaken, std::memory_order_seq_cst);
+  if (sleepers_.load(std::memory_order_seq_cst) != 0) {
+    std::lock_guard<std::mutex> lock(m_);
+    wake_.notify_all();
   }
-  p.drain();
-  for (unsigned spin = 0; p.done_.load(std::memory_order_acquire) < n_chunks; ++spin) {
+  drain(0);
+  for (unsigned spin = 0; done_.load(std::memory_order_acquire) < n; ++spin) {
     if (spin > 64) std::this_thread::yield();
   }
   // Closed: a thread that read this stage's claim with a chunk left (and then lost it)
-  // must not pair it with the next job's count while the fields are rewritten.
-  p.claim_.store((stage << 32) | kClosed, std::memory_order_seq_cst);
+  // must not pair it with the next job's fields while they are rewritten.
+  claim_.store(stage << 32 | kAllTaken, std::memory_order_seq_cst);
 }
 
-void StepThreads::work() {
+void StepThreads::run(dem_chunk_fn* fn, void* task, uint32_t n_chunks, void* user) {
+  StepThreads& p = *static_cast<StepThreads*>(user);
+  for (uint32_t base = 0; base < n_chunks; base += kStageChunks) {
+    const uint32_t n = n_chunks - base < kStageChunks ? n_chunks - base : kStageChunks;
+    p.run_stage(fn, task, base, n);
+  }
+}
+
+void StepThreads::work(unsigned t) {
   uint64_t seen = claim_.load(std::memory_order_acquire) >> 32;
   for (;;) {
     uint64_t stage = claim_.load(std::memory_order_acquire) >> 32;
@@ -95,6 +115,6 @@ void StepThreads::work() {
       if (stop_) return;
     }
     seen = stage;
-    drain();
+    drain(t);
   }
 }

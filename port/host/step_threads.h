@@ -32,24 +32,31 @@ class StepThreads {
 
  private:
   static void run(dem_chunk_fn* fn, void* task, uint32_t n_chunks, void* user);
-  void drain();
-  void work();
+  void run_stage(dem_chunk_fn* fn, void* task, uint32_t base, uint32_t n);
+  void drain(unsigned t);
+  void work(unsigned t);
 
   dem_executor ex_;
   std::vector<std::thread> workers_;
   std::vector<uint64_t> scratch_;  // 8-aligned
   std::mutex m_;
   std::condition_variable wake_;
-  // The job of the current stage. claim_ holds (stage << 32 | next chunk): a thread takes
-  // chunk c by moving it from (s, c) to (s, c + 1), which fails once a later stage is
-  // published, so a thread that comes late never runs another stage's chunk and no
-  // stage waits for a thread that takes none. Between stages claim_ is (s, kClosed), so
-  // while the next job's fields are written no chunk index can pass the test c < n.
+  // The job of the current stage: chunks [base_, base_ + n_) of the caller's run (a run
+  // of more than 32 chunks is several stages). claim_ holds (stage << 32 | taken), one bit
+  // per chunk of the stage: a thread takes chunk c by setting its bit, which fails once
+  // a later stage is published, so a thread that comes late never runs another stage's
+  // chunk and no stage waits for a thread that takes none. Between stages every bit is
+  // set, so while the next job's fields are written no chunk can be taken.
+  // Affinity: thread t (the caller is 0) takes its own share of the chunks first, the
+  // same discs every stage (the kernel cuts every stage of a step alike), so each core
+  // keeps its discs in its cache; then it takes what is left of the others'.
   std::atomic<dem_chunk_fn*> fn_{nullptr};
   std::atomic<void*> task_{nullptr};
+  std::atomic<uint32_t> base_{0};
   std::atomic<uint32_t> n_{0};
-  static constexpr uint32_t kClosed = 0xffffffffu;
-  std::atomic<uint64_t> claim_{kClosed};
+  static constexpr uint32_t kStageChunks = 32;
+  static constexpr uint32_t kAllTaken = 0xffffffffu;
+  std::atomic<uint64_t> claim_{kAllTaken};
   std::atomic<uint32_t> done_{0};      // chunks finished in this stage
   std::atomic<uint32_t> sleepers_{0};  // workers waiting on wake_
   bool stop_ = false;                  // under m_

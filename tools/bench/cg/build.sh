@@ -1,6 +1,8 @@
 #!/bin/sh
-# build.sh BUILD_DIR: tools/bench/cg/cg_step against BUILD_DIR/libdem.a -> BUILD_DIR/cg_step
+# build.sh BUILD_DIR: tools/bench/cg/cg_step against BUILD_DIR/libdem.a (and the host's thread
+# pool, port/host/step_threads.cpp) -> BUILD_DIR/cg_step
 set -e
 B=${1:-build}
 cd "$(dirname "$0")/../../.."
-g++ -std=c++17 -O2 -ffp-contract=off -Ikernel/include -Ikernel tools/bench/cg/cg_step.cpp tools/bench/bench_prep.cpp "$B/libdem.a" -o "$B/cg_step"
+g++ -std=c++17 -O2 -ffp-contract=off -Ikernel/include -Ikernel -Iport/host tools/bench/cg/cg_step.cpp tools/bench/bench_prep.cpp \
+  port/host/step_threads.cpp "$B/libdem.a" -pthread -o "$B/cg_step"

@@ -1,35 +1,58 @@
 // cg_step.cpp - instruction counts (callgrind) and min-of-N timings of dem_step on the
 // benchmark packings, outside Google Benchmark (tools/bench/cg/README.md).
-//   cg_step prep DIR [1e5]        prepare the cases (bench_prep), save DIR/<case>.snap
+//   cg_step prep DIR [1e5|1e6]    prepare the cases (bench_prep), save DIR/<case>.snap
 //   cg_step run SNAP N            load, N steps in run_steps(), print the state hash
 //                                 (callgrind: --toggle-collect=run_steps)
 //   cg_step time SNAP N REPS      load, REPS times: copy, time N steps; min ns/step
+//   cg_step threads SNAP N REPS T...  the same, alternating dem_step (T = 0) and
+//                                 dem_step_parallel on T threads within each round; min
+//                                 ns/step per T, and whether every T gave one hash
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "../bench_prep.h"
 #include "dem.h"
+#include "step_threads.h"
 
 using dem_bench::CaseDef;
 using dem_bench::Route;
 
-static dem_world_storage g_mem, g_base;
+// Worlds of a snapshot's capacities (the 1e6 lattice's exceed dem_world_storage): g_base
+// the loaded one, g_mem its copy for each timed run.
+static size_t g_bytes;
+static void* g_mem;
+static void* g_base;
 
-__attribute__((noinline)) uint64_t run_steps(dem_world* w, uint32_t n) {
+static void* world_buffer(size_t bytes) {
+  void* p = std::aligned_alloc(64, (bytes + 63) / 64 * 64);
+  if (!p) { std::fprintf(stderr, "out of memory\n"); std::exit(1); }
+  return p;
+}
+
+// The copy of the loaded world in g_mem (a world's bytes are position independent).
+static dem_world* copy_base(const dem_world* w0) {
+  std::memcpy(g_mem, g_base, g_bytes);
+  return reinterpret_cast<dem_world*>(static_cast<char*>(g_mem) + (reinterpret_cast<const char*>(w0) - static_cast<char*>(g_base)));
+}
+
+__attribute__((noinline)) uint64_t run_steps(dem_world* w, uint32_t n, StepThreads* pool = nullptr) {
   uint64_t h = 0;
   for (uint32_t k = 0; k < n; ++k) {
-    if (dem_step(w, 1, nullptr) != DEM_OK) { std::fprintf(stderr, "step failed\n"); std::exit(1); }
+    const dem_status st = pool ? pool->step(w, 1, nullptr) : dem_step(w, 1, nullptr);
+    if (st != DEM_OK) { std::fprintf(stderr, "step failed\n"); std::exit(1); }
   }
   dem_state_hash(w, &h);
   return h;
 }
 
-static dem_world* load(const char* path, void* mem) {
+// Loads SNAP into g_base (and sizes g_mem alike).
+static dem_world* load(const char* path) {
   FILE* f = std::fopen(path, "rb");
   if (!f) { std::perror(path); std::exit(1); }
   std::vector<char> buf;
@@ -37,8 +60,16 @@ static dem_world* load(const char* path, void* mem) {
   size_t got;
   while ((got = std::fread(tmp, 1, sizeof tmp, f)) > 0) buf.insert(buf.end(), tmp, tmp + got);
   std::fclose(f);
+  dem_capacities saved{}, needed{};
+  if (dem_snapshot_capacities(buf.data(), buf.size(), &saved, &needed) != DEM_OK) {
+    std::fprintf(stderr, "%s: not a snapshot\n", path);
+    std::exit(1);
+  }
+  g_bytes = dem_world_bytes(&saved);
+  g_base = world_buffer(g_bytes);
+  g_mem = world_buffer(g_bytes);
   dem_world* w = nullptr;
-  if (dem_snapshot_load(mem, sizeof(dem_world_storage), buf.data(), buf.size(), &w) != DEM_OK) {
+  if (dem_snapshot_load_caps(g_base, g_bytes, &saved, buf.data(), buf.size(), &w) != DEM_OK) {
     std::fprintf(stderr, "load %s failed\n", path);
     std::exit(1);
   }
@@ -57,10 +88,15 @@ int main(int argc, char** argv) {
     cases[3].number = cases[4].number = DEM_NUMBER_FIXED;
     if (argc >= 4 && !std::strcmp(argv[3], "1e5"))  // only the 1e5 case (about a minute)
       cases = {{"periodic_1e5_tiled9", Route::kTiled, 100000, 1, 2.0, 1.0, 500, 9}};
+    if (argc >= 4 && !std::strcmp(argv[3], "1e6")) {  // only bench_step's 1e6 lattice
+      cases = {{"lattice_1e6", Route::kLattice, 1000000, 1, 0.0, 0.0, 20, 1}};
+      cases[0].max_discs = 1002000;
+    }
     for (const CaseDef& c : cases) {
       dem_bench::Prepared p(c);
       if (!p.error().empty()) { std::fprintf(stderr, "%s: %s\n", c.name.c_str(), p.error().c_str()); return 1; }
-      dem_world* w = p.copy_to(&g_mem);
+      void* mem = world_buffer(p.bytes());
+      dem_world* w = p.copy_to(mem);
       size_t sz = 0, wr = 0;
       dem_status st = dem_snapshot_size(w, &sz);
       std::vector<char> buf(sz);
@@ -72,26 +108,24 @@ int main(int argc, char** argv) {
       const bool ok = std::fwrite(buf.data(), 1, wr, f) == wr;
       if (std::fclose(f) != 0 || !ok) { std::fprintf(stderr, "%s: write failed\n", path.c_str()); return 1; }
       std::fprintf(stderr, "%s: %u discs -> %s\n", c.name.c_str(), p.info().n_discs, path.c_str());
+      std::free(mem);
     }
     return 0;
   }
   if (argc >= 4 && !std::strcmp(argv[1], "run")) {
-    dem_world* w = load(argv[2], &g_mem);
+    dem_world* w = load(argv[2]);
     const uint32_t n = static_cast<uint32_t>(std::atol(argv[3]));
     std::printf("%016" PRIx64 "\n", run_steps(w, n));
     return 0;
   }
   if (argc >= 5 && !std::strcmp(argv[1], "time")) {
-    dem_world* w0 = load(argv[2], &g_base);
-    (void)w0;
+    const dem_world* w0 = load(argv[2]);
     const uint32_t n = static_cast<uint32_t>(std::atol(argv[3]));
     const int reps = std::atoi(argv[4]);
     double best = 1e300;
     uint64_t h = 0;
     for (int r = 0; r < reps; ++r) {
-      std::memcpy(&g_mem, &g_base, sizeof g_mem);
-      dem_world* w = reinterpret_cast<dem_world*>(reinterpret_cast<char*>(&g_mem) +
-                                                  (reinterpret_cast<char*>(w0) - reinterpret_cast<char*>(&g_base)));
+      dem_world* w = copy_base(w0);
       const auto t0 = std::chrono::steady_clock::now();
       h = run_steps(w, n);
       const auto t1 = std::chrono::steady_clock::now();
@@ -100,6 +134,37 @@ int main(int argc, char** argv) {
     std::printf("%.1f ns/step  hash %016" PRIx64 "\n", best, h);
     return 0;
   }
-  std::fprintf(stderr, "usage: cg_step prep DIR | run SNAP N | time SNAP N REPS\n");
+  if (argc >= 6 && !std::strcmp(argv[1], "threads")) {
+    const dem_world* w0 = load(argv[2]);
+    const uint32_t n = static_cast<uint32_t>(std::atol(argv[3]));
+    const int reps = std::atoi(argv[4]);
+    std::vector<unsigned> ts;
+    for (int a = 5; a < argc; ++a) ts.push_back(static_cast<unsigned>(std::atoi(argv[a])));
+    std::vector<std::unique_ptr<StepThreads>> pools;
+    for (unsigned t : ts) {
+      pools.emplace_back(t ? new StepThreads(t) : nullptr);
+      if (t) pools.back()->reserve(w0);
+    }
+    std::vector<double> best(ts.size(), 1e300);
+    std::vector<uint64_t> hash(ts.size(), 0);
+    for (int r = 0; r < reps; ++r) {
+      for (size_t q = 0; q < ts.size(); ++q) {
+        dem_world* w = copy_base(w0);
+        const auto t0 = std::chrono::steady_clock::now();
+        hash[q] = run_steps(w, n, pools[q].get());
+        const auto t1 = std::chrono::steady_clock::now();
+        best[q] = std::min(best[q], std::chrono::duration<double, std::nano>(t1 - t0).count() / n);
+      }
+    }
+    bool same = true;
+    for (size_t q = 0; q < ts.size(); ++q) {
+      std::printf("T=%u%s %.1f ns/step  x%.2f of the first  hash %016" PRIx64 "\n", ts[q], ts[q] ? "" : " (dem_step)",
+                  best[q], best[0] / best[q], hash[q]);
+      same = same && hash[q] == hash[0];
+    }
+    std::printf("%s\n", same ? "hashes equal" : "HASHES DIFFER");
+    return same ? 0 : 1;
+  }
+  std::fprintf(stderr, "usage: cg_step prep DIR [1e5|1e6] | run SNAP N | time SNAP N REPS | threads SNAP N REPS T...\n");
   return 2;
 }
