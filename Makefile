@@ -105,6 +105,7 @@ help:
 	@echo "make compare-lammps  side-by-side check of the contact law against LAMMPS"
 	@echo "make lammps-export   the exported LAMMPS deck against demsim, and a million discs under mpirun"
 	@echo "make bench-vs-lammps demsim's kernel against LAMMPS on one core: tools/bench/results/vs_lammps_*"
+	@echo "make bench-threads  dem_step against 1 and 2 threads (same bits): 1e4, 1e5, 1e6 discs"
 	@echo "make cross      the goldens on armhf, aarch64, riscv64, i686 under QEMU (make deps, make deps-cross)"
 	@echo "make cortex-m   the fixed golden on a bare-metal Cortex-M3 in qemu-system-arm"
 
@@ -259,6 +260,22 @@ soak: $(DEMSIM)
 
 bench: $(BENCH)
 	$(call exe,$(BENCH)) --benchmark_counters_tabular=true
+
+# dem_step against dem_step_parallel on 1 and 2 threads, alternated in one process on the
+# same snapshots (tools/bench/cg/cg_step.cpp "threads"; min of the repeats, the state
+# hashes compared): the 1e4, 1e5 and 1e6 cases of make bench. The snapshots are prepared
+# once into $(BUILD)/cgsnap (about 2 minutes, 280 MB).
+CGSNAP := $(BUILD)/cgsnap
+.PHONY: bench-threads
+bench-threads: $(LIB)
+	sh tools/bench/cg/build.sh $(BUILD)
+	@mkdir -p $(CGSNAP)
+	@test -f $(CGSNAP)/periodic_1e4.snap || $(BUILD)/cg_step prep $(CGSNAP)
+	@test -f $(CGSNAP)/periodic_1e5_tiled9.snap || $(BUILD)/cg_step prep $(CGSNAP) 1e5
+	@test -f $(CGSNAP)/lattice_1e6.snap || $(BUILD)/cg_step prep $(CGSNAP) 1e6
+	$(BUILD)/cg_step threads $(CGSNAP)/periodic_1e4.snap 300 7 0 1 2
+	$(BUILD)/cg_step threads $(CGSNAP)/periodic_1e5_tiled9.snap 100 5 0 1 2
+	$(BUILD)/cg_step threads $(CGSNAP)/lattice_1e6.snap 100 3 0 1 2
 
 # demsim's kernel against LAMMPS on one core, side by side (tools/bench/vs_lammps.py):
 # the paper's packing and lattices of 1e3-1e6 discs, min of 3 alternated repeats; the CSV

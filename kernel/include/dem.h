@@ -438,18 +438,21 @@ dem_status dem_step(dem_world* w, uint32_t n, uint32_t* out_done);
  * The executor: run(fn, task, n_chunks, user) must call fn(task, c) once for every c in
  * [0, n_chunks), in any order and on any threads (distinct chunks write distinct
  * memory), and return when all calls have returned. threads and min_items only size
- * the chunks (a stage of one chunk runs without the executor). The scratch is caller memory of dem_step_scratch_bytes(w) bytes, 8-aligned;
+ * the chunks (a stage of one chunk runs without the executor). Every stage of a step
+ * cuts the discs alike: chunk c is the same consecutive discs in each, so an executor
+ * that runs chunk c on the same thread every time keeps each thread's discs in its
+ * cache. The scratch is caller memory of dem_step_scratch_bytes(w) bytes, 8-aligned;
  * it holds nothing between calls. */
 typedef void dem_chunk_fn(void* task, uint32_t chunk);
 typedef struct dem_executor {
   void (*run)(dem_chunk_fn* fn, void* task, uint32_t n_chunks, void* user);
   void* user;
   uint32_t threads;    /* threads run() runs at once (>= 1) */
-  uint32_t min_items;  /* smallest chunk, in discs or pairs (0: 256) */
+  uint32_t min_items;  /* smallest chunk, in discs (0: 256) */
 } dem_executor;
 
 /* Scratch bytes dem_step_parallel needs for this world (0 for a pointer that is no
- * world): 40 per near pair and 16 per disc of its capacities, plus about 4 KiB. */
+ * world): 44 per near pair and 17 per disc of its capacities, plus about 8 KiB. */
 size_t dem_step_scratch_bytes(const dem_world* w);
 
 /* dem_step's n steps and results; DEM_ERR_NULL for a null executor, run or scratch,
