@@ -6,6 +6,22 @@
 // sleep.
 #include "step_threads.h"
 
+namespace {
+
+// Spins of a worker waiting for the next stage before it yields: a pause is some tens
+// of cycles, so about 0.1-1 ms, longer than a step's serial parts up to 1e5 discs.
+constexpr unsigned kSpins = 1u << 15;
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  __asm__ __volatile__("yield");
+#endif
+}
+
+}  // namespace
+
 StepThreads::StepThreads(unsigned threads, uint32_t min_items) {
   if (threads < 1) threads = 1;
   ex_.run = &StepThreads::run;
@@ -80,7 +96,8 @@ void StepThreads::run_stage(dem_chunk_fn* fn, void* task, uint32_t base, uint32_
   }
   drain(0);
   for (unsigned spin = 0; done_.load(std::memory_order_acquire) < n; ++spin) {
-    if (spin > 64) std::this_thread::yield();
+    if (spin < kSpins) cpu_relax();
+    else std::this_thread::yield();
   }
   // Closed: a thread that read this stage's claim with a chunk left (and then lost it)
   // must not pair it with the next job's fields while they are rewritten.
@@ -99,8 +116,12 @@ void StepThreads::work(unsigned t) {
   uint64_t seen = claim_.load(std::memory_order_acquire) >> 32;
   for (;;) {
     uint64_t stage = claim_.load(std::memory_order_acquire) >> 32;
-    for (unsigned spin = 0; stage == seen && spin < 4096; ++spin) {
-      if (spin > 256) std::this_thread::yield();
+    // Spin first (a pause a turn): a yield is a system call, which costs a virtual
+    // machine's guest microseconds, and a worker that comes late to a stage finds its
+    // share taken by the others and its discs moved to their caches.
+    for (unsigned spin = 0; stage == seen && spin < kSpins + 4096; ++spin) {
+      if (spin < kSpins) cpu_relax();
+      else std::this_thread::yield();
       stage = claim_.load(std::memory_order_acquire) >> 32;
     }
     if (stage == seen) {  // a long serial part, or no steps: sleep
