@@ -29,6 +29,7 @@ template <class R>
 struct ScalarLanes {
   using Mask = bool;
   static constexpr int kN = 1;
+  static constexpr bool kRows = false;  // no rows(): fields gathered one by one (make)
   // x * (1/c) may stand for x / c (Num<R>::kReciprocalOk: double, not fixed point).
   static constexpr bool kReciprocalOk = Num<R>::kReciprocalOk;
   __attribute__((always_inline)) static inline R zero() { return R(0); }
@@ -68,6 +69,7 @@ template <>
 struct Lanes<v2d> {
   using Mask = decltype(v2d{} < v2d{});  // the compiler's comparison result (long or long long lanes)
   static constexpr int kN = 2;
+  static constexpr bool kRows = false;
   static constexpr bool kReciprocalOk = true;
   __attribute__((always_inline)) static inline v2d zero() { return v2d{0.0, 0.0}; }
   __attribute__((always_inline)) static inline v2d splat(double v) { return v2d{v, v}; }
@@ -125,6 +127,7 @@ template <>
 struct Lanes<v4d> {
   using Mask = decltype(v4d{} < v4d{});
   static constexpr int kN = 4;
+  static constexpr bool kRows = true;  // rows(): bodies loaded whole and transposed
   static constexpr bool kReciprocalOk = true;
   __attribute__((always_inline)) static inline v4d zero() { return v4d{0.0, 0.0, 0.0, 0.0}; }
   __attribute__((always_inline)) static inline v4d splat(double v) { return v4d{v, v, v, v}; }
@@ -145,6 +148,21 @@ struct Lanes<v4d> {
   template <class F>
   __attribute__((always_inline)) static inline v4d make(F f) {
     return v4d{f(0), f(1), f(2), f(3)};
+  }
+  // Four rows of four doubles (p[l][0..3], 32 bytes each) as four lane vectors, out[k]
+  // = {p[0][k], .., p[3][k]}: four loads and a 4x4 transpose (eight shuffles) instead of
+  // sixteen scalar loads and their inserts. The values are the rows' own: no bit changes.
+  __attribute__((always_inline)) static inline void rows(const double* p0, const double* p1, const double* p2,
+                                                          const double* p3, v4d out[4]) {
+    const v4d r0 = load(p0), r1 = load(p1), r2 = load(p2), r3 = load(p3);
+    const v4d t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6);  // a0 a1 c0 c1
+    const v4d t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);  // b0 b1 d0 d1
+    const v4d t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6);  // a2 a3 c2 c3
+    const v4d t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7);  // b2 b3 d2 d3
+    out[0] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+    out[1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+    out[2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+    out[3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
   }
   template <class F>
   __attribute__((always_inline)) static inline Mask make_mask(F f) {

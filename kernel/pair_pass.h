@@ -101,10 +101,35 @@ struct PairPass {
     const Body<R>* bd = body;
     auto a = [pk, bd](int l) -> const Body<R>& { return bd[pk[l].i]; };
     auto b = [pk, bd](int l) -> const Body<R>& { return bd[pk[l].j]; };
-    L dx = T::make([&](int l) { return b(l).x; }) - T::make([&](int l) { return a(l).x; });
+    // The lanes' body fields: on AVX2 each Body's two halves loaded whole and transposed
+    // (Lanes::rows), else gathered field by field (the velocities once a lane touches).
+    // The same values either way.
+    L ax, ay, avx, avy, aom, ar, aim, aii, bx, by, bvx, bvy, bom, br, bim, bii;
+    if constexpr (T::kRows) {
+      static_assert(offsetof(Body<R>, y) == 8 && offsetof(Body<R>, vx) == 16 && offsetof(Body<R>, vy) == 24 &&
+                        offsetof(Body<R>, omega) == 32 && offsetof(Body<R>, r) == 40 &&
+                        offsetof(Body<R>, inv_mass) == 48 && offsetof(Body<R>, inv_inertia) == 56,
+                    "Body is two rows of four doubles");
+      L q[4];
+      T::rows(&a(0).x, &a(1).x, &a(2).x, &a(3).x, q);
+      ax = q[0], ay = q[1], avx = q[2], avy = q[3];
+      T::rows(&a(0).omega, &a(1).omega, &a(2).omega, &a(3).omega, q);
+      aom = q[0], ar = q[1], aim = q[2], aii = q[3];
+      T::rows(&b(0).x, &b(1).x, &b(2).x, &b(3).x, q);
+      bx = q[0], by = q[1], bvx = q[2], bvy = q[3];
+      T::rows(&b(0).omega, &b(1).omega, &b(2).omega, &b(3).omega, q);
+      bom = q[0], br = q[1], bim = q[2], bii = q[3];
+    } else {
+      ax = T::make([&](int l) { return a(l).x; });
+      ay = T::make([&](int l) { return a(l).y; });
+      ar = T::make([&](int l) { return a(l).r; });
+      bx = T::make([&](int l) { return b(l).x; });
+      by = T::make([&](int l) { return b(l).y; });
+      br = T::make([&](int l) { return b(l).r; });
+    }
+    L dx = bx - ax;
     if constexpr (kPeriodic) dx = T::wrap(dx, period, half);
-    const L dy = T::make([&](int l) { return b(l).y; }) - T::make([&](int l) { return a(l).y; });
-    const L ar = T::make([&](int l) { return a(l).r; }), br = T::make([&](int l) { return b(l).r; });
+    const L dy = by - ay;
     const L rs = ar + br;
     const L d2 = dx * dx + dy * dy;
     const auto touch = d2 < rs * rs;
@@ -130,20 +155,32 @@ struct PairPass {
       pair_normal_nonzero(dx, dy, d2, rs, cl.one, &nx, &ny, &h);
     }
     acc.deep = T::or_(acc.deep, T::and_(h > T::min(ar, br), touch));
-    const L dvx = T::make([&](int l) { return a(l).vx; }) - T::make([&](int l) { return b(l).vx; });
-    const L dvy = T::make([&](int l) { return a(l).vy; }) - T::make([&](int l) { return b(l).vy; });
+    if constexpr (!T::kRows) {  // the rest of the fields once a lane touches
+      avx = T::make([&](int l) { return a(l).vx; });
+      avy = T::make([&](int l) { return a(l).vy; });
+      aom = T::make([&](int l) { return a(l).omega; });
+      aim = T::make([&](int l) { return a(l).inv_mass; });
+      aii = T::make([&](int l) { return a(l).inv_inertia; });
+      bvx = T::make([&](int l) { return b(l).vx; });
+      bvy = T::make([&](int l) { return b(l).vy; });
+      bom = T::make([&](int l) { return b(l).omega; });
+      bim = T::make([&](int l) { return b(l).inv_mass; });
+      bii = T::make([&](int l) { return b(l).inv_inertia; });
+    }
+    const L dvx = avx - bvx;
+    const L dvy = avy - bvy;
     const L vt_lin = dvy * nx - dvx * ny;  // (v_i - v_j).t, t = (-ny, nx)
     typename T::Mask was_sliding = T::make_mask([](int) { return false; });
     L inv_m = T::zero(), inv_ii = inv_m, inv_ij = inv_m;  // zeros (kCoulomb: unused)
     if constexpr (kFriction != kCoulomb) {
       const uint8_t* fl = flags + k;
       was_sliding = T::make_mask([fl](int l) { return (fl[l] & kSliding) != 0; });
-      inv_m = T::make([&](int l) { return a(l).inv_mass; }) + T::make([&](int l) { return b(l).inv_mass; });
-      inv_ii = T::make([&](int l) { return a(l).inv_inertia; });
-      inv_ij = T::make([&](int l) { return b(l).inv_inertia; });
+      inv_m = aim + bim;
+      inv_ii = aii;
+      inv_ij = bii;
     }
     const LawOut<L> o = contact_law<L, kLaw, kLever, kFriction, true>(
-        cl, h, vt_lin, T::make([&](int l) { return a(l).omega; }), ar, T::make([&](int l) { return b(l).omega; }), br,
+        cl, h, vt_lin, aom, ar, bom, br,
         T::load(pfs + k), was_sliding, inv_m, inv_ii, inv_ij);
     if constexpr (kFriction != kCoulomb) acc.stiff = T::or_(acc.stiff, T::and_(o.stiff, touch));
     // Force on j: fn n - fs t; on i the opposite, -fn n + fs t.
