@@ -345,13 +345,14 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
 // disc's share was added by its chunk), and the friction work of the sliding pairs.
 // Every dirty disc receives all its pairs here, in list order, after nothing: the serial
 // pass's additions in its order; the work's sum is the serial pass's too.
-template <class R>
-void pair_fixup(World<R>& w, const PairOuts<R>* outs, uint32_t chunks, PassCounts<R>* pc) {
+// part(c): chunk c's PairOuts.
+template <class R, class Part>
+void pair_fixup(World<R>& w, uint32_t chunks, const Part& part, PassCounts<R>* pc) {
   const PairIJ* pairs = w.pairs[w.cur];
   Vec3<R>* f = w.acc;
   R plastic = R(0);
   for (uint32_t c = 0; c < chunks; ++c) {
-    const PairOuts<R>& o = outs[c];
+    const PairOuts<R>& o = part(c);
     for (uint32_t m = 0; m < o.n_list; ++m) {
       const uint32_t k = o.list[m];
       const PairOut<R>& po = o.f[k];

@@ -90,7 +90,7 @@ static_assert(sizeof(PairChunk<double>) == 64 && sizeof(PairChunk<Fixed>) == 64,
 template <class R>
 struct Par {
   const dem_executor* ex;
-  uint32_t min_items;
+  uint32_t threads, min_items;  // read from *ex once: every stage of a step cuts alike
   ChunkPart<R>* parts;   // kMaxChunks
   PairChunk<R>* pairc;   // kMaxChunks
   uint32_t pair_chunks;  // the chunks of discs the kick and drift cut (pair_cross)
@@ -137,15 +137,17 @@ void chunk_run(void* task, uint32_t c) {
   (*t.f)(c, b, e);
 }
 
-// Runs f(chunk, begin, end) over [0, items) in chunks; returns how many. One chunk runs
-// here, without the executor.
+// Runs f(chunk, begin, end) over [0, items) in `chunks` chunks (0: as many as the items
+// and threads call for); returns how many. One chunk runs here, without the executor.
 template <class R, class F>
-uint32_t run_chunks(const Par<R>& par, uint32_t items, const F& f) {
-  const uint32_t threads = par.ex->threads < kMaxChunks ? par.ex->threads : kMaxChunks;
-  uint32_t chunks = (items + par.min_items - 1) / par.min_items;
-  if (chunks > 4 * threads) chunks = 4 * threads;  // some slack for uneven chunks
-  if (chunks > kMaxChunks) chunks = kMaxChunks;
-  if (chunks < 1) chunks = 1;
+uint32_t run_chunks(const Par<R>& par, uint32_t items, const F& f, uint32_t chunks = 0) {
+  if (chunks == 0) {
+    const uint32_t threads = par.threads < kMaxChunks ? par.threads : kMaxChunks;
+    chunks = (items + par.min_items - 1) / par.min_items;
+    if (chunks > 4 * threads) chunks = 4 * threads;  // some slack for uneven chunks
+    if (chunks > kMaxChunks) chunks = kMaxChunks;
+    if (chunks < 1) chunks = 1;
+  }
   ChunkTask<F> t{&f, items, chunks};
   if (chunks == 1) chunk_run<F>(&t, 0);
   else par.ex->run(&chunk_run<F>, &t, chunks, par.ex->user);
@@ -260,19 +262,17 @@ dem_status force_pass_t(World<R>& w, const Par<R>* par) {
       const PairChunk<R>& pk = par->pairc[c];
       for (uint32_t m = 0; m < pk.v.n_cross; ++m) par->dirty[pk.v.out.list[m]] = 1;
     }
-    const uint32_t again = run_chunks(*par, w.n, [&w, par](uint32_t c, uint32_t, uint32_t) {
-      PairChunk<R>& pk = par->pairc[c];
-      PassCounts<R>* p = &par->parts[c].v.pc;
-      pass_counts_zero(p);
-      pair_pass<R, kPeriodic, kLaw, kLever, kFriction, true>(w, p, pk.v.k0, pk.v.k1, &pk.v.out);
-    });
-    (void)again;  // the same cut of the same discs: chunks
-    PairOuts<R> outs[kMaxChunks];
-    for (uint32_t c = 0; c < chunks; ++c) {
-      pass_counts_merge(&pc, par->parts[c].v.pc);
-      outs[c] = par->pairc[c].v.out;
-    }
-    pair_fixup(w, outs, chunks, &pc);
+    run_chunks(
+        *par, w.n,
+        [&w, par](uint32_t c, uint32_t, uint32_t) {
+          PairChunk<R>& pk = par->pairc[c];
+          PassCounts<R>* p = &par->parts[c].v.pc;
+          pass_counts_zero(p);
+          pair_pass<R, kPeriodic, kLaw, kLever, kFriction, true>(w, p, pk.v.k0, pk.v.k1, &pk.v.out);
+        },
+        chunks);  // the kick and drift's chunks, whose parts pair_cross filled
+    for (uint32_t c = 0; c < chunks; ++c) pass_counts_merge(&pc, par->parts[c].v.pc);
+    pair_fixup(w, chunks, [par](uint32_t c) -> const PairOuts<R>& { return par->pairc[c].v.out; }, &pc);
   }
 #endif
   wall_pass<R, kPeriodic, kLaw, kLever>(w, &pc);
@@ -453,6 +453,7 @@ dem_status world_step_parallel(World<R>& w, const dem_executor& ex, void* scratc
   base += (64 - reinterpret_cast<uintptr_t>(base) % 64) % 64;
   Par<R> par;
   par.ex = &ex;
+  par.threads = ex.threads;
   par.min_items = ex.min_items ? ex.min_items : kMinChunkItems;
   par.parts = reinterpret_cast<ChunkPart<R>*>(base);
   par.pairc = reinterpret_cast<PairChunk<R>*>(base + l.pairc);

@@ -147,21 +147,21 @@ int main(int argc, char** argv) {
     }
     std::vector<double> best(ts.size(), 1e300);
     std::vector<uint64_t> hash(ts.size(), 0);
+    bool differ = false;
     for (int r = 0; r < reps; ++r) {
       for (size_t q = 0; q < ts.size(); ++q) {
         dem_world* w = copy_base(w0);
         const auto t0 = std::chrono::steady_clock::now();
         hash[q] = run_steps(w, n, pools[q].get());
+        if (hash[q] != hash[0]) differ = true;  // in any round, not only the last
         const auto t1 = std::chrono::steady_clock::now();
         best[q] = std::min(best[q], std::chrono::duration<double, std::nano>(t1 - t0).count() / n);
       }
     }
-    bool same = true;
-    for (size_t q = 0; q < ts.size(); ++q) {
+    const bool same = !differ;
+    for (size_t q = 0; q < ts.size(); ++q)
       std::printf("T=%u%s %.1f ns/step  x%.2f of the first  hash %016" PRIx64 "\n", ts[q], ts[q] ? "" : " (dem_step)",
                   best[q], best[0] / best[q], hash[q]);
-      same = same && hash[q] == hash[0];
-    }
     std::printf("%s\n", same ? "hashes equal" : "HASHES DIFFER");
     return same ? 0 : 1;
   }
