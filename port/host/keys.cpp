@@ -140,7 +140,7 @@ std::vector<KeySpec> make_table() {
       whole_key("checkpoint_every", "0", 0, kU64 >> 1,
                 "steps between checkpoints, 0 = only at the end (needs checkpoint=FILE)"),
       whole_key("threads", "1", 1, 64,
-                "threads that step the kernel (dem_step_parallel): the same bits for any number, a speed choice only (not recorded in the sidecar or checkpoint)"),
+                "threads that step the kernel (dem_step_parallel): the same bits for any number, a speed choice only (not recorded in the sidecar or checkpoint); no more than the machine's cores, or it slows down"),
       whole_key("max_steps", "10000000", 1, kU64 >> 1,
                 "safety cap on the steps of a run; reaching it is an error (refused at once if the shear alone needs more)"),
       choice_key("on_deep_overlap", "stop", "stop|warn",
