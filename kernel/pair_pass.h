@@ -46,16 +46,18 @@ struct PairPass {
   uint8_t* flags;
   const Body<R>* body;
   Vec3<R>* f;
-  PairOuts<R>* outp;
-  PairOuts<R> out;
+  PairOuts<R>* outp;  // the chunk's part (kDefer), written back by finish()
+  PairOuts<R> out;    // a copy the pass works on, its lists' lengths from 0
   R plastic;
-  uint32_t contacts, sliding, n_work, n_list;
+  uint32_t contacts, sliding;
 
   PairPass(World<R>& w, PairOuts<R>* deferred)
       : c(law_const<R>(w.p.disc, w.p.dt)), period(w.p.period), half(w.p.period * Num<R>::from_ratio(1, 2)),
         pairs(w.pairs[w.cur]), pfs(w.pair_fs[w.cur]), pdiss(w.pair_diss[w.cur]), flags(w.pair_flags[w.cur]),
         body(w.body), f(w.acc), outp(deferred), out(deferred ? *deferred : PairOuts<R>{nullptr, nullptr, nullptr, nullptr, 0, 0}),
-        plastic(R(0)), contacts(0), sliding(0), n_work(0), n_list(0) {}
+        plastic(R(0)), contacts(0), sliding(0) {
+    out.n_work = out.n_list = 0;
+  }
 
   // Whether disc i is dirty (kDefer only: the serial pass has none).
   __attribute__((always_inline)) inline bool dirty(uint32_t i) const {
@@ -68,7 +70,7 @@ struct PairPass {
     if constexpr (kDefer) {
       if (__builtin_expect(di || dj, 0)) {
         out.f[k] = PairOut<R>{gx, gy, ti, tj};
-        out.list[n_list++] = k;
+        out.list[out.n_list++] = k;
       }
     }
   }
@@ -87,7 +89,7 @@ struct PairPass {
     if (slide) {
       ++sliding;
       pdiss[k] = pdiss[k] + work;
-      if constexpr (kDefer) out.work[n_work++] = work;
+      if constexpr (kDefer) out.work[out.n_work++] = work;
       else plastic = plastic + work;
     }
   }
@@ -286,8 +288,8 @@ struct PairPass {
     mine.stiff = stiff;
     pass_counts_merge(pc, mine);
     if constexpr (kDefer) {
-      outp->n_work = n_work;
-      outp->n_list = n_list;
+      outp->n_work = out.n_work;
+      outp->n_list = out.n_list;
     } else {
       pc->plastic_dd = pc->plastic_dd + plastic;
     }

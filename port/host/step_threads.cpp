@@ -8,8 +8,12 @@
 
 namespace {
 
-// Spins of a worker waiting for the next stage before it yields: a pause is some tens
-// of cycles, so about 0.1-1 ms, longer than a step's serial parts up to 1e5 discs.
+// The bits below bit n (n <= 32) of a stage's taken mask.
+inline uint32_t bits_below(uint32_t n) { return n >= 32 ? 0xffffffffu : (1u << n) - 1; }
+
+// Spins of a worker waiting for the next stage before it yields: a pause is about 20 ns
+// on this project's machines, so about 0.7 ms, longer than a step's serial parts up to
+// 1e5 discs.
 constexpr unsigned kSpins = 1u << 15;
 
 inline void cpu_relax() {
@@ -67,7 +71,7 @@ void StepThreads::drain(unsigned t) {
     const unsigned threads = ex_.threads;
     const uint32_t own0 = static_cast<uint32_t>(uint64_t(n) * t / threads);
     const uint32_t own1 = static_cast<uint32_t>(uint64_t(n) * (t + 1) / threads);
-    const uint32_t own = (own1 > own0 ? ((own1 - own0 == 32 ? kAllTaken : (1u << (own1 - own0)) - 1) << own0) : 0);
+    const uint32_t own = bits_below(own1) & ~bits_below(own0);
     const uint32_t free_own = ~taken & own, free_any = ~taken;
     const uint32_t c = free_own ? static_cast<uint32_t>(__builtin_ctz(free_own))
                                 : 31u - static_cast<uint32_t>(__builtin_clz(free_any));
@@ -86,7 +90,7 @@ void StepThreads::run_stage(dem_chunk_fn* fn, void* task, uint32_t base, uint32_
   n_.store(n, std::memory_order_relaxed);
   done_.store(0, std::memory_order_relaxed);
   const uint64_t stage = (claim_.load(std::memory_order_relaxed) >> 32) + 1;
-  const uint32_t untaken = n == kStageChunks ? 0 : kAllTaken << n;  // bits beyond n: taken
+  const uint32_t untaken = ~bits_below(n);  // bits beyond n: taken
   // Publishes the fields above. Sequentially consistent with the sleepers count: either
   // a worker going to sleep sees this stage, or this sees the worker and wakes it.
   claim_.store(stage << 32 | untaken, std::memory_order_seq_cst);

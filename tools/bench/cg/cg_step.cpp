@@ -76,6 +76,37 @@ static dem_world* load(const char* path) {
   return w;
 }
 
+// REPS rounds; in each, for every T of ts (0: dem_step, else dem_step_parallel on a pool
+// of T threads), a copy of w0 stepped N times and timed. The minimum ns per step and the
+// last state hash per T, and whether any round's hash differed from the first T's.
+struct Timed {
+  std::vector<double> best;
+  std::vector<uint64_t> hash;
+  bool differ = false;
+};
+
+static Timed time_rounds(const dem_world* w0, uint32_t n, int reps, const std::vector<unsigned>& ts) {
+  std::vector<std::unique_ptr<StepThreads>> pools;
+  for (unsigned t : ts) {
+    pools.emplace_back(t ? new StepThreads(t) : nullptr);
+    if (t) pools.back()->reserve(w0);
+  }
+  Timed out;
+  out.best.assign(ts.size(), 1e300);
+  out.hash.assign(ts.size(), 0);
+  for (int r = 0; r < reps; ++r) {
+    for (size_t q = 0; q < ts.size(); ++q) {
+      dem_world* w = copy_base(w0);
+      const auto t0 = std::chrono::steady_clock::now();
+      out.hash[q] = run_steps(w, n, pools[q].get());
+      const auto t1 = std::chrono::steady_clock::now();
+      out.best[q] = std::min(out.best[q], std::chrono::duration<double, std::nano>(t1 - t0).count() / n);
+      if (out.hash[q] != out.hash[0]) out.differ = true;  // in any round, not only the last
+    }
+  }
+  return out;
+}
+
 int main(int argc, char** argv) {
   if (argc >= 3 && !std::strcmp(argv[1], "prep")) {
     std::vector<CaseDef> cases = {
@@ -119,51 +150,19 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc >= 5 && !std::strcmp(argv[1], "time")) {
-    const dem_world* w0 = load(argv[2]);
-    const uint32_t n = static_cast<uint32_t>(std::atol(argv[3]));
-    const int reps = std::atoi(argv[4]);
-    double best = 1e300;
-    uint64_t h = 0;
-    for (int r = 0; r < reps; ++r) {
-      dem_world* w = copy_base(w0);
-      const auto t0 = std::chrono::steady_clock::now();
-      h = run_steps(w, n);
-      const auto t1 = std::chrono::steady_clock::now();
-      best = std::min(best, std::chrono::duration<double, std::nano>(t1 - t0).count() / n);
-    }
-    std::printf("%.1f ns/step  hash %016" PRIx64 "\n", best, h);
+    const Timed t = time_rounds(load(argv[2]), static_cast<uint32_t>(std::atol(argv[3])), std::atoi(argv[4]), {0});
+    std::printf("%.1f ns/step  hash %016" PRIx64 "\n", t.best[0], t.hash[0]);
     return 0;
   }
   if (argc >= 6 && !std::strcmp(argv[1], "threads")) {
-    const dem_world* w0 = load(argv[2]);
-    const uint32_t n = static_cast<uint32_t>(std::atol(argv[3]));
-    const int reps = std::atoi(argv[4]);
     std::vector<unsigned> ts;
     for (int a = 5; a < argc; ++a) ts.push_back(static_cast<unsigned>(std::atoi(argv[a])));
-    std::vector<std::unique_ptr<StepThreads>> pools;
-    for (unsigned t : ts) {
-      pools.emplace_back(t ? new StepThreads(t) : nullptr);
-      if (t) pools.back()->reserve(w0);
-    }
-    std::vector<double> best(ts.size(), 1e300);
-    std::vector<uint64_t> hash(ts.size(), 0);
-    bool differ = false;
-    for (int r = 0; r < reps; ++r) {
-      for (size_t q = 0; q < ts.size(); ++q) {
-        dem_world* w = copy_base(w0);
-        const auto t0 = std::chrono::steady_clock::now();
-        hash[q] = run_steps(w, n, pools[q].get());
-        if (hash[q] != hash[0]) differ = true;  // in any round, not only the last
-        const auto t1 = std::chrono::steady_clock::now();
-        best[q] = std::min(best[q], std::chrono::duration<double, std::nano>(t1 - t0).count() / n);
-      }
-    }
-    const bool same = !differ;
+    const Timed t = time_rounds(load(argv[2]), static_cast<uint32_t>(std::atol(argv[3])), std::atoi(argv[4]), ts);
     for (size_t q = 0; q < ts.size(); ++q)
       std::printf("T=%u%s %.1f ns/step  x%.2f of the first  hash %016" PRIx64 "\n", ts[q], ts[q] ? "" : " (dem_step)",
-                  best[q], best[0] / best[q], hash[q]);
-    std::printf("%s\n", same ? "hashes equal" : "HASHES DIFFER");
-    return same ? 0 : 1;
+                  t.best[q], t.best[0] / t.best[q], t.hash[q]);
+    std::printf("%s\n", t.differ ? "HASHES DIFFER" : "hashes equal");
+    return t.differ ? 1 : 0;
   }
   std::fprintf(stderr, "usage: cg_step prep DIR [1e5|1e6] | run SNAP N | time SNAP N REPS | threads SNAP N REPS T...\n");
   return 2;
