@@ -110,7 +110,7 @@ TEST(Threads, PaperCaseFixedPoint) {
 }
 
 TEST(Threads, EveryVectorLevel) {
-  for (dem_simd s : {DEM_SIMD_SCALAR, DEM_SIMD_SSE2, DEM_SIMD_AVX2}) {
+  for (dem_simd s : {DEM_SIMD_SCALAR, DEM_SIMD_SSE2, DEM_SIMD_AVX2, DEM_SIMD_AVX512}) {
     Case c = paper(std::string("paper simd ") + std::to_string(static_cast<int>(s)));
     c.params.simd = s;
     if (dem_params_check(&c.params, nullptr) != DEM_OK) continue;  // not on this processor

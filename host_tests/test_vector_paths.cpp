@@ -1,12 +1,14 @@
 // test_vector_paths.cpp - the vector levels of the disc-disc pass (dem_params.simd:
-// scalar, two pairs per SSE2 vector, four per AVX2 vector) give the same bits on every
-// path the kernel has: the paper's case, periodic x, Hertz contacts, the contact lever,
-// polydisperse discs, the literal Euler scheme, every friction law, walls of their own
-// material. Each case runs on every level this processor has and the state hashes are
+// scalar, two pairs per SSE2 vector, four per AVX2 vector, eight per AVX-512 vector)
+// give the same bits on every path the kernel has: the paper's case, periodic x, Hertz
+// contacts, the contact lever, polydisperse discs, the literal Euler scheme, every
+// friction law, walls of their own material. Each case runs on every level this processor has and the state hashes are
 // compared block by block with the scalar run's.
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -28,7 +30,7 @@ struct Case {
 // The levels this processor offers a double world (scalar first: the reference).
 std::vector<dem_simd> levels() {
   std::vector<dem_simd> out;
-  for (dem_simd s : {DEM_SIMD_SCALAR, DEM_SIMD_SSE2, DEM_SIMD_AVX2}) {
+  for (dem_simd s : {DEM_SIMD_SCALAR, DEM_SIMD_SSE2, DEM_SIMD_AVX2, DEM_SIMD_AVX512}) {
     dem_params p = dem_default_params();
     p.simd = s;
     if (dem_params_check(&p, nullptr) == DEM_OK) out.push_back(s);
@@ -36,7 +38,9 @@ std::vector<dem_simd> levels() {
   return out;
 }
 
-const char* level_name(dem_simd s) { return s == DEM_SIMD_SCALAR ? "scalar" : s == DEM_SIMD_SSE2 ? "sse2" : "avx2"; }
+const char* level_name(dem_simd s) {
+  return s == DEM_SIMD_SCALAR ? "scalar" : s == DEM_SIMD_SSE2 ? "sse2" : s == DEM_SIMD_AVX2 ? "avx2" : "avx512";
+}
 
 // The hash after every block of the case on level s; the contacts seen, summed.
 std::vector<uint64_t> run(const Case& c, dem_simd s, uint64_t* contacts, uint64_t* sliding) {
@@ -94,10 +98,41 @@ Case paper_case(const char* name) {
   return c;
 }
 
+// The first "flags" line of /proc/cpuinfo with a space at each end ("" off Linux x86).
+std::string cpuinfo_flags() {
+  std::FILE* f = std::fopen("/proc/cpuinfo", "r");
+  if (!f) return "";
+  char line[8192];
+  std::string out;
+  while (std::fgets(line, sizeof line, f)) {
+    if (std::strncmp(line, "flags", 5) == 0) {
+      const char* c = std::strchr(line, ':');
+      if (c) out = std::string(" ") + (c + 1);
+      break;
+    }
+  }
+  std::fclose(f);
+  for (char& ch : out) if (ch == '\n' || ch == '\t') ch = ' ';
+  if (!out.empty()) out += " ";
+  return out;
+}
+
 TEST(VectorLevels, LevelsThisProcessorHas) {
   const std::vector<dem_simd> ls = levels();
   ASSERT_FALSE(ls.empty());
   EXPECT_EQ(ls[0], DEM_SIMD_SCALAR);  // every target has it
+  // The kernel's own CPUID test against Linux's reading of it: a level the processor has
+  // is offered (else its tests here would skip it without a word).
+  const std::string flags = cpuinfo_flags();
+  auto has = [&](const char* f) { return flags.find(std::string(" ") + f + " ") != std::string::npos; };
+  auto offered = [&](dem_simd s) {
+    for (dem_simd x : ls) if (x == s) return true;
+    return false;
+  };
+  if (!flags.empty()) {
+    EXPECT_EQ(offered(DEM_SIMD_AVX2), has("avx2"));
+    EXPECT_EQ(offered(DEM_SIMD_AVX512), has("avx512f") && has("avx512dq") && has("avx512bw") && has("avx512vl"));
+  }
   // Fixed point has the scalar level only; asking for a vector one names the field.
   dem_params p = dem_default_params();
   p.number = DEM_NUMBER_FIXED;

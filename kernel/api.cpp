@@ -117,10 +117,12 @@ inline uint8_t simd_level(const dem_params& d) {
   uint8_t best = kSimdScalar;
   if (floating && DEM_PAIR_SIMD) best = kSimdSse2;
   if (floating && DEM_PAIR_AVX2 && cpu_has_avx2()) best = kSimdAvx2;
+  if (floating && DEM_PAIR_AVX512 && cpu_has_avx512()) best = kSimdAvx512;
   switch (enum_int(d.simd)) {
     case DEM_SIMD_SCALAR: return kSimdScalar;
     case DEM_SIMD_SSE2: return best >= kSimdSse2 ? kSimdSse2 : 0;
     case DEM_SIMD_AVX2: return best >= kSimdAvx2 ? kSimdAvx2 : 0;
+    case DEM_SIMD_AVX512: return best >= kSimdAvx512 ? kSimdAvx512 : 0;
     default: return best;
   }
 }

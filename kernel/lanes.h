@@ -139,22 +139,20 @@ struct Lanes<v4d> {
         : glo(__builtin_shufflevector(x, y, 0, 4, 2, 6)), ghi(__builtin_shufflevector(x, y, 1, 5, 3, 7)) {}
     template <int l>
     __attribute__((always_inline)) v2d get() const {
-      if constexpr (l == 0) return __builtin_shufflevector(glo, glo, 0, 1);
-      else if constexpr (l == 1) return __builtin_shufflevector(ghi, ghi, 0, 1);
-      else if constexpr (l == 2) return __builtin_shufflevector(glo, glo, 2, 3);
-      else return __builtin_shufflevector(ghi, ghi, 2, 3);
+      if constexpr (l % 2 == 0) return __builtin_shufflevector(glo, glo, l, l + 1);
+      else return __builtin_shufflevector(ghi, ghi, l - 1, l);
     }
   };
   template <class F>
   __attribute__((always_inline)) static inline v4d make(F f) {
     return v4d{f(0), f(1), f(2), f(3)};
   }
-  // Four rows of four doubles (p[l][0..3], 32 bytes each) as four lane vectors, out[k]
-  // = {p[0][k], .., p[3][k]}: four loads and a 4x4 transpose (eight shuffles) instead of
+  // Four rows of four doubles (p(l)[0..3], 32 bytes each) as four lane vectors, out[k]
+  // = {p(0)[k], .., p(3)[k]}: four loads and a 4x4 transpose (eight shuffles) instead of
   // sixteen scalar loads and their inserts. The values are the rows' own: no bit changes.
-  __attribute__((always_inline)) static inline void rows(const double* p0, const double* p1, const double* p2,
-                                                          const double* p3, v4d out[4]) {
-    const v4d r0 = load(p0), r1 = load(p1), r2 = load(p2), r3 = load(p3);
+  template <class P>
+  __attribute__((always_inline)) static inline void rows(P p, v4d out[4]) {
+    const v4d r0 = load(p(0)), r1 = load(p(1)), r2 = load(p(2)), r3 = load(p(3));
     const v4d t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6);  // a0 a1 c0 c1
     const v4d t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);  // b0 b1 d0 d1
     const v4d t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6);  // a2 a3 c2 c3
@@ -196,6 +194,103 @@ struct Lanes<v4d> {
     const v4d hv = v4d{half, half, half, half};
     const Mask up = dx > hv, down = dx < -hv;
     return dx - (v4d)((up & (Mask)pv) | (down & (Mask)(-pv)));
+  }
+};
+#endif
+
+// The AVX-512 lanes, only in the translation unit compiled for AVX-512 (pair_pass_avx512.cpp
+// defines DEM_LANES_AVX512, and DEM_LANES_AVX2 for its tails, before including this file).
+// Eight pairs per vector and 32 registers: the law's constants and both discs' fields fit
+// without the spills of the AVX2 block.
+#if DEM_PAIR_AVX512 && defined(DEM_LANES_AVX512)
+template <>
+struct Lanes<v8d> {
+  using Mask = decltype(v8d{} < v8d{});
+  static constexpr int kN = 8;
+  static constexpr bool kRows = true;
+  static constexpr bool kReciprocalOk = true;
+  __attribute__((always_inline)) static inline v8d zero() { return v8d{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}; }
+  __attribute__((always_inline)) static inline v8d splat(double v) { return v8d{v, v, v, v, v, v, v, v}; }
+  // {gx[l], gy[l]} per lane: (x, y) of the even lanes in one vector, of the odd in another.
+  struct XY {
+    v8d glo, ghi;
+    __attribute__((always_inline)) XY(v8d x, v8d y)
+        : glo(__builtin_shufflevector(x, y, 0, 8, 2, 10, 4, 12, 6, 14)),
+          ghi(__builtin_shufflevector(x, y, 1, 9, 3, 11, 5, 13, 7, 15)) {}
+    template <int l>
+    __attribute__((always_inline)) v2d get() const {
+      if constexpr (l % 2 == 0) return __builtin_shufflevector(glo, glo, l, l + 1);
+      else return __builtin_shufflevector(ghi, ghi, l - 1, l);
+    }
+  };
+  template <class F>
+  __attribute__((always_inline)) static inline v8d make(F f) {
+    return v8d{f(0), f(1), f(2), f(3), f(4), f(5), f(6), f(7)};
+  }
+  // Eight rows of four doubles as four lane vectors, out[k] = {p(0)[k], .., p(7)[k]}: rows
+  // l and l + 4 share a vector (its two halves), and each half is transposed as
+  // Lanes<v4d>::rows does it.
+  template <class P>
+  __attribute__((always_inline)) static inline void rows(P p, v8d out[4]) {
+    const v8d r0 = pair_rows(p(0), p(4)), r1 = pair_rows(p(1), p(5));
+    const v8d r2 = pair_rows(p(2), p(6)), r3 = pair_rows(p(3), p(7));
+    const v8d t0 = __builtin_shufflevector(r0, r1, 0, 8, 2, 10, 4, 12, 6, 14);
+    const v8d t1 = __builtin_shufflevector(r0, r1, 1, 9, 3, 11, 5, 13, 7, 15);
+    const v8d t2 = __builtin_shufflevector(r2, r3, 0, 8, 2, 10, 4, 12, 6, 14);
+    const v8d t3 = __builtin_shufflevector(r2, r3, 1, 9, 3, 11, 5, 13, 7, 15);
+    out[0] = __builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13);
+    out[1] = __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13);
+    out[2] = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
+    out[3] = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
+  }
+  // Row a (4 doubles) in the low half, row b in the high half.
+  __attribute__((always_inline)) static inline v8d pair_rows(const double* a, const double* b) {
+    v4d lo, hi;
+    __builtin_memcpy(&lo, a, sizeof lo);
+    __builtin_memcpy(&hi, b, sizeof hi);
+    return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+  }
+  template <class F>
+  __attribute__((always_inline)) static inline Mask make_mask(F f) {
+    return Mask{f(0) ? -1 : 0, f(1) ? -1 : 0, f(2) ? -1 : 0, f(3) ? -1 : 0,
+                f(4) ? -1 : 0, f(5) ? -1 : 0, f(6) ? -1 : 0, f(7) ? -1 : 0};
+  }
+  __attribute__((always_inline)) static inline v8d load(const double* p) {
+    v8d v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+  }
+  __attribute__((always_inline)) static inline v8d sel(Mask m, v8d a, v8d b) {
+    return (v8d)((m & (Mask)a) | (~m & (Mask)b));
+  }
+  __attribute__((always_inline)) static inline v8d neg_if(Mask m, v8d v) {
+    const long long s = (long long)0x8000000000000000ull;
+    return (v8d)((Mask)v ^ (m & Mask{s, s, s, s, s, s, s, s}));
+  }
+  __attribute__((always_inline)) static inline v8d abs(v8d v) {
+    const long long s = (long long)0x8000000000000000ull;
+    return (v8d)((v8l)v & ~v8l{s, s, s, s, s, s, s, s});
+  }
+  // vsqrtpd, correctly rounded as sqrtsd (4: the current rounding direction).
+  __attribute__((always_inline)) static inline v8d sqrt(v8d v) {
+#if defined(__clang__)
+    return __builtin_ia32_sqrtpd512(v, 4);
+#else
+    return __builtin_ia32_sqrtpd512_mask(v, v, (unsigned char)0xff, 4);
+#endif
+  }
+  // b < a ? b : a per lane: minpd(b, a), num_min(a, b).
+  __attribute__((always_inline)) static inline v8d min(v8d a, v8d b) { return sel(b < a, b, a); }
+  __attribute__((always_inline)) static inline Mask and_(Mask a, Mask b) { return a & b; }
+  __attribute__((always_inline)) static inline Mask or_(Mask a, Mask b) { return a | b; }
+  __attribute__((always_inline)) static inline Mask not_(Mask a) { return ~a; }
+  // vpmovq2m: each lane's sign bit.
+  __attribute__((always_inline)) static inline int bits(Mask m) { return __builtin_ia32_cvtq2mask512((v8l)m); }
+  __attribute__((always_inline)) static inline double lane(v8d v, int l) { return v[l]; }
+  __attribute__((always_inline)) static inline v8d wrap(v8d dx, double period, double half) {
+    const v8d pv = splat(period), hv = splat(half);
+    const Mask up = dx > hv, down = dx < -hv;
+    return dx - (v8d)((up & (Mask)pv) | (down & (Mask)(-pv)));
   }
 };
 #endif

@@ -113,13 +113,13 @@ struct PairPass {
                         offsetof(Body<R>, inv_mass) == 48 && offsetof(Body<R>, inv_inertia) == 56,
                     "Body is two rows of four doubles");
       L q[4];
-      T::rows(&a(0).x, &a(1).x, &a(2).x, &a(3).x, q);
+      T::rows([&](int l) { return &a(l).x; }, q);
       ax = q[0], ay = q[1], avx = q[2], avy = q[3];
-      T::rows(&a(0).omega, &a(1).omega, &a(2).omega, &a(3).omega, q);
+      T::rows([&](int l) { return &a(l).omega; }, q);
       aom = q[0], ar = q[1], aim = q[2], aii = q[3];
-      T::rows(&b(0).x, &b(1).x, &b(2).x, &b(3).x, q);
+      T::rows([&](int l) { return &b(l).x; }, q);
       bx = q[0], by = q[1], bvx = q[2], bvy = q[3];
-      T::rows(&b(0).omega, &b(1).omega, &b(2).omega, &b(3).omega, q);
+      T::rows([&](int l) { return &b(l).omega; }, q);
       bom = q[0], br = q[1], bim = q[2], bii = q[3];
     } else {
       ax = T::make([&](int l) { return a(l).x; });
@@ -212,12 +212,7 @@ struct PairPass {
 #if DEM_PAIR_SIMD
       const L work = plastic_work<L, kFriction>(cl, o);  // read for the sliding lanes only
       const typename T::XY g(gx, gy);
-      emit<L, 0>(k, tm, st, o.fs, work, g, ti, tj);
-      emit<L, 1>(k, tm, st, o.fs, work, g, ti, tj);
-      if constexpr (T::kN == 4) {
-        emit<L, 2>(k, tm, st, o.fs, work, g, ti, tj);
-        emit<L, 3>(k, tm, st, o.fs, work, g, ti, tj);
-      }
+      emit_from<L, 0>(k, tm, st, o.fs, work, g, ti, tj);
 #endif
     }
   }
@@ -247,6 +242,16 @@ struct PairPass {
     if (!dj) {
       store2(&f[j].x, load2(&f[j].x) + gl);
       f[j].z += tj[l];
+    }
+  }
+
+  // Lanes l .. N - 1 of a vector block, in order.
+  template <class L, int l>
+  __attribute__((always_inline)) inline void emit_from(uint32_t k, int tm, int st, L fs, L work,
+                                                       const typename Lanes<L>::XY& g, L ti, L tj) {
+    if constexpr (l < Lanes<L>::kN) {
+      emit<L, l>(k, tm, st, fs, work, g, ti, tj);
+      emit_from<L, l + 1>(k, tm, st, fs, work, g, ti, tj);
     }
   }
 #endif
@@ -324,8 +329,17 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
   }
   for (; k + kN - 1 < np; k += kN) pp.template block<L>(k, acc, cl);
   bool deep = Lanes<L>::bits(acc.deep) != 0, stiff = Lanes<L>::bits(acc.stiff) != 0;
+#if defined(DEM_LANES_AVX512)
+  if constexpr (kN == 8) {
+    LaneAcc<v4d> acc4 = lane_acc_zero<v4d>();
+    const LawConst<v4d> cl4 = pp.template splat_const<v4d>();
+    for (; k + 3 < np; k += 4) pp.template block<v4d>(k, acc4, cl4);
+    deep |= Lanes<v4d>::bits(acc4.deep) != 0;
+    stiff |= Lanes<v4d>::bits(acc4.stiff) != 0;
+  }
+#endif
 #if DEM_PAIR_SIMD
-  if constexpr (kN == 4) {
+  if constexpr (kN >= 4) {
     LaneAcc<v2d> acc2 = lane_acc_zero<v2d>();
     const LawConst<v2d> cl2 = pp.template splat_const<v2d>();
     for (; k + 1 < np; k += 2) pp.template block<v2d>(k, acc2, cl2);

@@ -87,7 +87,7 @@ constexpr double kNoMin = -1e308, kNoMax = 1e308;
     "seed of the world's PRNG (random sequential addition)") \
   X(ENUM, number, "number", 0, 0, 0, 1, 0u, "double|fixed", nullptr, \
     "number type: double, or fixed (Q32.32 integers: bit-exact on any platform)") \
-  X(ENUM, simd, "simd", 0, 0, 0, 3, dem::kExt | dem::kCache, "auto|scalar|sse2|avx2", nullptr, \
+  X(ENUM, simd, "simd", 0, 0, 0, 4, dem::kExt | dem::kCache, "auto|scalar|sse2|avx2|avx512", nullptr, \
     "vector level of the disc-disc pass (results do not depend on it); auto: the best the processor has") \
   X(ENUM, disc.friction_law, "friction_law", 0, 0, 0, 3, dem::kExt, "coulomb|rate|rate_capped|static_kinetic", nullptr, \
     "friction law of disc-disc contacts (eq 9): coulomb (static = kinetic = ck), rate (as printed), rate_capped, static_kinetic") \

@@ -48,6 +48,12 @@ inline v2d hi_lanes(v2d a, v2d b) { return __builtin_shufflevector(a, b, 1, 3); 
 typedef double v4d __attribute__((vector_size(32)));
 typedef long long v4l __attribute__((vector_size(32)));
 #endif
+#if DEM_PAIR_AVX512
+// Eight pairs per vector (pair_pass_avx512.cpp), on processors with AVX-512 F, DQ, VL
+// and BW (World::simd kSimdAvx512, cpu.h).
+typedef double v8d __attribute__((vector_size(64)));
+typedef long long v8l __attribute__((vector_size(64)));
+#endif
 // load2/store2 take (x, y) and (vx, vy) of a Body and (x, y) of a Vec3 as pairs.
 static_assert(offsetof(Body<double>, y) == offsetof(Body<double>, x) + sizeof(double) &&
                   offsetof(Body<double>, vy) == offsetof(Body<double>, vx) + sizeof(double) &&

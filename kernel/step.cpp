@@ -13,6 +13,7 @@
 #include "neighbor.h"
 #include "pair_pass.h"
 #include "pair_pass_avx2.h"
+#include "pair_pass_avx512.h"
 #include "pass_counts.h"
 #include "protocol.h"
 #include "wall_pass.h"
@@ -161,6 +162,12 @@ uint32_t run_chunks(const Par<R>& par, uint32_t items, const F& f, uint32_t chun
 template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
 void pair_pass(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t k1, PairOuts<R>* out) {
   if constexpr (Num<R>::kFloatingPoint) {
+#if DEM_PAIR_AVX512
+    if (w.simd == kSimdAvx512) {
+      pair_pass_avx512<kPeriodic, kLaw, kLever, kFriction, kDefer>(w, pc, k0, k1, out);
+      return;
+    }
+#endif
 #if DEM_PAIR_AVX2
     if (w.simd == kSimdAvx2) {
       pair_pass_avx2<kPeriodic, kLaw, kLever, kFriction, kDefer>(w, pc, k0, k1, out);

@@ -48,15 +48,15 @@ struct WideU {
   constexpr explicit operator bool() const { return (lo | hi) != 0; }
 
   friend constexpr WideU operator+(WideU a, WideU b) {
-    const uint64_t lo = a.lo + b.lo;
-    return WideU(a.hi + b.hi + (lo < a.lo), lo);
+    const uint64_t low = a.lo + b.lo;
+    return WideU(a.hi + b.hi + (low < a.lo), low);
   }
   friend constexpr WideU operator-(WideU a, WideU b) { return WideU(a.hi - b.hi - (a.lo < b.lo), a.lo - b.lo); }
   friend constexpr WideU operator-(WideU a) { return WideU(0) - a; }
   friend constexpr WideU operator*(WideU a, WideU b) {
-    uint64_t hi = 0, lo = 0;
-    mul_64x64(a.lo, b.lo, &hi, &lo);
-    return WideU(hi + a.lo * b.hi + a.hi * b.lo, lo);  // modulo 2^128
+    uint64_t high = 0, low = 0;
+    mul_64x64(a.lo, b.lo, &high, &low);
+    return WideU(high + a.lo * b.hi + a.hi * b.lo, low);  // modulo 2^128
   }
   friend constexpr WideU operator<<(WideU a, int s) {
     if (s == 0) return a;

@@ -111,7 +111,7 @@ struct Params {      // dem_params converted to R, plus derived constants
 };
 
 // Vector levels of the disc-disc pass (dem_simd without auto).
-enum : uint8_t { kSimdScalar = 1, kSimdSse2 = 2, kSimdAvx2 = 3 };
+enum : uint8_t { kSimdScalar = 1, kSimdSse2 = 2, kSimdAvx2 = 3, kSimdAvx512 = 4 };
 
 template <class R>
 struct Halt {        // dem_halt (the DEM_ERR_TIMESTEP fields)

@@ -137,7 +137,8 @@ typedef enum dem_simd {
   DEM_SIMD_AUTO = 0,   /* the best this processor has (default) */
   DEM_SIMD_SCALAR = 1, /* one contact at a time (every target; the only level of fixed point) */
   DEM_SIMD_SSE2 = 2,   /* two contacts per SSE2 vector (x86-64) */
-  DEM_SIMD_AVX2 = 3    /* four per AVX2 vector (x86-64 processors with AVX2) */
+  DEM_SIMD_AVX2 = 3,   /* four per AVX2 vector (x86-64 processors with AVX2) */
+  DEM_SIMD_AVX512 = 4  /* eight per AVX-512 vector (x86-64 with AVX-512 F, DQ, BW, VL) */
 } dem_simd;
 
 /* ---- World definition ------------------------------------------------------------ */

@@ -1,0 +1,61 @@
+// pair_pass_avx512.cpp - pair_pass.h's gather -> law -> scatter with eight pairs per
+// AVX-512 vector (the list's last pairs four, two and one at a time). As
+// pair_pass_avx512.cpp: the contact law is instantiated here for the lane types v8d and
+// v4d under an AVX-512 target pragma, every function defined after it has internal
+// linkage but the entry points, which pair_pass (step.cpp) calls only on kSimdAvx512
+// worlds. AVX-512 has FMA, and the build's -ffp-contract=off keeps a * b + c two
+// roundings, as on every level (checked: the golden hashes on this level).
+#include "pair_pass_avx512.h"
+
+#include "neighbor.h"
+#include "num.h"
+#include "pass_counts.h"
+#include "simd.h"
+#include "world.h"
+
+#if DEM_PAIR_AVX512
+
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2,avx512f,avx512dq,avx512bw,avx512vl"))), apply_to = function)
+#else
+#pragma GCC target("avx2,avx512f,avx512dq,avx512bw,avx512vl")
+#endif
+#define DEM_LANES_AVX2 1
+#define DEM_LANES_AVX512 1
+#include "contact_law.h"
+#include "lanes.h"
+#include "pair_pass.h"
+
+namespace dem {
+
+template <bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
+void pair_pass_avx512(World<double>& w, PassCounts<double>* pc, uint32_t k0, uint32_t k1, PairOuts<double>* out) {
+  constexpr uint32_t kPrefetchDiscs = 8192;
+  if (w.n >= kPrefetchDiscs) pair_loop<v8d, double, kPeriodic, kLaw, kLever, kFriction, true, kDefer>(w, pc, k0, k1, out);
+  else pair_loop<v8d, double, kPeriodic, kLaw, kLever, kFriction, false, kDefer>(w, pc, k0, k1, out);
+}
+
+#define DEM_AVX512_INSTANCE(P, L, V, F)                                                                              \
+  template void pair_pass_avx512<P, L, V, F, false>(World<double>&, PassCounts<double>*, uint32_t, uint32_t,        \
+                                                  PairOuts<double>*);                                                \
+  template void pair_pass_avx512<P, L, V, F, true>(World<double>&, PassCounts<double>*, uint32_t, uint32_t,         \
+                                                 PairOuts<double>*);
+#define DEM_AVX512_INSTANCES(F)          \
+  DEM_AVX512_INSTANCE(false, 0, 0, F)    \
+  DEM_AVX512_INSTANCE(false, 0, 1, F)    \
+  DEM_AVX512_INSTANCE(false, 1, 0, F)    \
+  DEM_AVX512_INSTANCE(false, 1, 1, F)    \
+  DEM_AVX512_INSTANCE(true, 0, 0, F)     \
+  DEM_AVX512_INSTANCE(true, 0, 1, F)     \
+  DEM_AVX512_INSTANCE(true, 1, 0, F)     \
+  DEM_AVX512_INSTANCE(true, 1, 1, F)
+DEM_AVX512_INSTANCES(kCoulomb)
+DEM_AVX512_INSTANCES(kAnyLaw)
+
+}  // namespace dem
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#endif
+
+#endif
