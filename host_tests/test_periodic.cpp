@@ -70,6 +70,9 @@ TEST(Periodic, DiscsCrossingTheSeamReappearOnTheOtherSide) {
 // A step that ends a hair to the left of box_left: left + (-1e-16) + period rounds to
 // box_right itself in floating point, which is outside [left, right). The kernel must
 // still report x in [left, right). Likewise a disc a hair left of box_right moving right.
+// Six more discs, far apart, make eight: after the first step (a new disc's, scalar) the
+// kick and drift take whole blocks of four or eight discs in lanes (disc_lanes.h), so
+// the rounding is met there too, every step.
 TEST(Periodic, WrappedPositionStaysInTheHalfOpenInterval) {
   TestWorld& tw = shared_world();
   dem_params p = seam_params(0.0, 14.0);
@@ -81,6 +84,7 @@ TEST(Periodic, WrappedPositionStaysInTheHalfOpenInterval) {
   ASSERT_EQ(-1e-16 + 14.0, 14.0);
   add(tw, a);
   add(tw, b);
+  for (int k = 1; k <= 6; ++k) add(tw, disc_def(2.0 * k, 5.0 + (k % 2) * 5.0, 0.5));
   for (int n = 0; n < 5; ++n) {
     step(tw, 1);
     for (uint32_t i = 0; i < 2; ++i) {

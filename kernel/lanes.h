@@ -24,6 +24,20 @@ namespace {
 template <class L>
 struct Lanes;
 
+// f(Ix<0>{}), .., f(Ix<N - 1>{}) in order, each lane index a constant (a loop over the
+// lanes of a vector went through the stack).
+template <int l>
+struct Ix {
+  static constexpr int v = l;
+};
+template <int N, int l = 0, class F>
+__attribute__((always_inline)) inline void each_lane(F&& f) {
+  if constexpr (l < N) {
+    f(Ix<l>{});
+    each_lane<N, l + 1>(f);
+  }
+}
+
 // One number per lane (double or Fixed): a mask is a bool.
 template <class R>
 struct ScalarLanes {
@@ -162,6 +176,14 @@ struct Lanes<v4d> {
     out[2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
     out[3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
   }
+  // rows' inverse: four lane vectors in[k] stored as four rows, p(l)[k] = in[k][l] (the
+  // 4x4 transpose is its own inverse).
+  template <class P>
+  __attribute__((always_inline)) static inline void unrows(const v4d in[4], P p) {
+    v4d r[4];
+    rows([&](int l) { return reinterpret_cast<const double*>(&in[l]); }, r);
+    each_lane<4>([&](auto l) { __builtin_memcpy(p(l.v), &r[l.v], sizeof(v4d)); });
+  }
   template <class F>
   __attribute__((always_inline)) static inline Mask make_mask(F f) {
     return Mask{f(0) ? -1 : 0, f(1) ? -1 : 0, f(2) ? -1 : 0, f(3) ? -1 : 0};
@@ -242,6 +264,25 @@ struct Lanes<v8d> {
     out[1] = __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13);
     out[2] = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
     out[3] = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
+  }
+  // rows' inverse: four lane vectors in[k] stored as eight rows, p(l)[k] = in[k][l]. The
+  // same shuffles on in[] give {row m, row m + 4} in vector m.
+  template <class P>
+  __attribute__((always_inline)) static inline void unrows(const v8d in[4], P p) {
+    const v8d t0 = __builtin_shufflevector(in[0], in[1], 0, 8, 2, 10, 4, 12, 6, 14);
+    const v8d t1 = __builtin_shufflevector(in[0], in[1], 1, 9, 3, 11, 5, 13, 7, 15);
+    const v8d t2 = __builtin_shufflevector(in[2], in[3], 0, 8, 2, 10, 4, 12, 6, 14);
+    const v8d t3 = __builtin_shufflevector(in[2], in[3], 1, 9, 3, 11, 5, 13, 7, 15);
+    const v8d r[4] = {__builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13),
+                      __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13),
+                      __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15),
+                      __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15)};
+    each_lane<4>([&](auto m) {
+      const v4d lo = __builtin_shufflevector(r[m.v], r[m.v], 0, 1, 2, 3);
+      const v4d hi = __builtin_shufflevector(r[m.v], r[m.v], 4, 5, 6, 7);
+      __builtin_memcpy(p(m.v), &lo, sizeof lo);
+      __builtin_memcpy(p(m.v + 4), &hi, sizeof hi);
+    });
   }
   // Row a (4 doubles) in the low half, row b in the high half.
   __attribute__((always_inline)) static inline v8d pair_rows(const double* a, const double* b) {

@@ -1,6 +1,6 @@
 // pair_pass_avx512.cpp - pair_pass.h's gather -> law -> scatter with eight pairs per
 // AVX-512 vector (the list's last pairs four, two and one at a time). As
-// pair_pass_avx512.cpp: the contact law is instantiated here for the lane types v8d and
+// pair_pass_avx2.cpp: the contact law is instantiated here for the lane types v8d and
 // v4d under an AVX-512 target pragma, every function defined after it has internal
 // linkage but the entry points, which pair_pass (step.cpp) calls only on kSimdAvx512
 // worlds. AVX-512 has FMA, and the build's -ffp-contract=off keeps a * b + c two

@@ -1,0 +1,166 @@
+// disc_lanes.h - the kick and drift (integrate.h, step 1) and the finishing pass (the end
+// of step 2) over blocks of N discs in AVX2 (N = 4) or AVX-512 (N = 8) lanes, for the
+// common case: a double world without glued discs, every disc forced, the shear or
+// compaction phase (the rest phase's speed maximum stays scalar). Each lane does the
+// scalar code's IEEE operations on the same operands; the viscous sums are still added
+// disc by disc in disc order, so every level gives the same bits (VectorLevels.*).
+//
+// The templates are instantiated only in disc_lanes_avx2.cpp and disc_lanes_avx512.cpp,
+// each compiled for its target, which include this file once, after their pragma (the
+// entry points' declarations and DEM_LANES_AVX2's templates); the rest of the kernel calls their entry points, which
+// do the whole blocks from i0 and return where they stopped (the caller's scalar loop
+// does the rest, continuing the sums). Private to step.cpp.
+#ifndef DEM_DISC_LANES_H
+#define DEM_DISC_LANES_H
+
+#include <stdint.h>
+
+#include "cpu.h"
+#include "world.h"
+
+namespace dem {
+
+#if DEM_PAIR_AVX2
+// Discs [i0, i0 + N m) for the largest whole m (i0 + N m <= i1): the kick and drift, the
+// viscous terms added to *lin, *rot in disc order (terms null) or stored per disc.
+// Returns i0 + N m.
+template <bool kEuler, bool kPeriodic>
+uint32_t integrate_avx2(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin, double* rot);
+// The same blocks of the finishing pass (not the rest phase): the largest squared move
+// into *pred (a maximum: any order), *ok false if the state is no longer finite.
+template <bool kEuler>
+uint32_t finish_avx2(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok);
+#endif
+#if DEM_PAIR_AVX512
+template <bool kEuler, bool kPeriodic>
+uint32_t integrate_avx512(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin, double* rot);
+template <bool kEuler>
+uint32_t finish_avx512(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok);
+#endif
+
+#if defined(DEM_LANES_AVX2)
+}  // namespace dem
+#include "lanes.h"
+namespace dem {
+namespace {
+
+template <class L, bool kEuler, bool kPeriodic>
+uint32_t integrate_lanes(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin_out,
+                         double* rot_out) {
+  using T = Lanes<L>;
+  constexpr int kN = T::kN;
+  const L dt = T::splat(w.p.dt);
+  const L x0 = T::splat(w.walls[DEM_WALL_LEFT].pos), x1 = T::splat(w.walls[DEM_WALL_RIGHT].pos);
+  const L period = T::splat(w.p.period);
+  double lin = *lin_out, rot = *rot_out;
+  Body<double>* const body = w.body;
+  Vec3<double>* const acc = w.acc;
+  uint32_t i = i0;
+  for (; i + kN <= i1; i += kN) {
+    Body<double>* b = body + i;
+    Vec3<double>* a = acc + i;
+    L q[4];
+    T::rows([&](int l) { return &b[l].x; }, q);
+    L x = q[0], y = q[1];
+    const L vx0 = q[2], vy0 = q[3];
+    T::rows([&](int l) { return &b[l].omega; }, q);
+    const L w0 = q[0];
+    T::rows([&](int l) { return &a[l].x; }, q);
+    const L ax = q[0], ay = q[1], az = q[2];
+    L theta = q[3];
+    L vx, vy, om, mx, my;
+    if constexpr (kEuler) {  // eq (2) as printed: positions move with the old velocity
+      mx = vx0 * dt;
+      my = vy0 * dt;
+      theta = theta + w0 * dt;
+      vx = vx0 + ax * dt;
+      vy = vy0 + ay * dt;
+      om = w0 + az * dt;
+    } else {  // central difference: x moves with the new v
+      vx = vx0 + ax * dt;
+      vy = vy0 + ay * dt;
+      om = w0 + az * dt;
+      mx = vx * dt;
+      my = vy * dt;
+      theta = theta + om * dt;
+    }
+    const L tl = vx0 * (vx0 + vx) + vy0 * (vy0 + vy), tr = w0 * (w0 + om);
+    if (terms) {
+      each_lane<kN>([&](auto l) {
+        terms[2 * (i + l.v)] = tl[l.v];
+        terms[2 * (i + l.v) + 1] = tr[l.v];
+      });
+    } else {
+      each_lane<kN>([&](auto l) {
+        lin = lin + tl[l.v];
+        rot = rot + tr[l.v];
+      });
+    }
+    x = x + mx;
+    y = y + my;
+    if constexpr (kPeriodic) {  // integrate's end_move, lane by lane
+      const auto up = x >= x1, down = x < x0;
+      L xd = x + period;
+      xd = T::sel(xd >= x1, x0, xd);
+      x = T::sel(up, x - period, T::sel(down, xd, x));
+    }
+    const L zero = T::zero();
+    const L row[4] = {x, y, vx, vy};
+    T::unrows(row, [&](int l) { return &b[l].x; });
+    const L arow[4] = {zero, zero, zero, theta};
+    T::unrows(arow, [&](int l) { return &a[l].x; });
+    each_lane<kN>([&](auto l) { b[l.v].omega = om[l.v]; });
+  }
+  *lin_out = lin;
+  *rot_out = rot;
+  return i;
+}
+
+template <class L, bool kEuler>
+uint32_t finish_lanes(World<double>& w, uint32_t i0, uint32_t i1, double* pred_out, bool* ok_out) {
+  using T = Lanes<L>;
+  constexpr int kN = T::kN;
+  const L dt = T::splat(w.p.dt), cv = T::splat(w.p.cv), cvr = T::splat(w.p.cv_rot);
+  const L huge = T::splat(Num<double>::huge());
+  L pred = T::zero();
+  auto ok = T::make_mask([](int) { return true; });
+  const Body<double>* const body = w.body;
+  Vec3<double>* const acc = w.acc;
+  uint32_t i = i0;
+  for (; i + kN <= i1; i += kN) {
+    const Body<double>* b = body + i;
+    Vec3<double>* a = acc + i;
+    L q[4];
+    T::rows([&](int l) { return &b[l].x; }, q);
+    const L vx = q[2], vy = q[3];
+    T::rows([&](int l) { return &b[l].omega; }, q);
+    const L om = q[0], im = q[2], ii = q[3];
+    T::rows([&](int l) { return &a[l].x; }, q);
+    const L ax = (q[0] - cv * vx) * im, ay = (q[1] - cv * vy) * im;
+    const L az = (q[2] - cvr * om) * ii;
+    L mx, my;
+    if constexpr (kEuler) {
+      mx = vx * dt;
+      my = vy * dt;
+    } else {
+      mx = (vx + ax * dt) * dt;
+      my = (vy + ay * dt) * dt;
+    }
+    const L p2 = mx * mx + my * my;
+    ok = T::and_(ok, T::and_(p2 < huge, T::abs(om) < huge));
+    pred = T::sel(pred < p2, p2, pred);  // num_max(pred, p2)
+    const L arow[4] = {ax, ay, az, q[3]};
+    T::unrows(arow, [&](int l) { return &a[l].x; });
+  }
+  double p = *pred_out;
+  each_lane<kN>([&](auto l) { p = num_max(p, pred[l.v]); });
+  *pred_out = p;
+  *ok_out = *ok_out && T::bits(ok) == (1 << kN) - 1;
+  return i;
+}
+
+}  // namespace
+#endif
+
+}  // namespace dem
+#endif

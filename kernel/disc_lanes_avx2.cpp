@@ -1,0 +1,46 @@
+// disc_lanes_avx2.cpp - disc_lanes.h's kick and drift and finishing pass with four discs
+// per AVX2 vector, compiled for AVX2 as pair_pass_avx2.cpp is (a target pragma; every
+// function defined after it has internal linkage but the entry points, which step.cpp
+// calls only on kSimdAvx2 worlds; no FMA: -ffp-contract=off).
+#include "neighbor.h"
+#include "num.h"
+#include "simd.h"
+#include "world.h"
+
+#if DEM_PAIR_AVX2
+
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
+#pragma GCC target("avx2")
+#endif
+#define DEM_LANES_AVX2 1
+#include "lanes.h"
+#include "disc_lanes.h"
+
+namespace dem {
+
+template <bool kEuler, bool kPeriodic>
+uint32_t integrate_avx2(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin, double* rot) {
+  return integrate_lanes<v4d, kEuler, kPeriodic>(w, i0, i1, terms, lin, rot);
+}
+
+template <bool kEuler>
+uint32_t finish_avx2(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok) {
+  return finish_lanes<v4d, kEuler>(w, i0, i1, pred, ok);
+}
+
+template uint32_t integrate_avx2<false, false>(World<double>&, uint32_t, uint32_t, double*, double*, double*);
+template uint32_t integrate_avx2<false, true>(World<double>&, uint32_t, uint32_t, double*, double*, double*);
+template uint32_t integrate_avx2<true, false>(World<double>&, uint32_t, uint32_t, double*, double*, double*);
+template uint32_t integrate_avx2<true, true>(World<double>&, uint32_t, uint32_t, double*, double*, double*);
+template uint32_t finish_avx2<false>(World<double>&, uint32_t, uint32_t, double*, bool*);
+template uint32_t finish_avx2<true>(World<double>&, uint32_t, uint32_t, double*, bool*);
+
+}  // namespace dem
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#endif
+
+#endif

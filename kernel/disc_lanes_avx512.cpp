@@ -1,0 +1,47 @@
+// disc_lanes_avx512.cpp - disc_lanes.h's kick and drift and finishing pass with eight discs
+// per AVX-512 vector, compiled for AVX-512 as pair_pass_avx512.cpp is (a target pragma; every
+// function defined after it has internal linkage but the entry points, which step.cpp
+// calls only on kSimdAvx512 worlds; no FMA: -ffp-contract=off).
+#include "neighbor.h"
+#include "num.h"
+#include "simd.h"
+#include "world.h"
+
+#if DEM_PAIR_AVX512
+
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2,avx512f,avx512dq,avx512bw,avx512vl"))), apply_to = function)
+#else
+#pragma GCC target("avx2,avx512f,avx512dq,avx512bw,avx512vl")
+#endif
+#define DEM_LANES_AVX2 1
+#define DEM_LANES_AVX512 1
+#include "lanes.h"
+#include "disc_lanes.h"
+
+namespace dem {
+
+template <bool kEuler, bool kPeriodic>
+uint32_t integrate_avx512(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin, double* rot) {
+  return integrate_lanes<v8d, kEuler, kPeriodic>(w, i0, i1, terms, lin, rot);
+}
+
+template <bool kEuler>
+uint32_t finish_avx512(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok) {
+  return finish_lanes<v8d, kEuler>(w, i0, i1, pred, ok);
+}
+
+template uint32_t integrate_avx512<false, false>(World<double>&, uint32_t, uint32_t, double*, double*, double*);
+template uint32_t integrate_avx512<false, true>(World<double>&, uint32_t, uint32_t, double*, double*, double*);
+template uint32_t integrate_avx512<true, false>(World<double>&, uint32_t, uint32_t, double*, double*, double*);
+template uint32_t integrate_avx512<true, true>(World<double>&, uint32_t, uint32_t, double*, double*, double*);
+template uint32_t finish_avx512<false>(World<double>&, uint32_t, uint32_t, double*, bool*);
+template uint32_t finish_avx512<true>(World<double>&, uint32_t, uint32_t, double*, bool*);
+
+}  // namespace dem
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#endif
+
+#endif
