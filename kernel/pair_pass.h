@@ -1,8 +1,8 @@
 // pair_pass.h - the disc-disc contacts of a force pass over the sorted near-pair list:
 // gather N pairs into lanes, the contact law (contact_law.h), scatter their forces pair
 // by pair in (i, j) order. N is 1 (double on the scalar level, and the fixed-point type),
-// 2 (an SSE2 vector) or 4 (an AVX2 vector: pair_pass_avx2.cpp instantiates this file for
-// AVX2). Every lane does the scalar code's IEEE operations on the same operands and the
+// 2 (an SSE2 vector), 4 (an AVX2 vector: pair_pass_avx2.cpp instantiates this file for
+// AVX2) or 8 (an AVX-512 vector: pair_pass_avx512.cpp). Every lane does the scalar code's IEEE operations on the same operands and the
 // forces are added in the same order, so every level gives the same bits. Private to the
 // force pass.
 #ifndef DEM_PAIR_PASS_H
@@ -329,17 +329,9 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
   }
   for (; k + kN - 1 < np; k += kN) pp.template block<L>(k, acc, cl);
   bool deep = Lanes<L>::bits(acc.deep) != 0, stiff = Lanes<L>::bits(acc.stiff) != 0;
-#if defined(DEM_LANES_AVX512)
-  if constexpr (kN == 8) {
-    LaneAcc<v4d> acc4 = lane_acc_zero<v4d>();
-    const LawConst<v4d> cl4 = pp.template splat_const<v4d>();
-    for (; k + 3 < np; k += 4) pp.template block<v4d>(k, acc4, cl4);
-    deep |= Lanes<v4d>::bits(acc4.deep) != 0;
-    stiff |= Lanes<v4d>::bits(acc4.stiff) != 0;
-  }
-#endif
 #if DEM_PAIR_SIMD
-  if constexpr (kN >= 4) {
+  if constexpr (kN >= 4) {  // at most 7 pairs left: no four-lane tail for eight lanes, it
+                            // cost a third of the AVX-512 unit's compile time
     LaneAcc<v2d> acc2 = lane_acc_zero<v2d>();
     const LawConst<v2d> cl2 = pp.template splat_const<v2d>();
     for (; k + 1 < np; k += 2) pp.template block<v2d>(k, acc2, cl2);

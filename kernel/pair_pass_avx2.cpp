@@ -6,7 +6,7 @@
 // pair_pass (step.cpp) calls only on kSimdAvx2 worlds. No FMA: a * b + c stays two
 // roundings, as in the other levels. The headers before the pragma are the baseline
 // code the other translation units share.
-#include "pair_pass_avx2.h"
+#include "pair_pass_wide.h"
 
 #include "neighbor.h"
 #include "num.h"

@@ -1,11 +1,11 @@
 // pair_pass_avx512.cpp - pair_pass.h's gather -> law -> scatter with eight pairs per
-// AVX-512 vector (the list's last pairs four, two and one at a time). As
-// pair_pass_avx2.cpp: the contact law is instantiated here for the lane types v8d and
-// v4d under an AVX-512 target pragma, every function defined after it has internal
+// AVX-512 vector (the list's last pairs two and one at a time). As
+// pair_pass_avx2.cpp: the contact law is instantiated here for the lane types v8d, v2d
+// and double under an AVX-512 target pragma, every function defined after it has internal
 // linkage but the entry points, which pair_pass (step.cpp) calls only on kSimdAvx512
 // worlds. AVX-512 has FMA, and the build's -ffp-contract=off keeps a * b + c two
 // roundings, as on every level (checked: the golden hashes on this level).
-#include "pair_pass_avx512.h"
+#include "pair_pass_wide.h"
 
 #include "neighbor.h"
 #include "num.h"
@@ -20,7 +20,6 @@
 #else
 #pragma GCC target("avx2,avx512f,avx512dq,avx512bw,avx512vl")
 #endif
-#define DEM_LANES_AVX2 1
 #define DEM_LANES_AVX512 1
 #include "contact_law.h"
 #include "lanes.h"

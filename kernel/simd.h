@@ -1,14 +1,16 @@
-// simd.h - the SSE2 and AVX2 vocabulary of the double passes: GCC vector extensions and
-// __builtin_ia32_* builtins, no intrinsics header, so the kernel stays freestanding.
-// Private to step.cpp's passes.
+// simd.h - the SSE2, AVX2 and AVX-512 vocabulary of the double passes: GCC vector
+// extensions and __builtin_ia32_* builtins, no intrinsics header, so the kernel stays
+// freestanding. Private to step.cpp's passes.
 //
 // Where the target has SSE2, the double passes compute in SSE2 lanes: the disc-disc
-// pass two pairs at a time (PairPass::two, pair_pass.h), integrate and finish_pass the
-// x and y of a disc together (integrate.h); where the processor also has AVX2 the
-// disc-disc pass takes four pairs at a time (PairPass::four, cpu.h). Each lane does the
-// IEEE operations of the scalar code on the same operands, so the results are the same
-// bits (checked against -DDEM_PAIR_SIMD=0, the scalar code, which the fixed-point type
-// and other targets use, and against -DDEM_PAIR_AVX2=0).
+// pass two pairs at a time (pair_pass.h), integrate and finish_pass the x and y of a
+// disc together (integrate.h); where the processor also has AVX2 the disc-disc pass
+// takes four pairs at a time and the kick, drift and finishing four discs
+// (pair_pass_avx2.cpp, disc_lanes_avx2.cpp), with AVX-512 eight (the *_avx512.cpp;
+// cpu.h). Each lane does the IEEE operations of the scalar code on the same operands,
+// so the results are the same bits (checked against -DDEM_PAIR_SIMD=0, the scalar code,
+// which the fixed-point type and other targets use, against -DDEM_PAIR_AVX2=0, and
+// level by level: VectorLevels.*).
 #ifndef DEM_SIMD_H
 #define DEM_SIMD_H
 

@@ -8,13 +8,12 @@
 // then the viscous terms.
 #include "step.h"
 
+#include "disc_lanes.h"
 #include "integrate.h"
 #include "measure.h"
 #include "neighbor.h"
 #include "pair_pass.h"
-#include "disc_lanes.h"
-#include "pair_pass_avx2.h"
-#include "pair_pass_avx512.h"
+#include "pair_pass_wide.h"
 #include "pass_counts.h"
 #include "protocol.h"
 #include "wall_pass.h"
