@@ -6,10 +6,11 @@
 // disc by disc in disc order, so every level gives the same bits (VectorLevels.*).
 //
 // The templates are instantiated only in disc_lanes_avx2.cpp and disc_lanes_avx512.cpp,
-// each compiled for its target, which include this file once, after their pragma (the
-// entry points' declarations and DEM_LANES_AVX2's templates); the rest of the kernel calls their entry points, which
-// do the whole blocks from i0 and return where they stopped (the caller's scalar loop
-// does the rest, continuing the sums). Private to step.cpp.
+// each compiled for its target, which include this file once, after their pragma (with
+// DEM_LANES_AVX2: the templates, not the baseline dispatch). step.cpp calls
+// integrate_wide and finish_wide, which do the whole blocks from i0 on the world's level
+// and return where they stopped; the caller's scalar loop does the rest, continuing the
+// sums. Private to step.cpp.
 #ifndef DEM_DISC_LANES_H
 #define DEM_DISC_LANES_H
 
@@ -21,21 +22,34 @@
 namespace dem {
 
 #if DEM_PAIR_AVX2
-// Discs [i0, i0 + N m) for the largest whole m (i0 + N m <= i1): the kick and drift, the
-// viscous terms added to *lin, *rot in disc order (terms null) or stored per disc.
-// Returns i0 + N m.
-template <bool kEuler, bool kPeriodic>
+// The entry points of the two units (World::simd kSimdAvx2, kSimdAvx512): the scheme
+// and the periodic wrap as the world says.
 uint32_t integrate_avx2(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin, double* rot);
-// The same blocks of the finishing pass (not the rest phase): the largest squared move
-// into *pred (a maximum: any order), *ok false if the state is no longer finite.
-template <bool kEuler>
 uint32_t finish_avx2(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok);
 #endif
 #if DEM_PAIR_AVX512
-template <bool kEuler, bool kPeriodic>
 uint32_t integrate_avx512(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin, double* rot);
-template <bool kEuler>
 uint32_t finish_avx512(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok);
+#endif
+
+#if DEM_PAIR_AVX2 && !defined(DEM_LANES_AVX2)
+// Discs [i0, i0 + N m) of a kSimdAvx2 or kSimdAvx512 world, for the largest whole m
+// (i0 + N m <= i1): the kick and drift, the viscous terms added to *lin, *rot in disc
+// order (terms null) or stored per disc. Returns i0 + N m.
+inline uint32_t integrate_wide(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin, double* rot) {
+#if DEM_PAIR_AVX512
+  if (w.simd == kSimdAvx512) return integrate_avx512(w, i0, i1, terms, lin, rot);
+#endif
+  return integrate_avx2(w, i0, i1, terms, lin, rot);
+}
+// The same blocks of the finishing pass (not the rest phase): the largest squared move
+// into *pred (a maximum: any order), *ok false if the state is no longer finite.
+inline uint32_t finish_wide(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok) {
+#if DEM_PAIR_AVX512
+  if (w.simd == kSimdAvx512) return finish_avx512(w, i0, i1, pred, ok);
+#endif
+  return finish_avx2(w, i0, i1, pred, ok);
+}
 #endif
 
 #if defined(DEM_LANES_AVX2)
@@ -157,6 +171,25 @@ uint32_t finish_lanes(World<double>& w, uint32_t i0, uint32_t i1, double* pred_o
   *pred_out = p;
   *ok_out = *ok_out && T::bits(ok) == (1 << kN) - 1;
   return i;
+}
+
+// integrate_lanes on the world's scheme and wrap.
+template <class L>
+uint32_t integrate_blocks(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin, double* rot) {
+  const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
+  if (w.p.periodic_x) {
+    return euler ? integrate_lanes<L, true, true>(w, i0, i1, terms, lin, rot)
+                 : integrate_lanes<L, false, true>(w, i0, i1, terms, lin, rot);
+  }
+  return euler ? integrate_lanes<L, true, false>(w, i0, i1, terms, lin, rot)
+               : integrate_lanes<L, false, false>(w, i0, i1, terms, lin, rot);
+}
+
+// finish_lanes on the world's scheme.
+template <class L>
+uint32_t finish_blocks(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok) {
+  return w.p.integrator == DEM_INTEGRATOR_EULER ? finish_lanes<L, true>(w, i0, i1, pred, ok)
+                                                : finish_lanes<L, false>(w, i0, i1, pred, ok);
 }
 
 }  // namespace

@@ -20,22 +20,13 @@
 
 namespace dem {
 
-template <bool kEuler, bool kPeriodic>
 uint32_t integrate_avx2(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin, double* rot) {
-  return integrate_lanes<v4d, kEuler, kPeriodic>(w, i0, i1, terms, lin, rot);
+  return integrate_blocks<v4d>(w, i0, i1, terms, lin, rot);
 }
 
-template <bool kEuler>
 uint32_t finish_avx2(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok) {
-  return finish_lanes<v4d, kEuler>(w, i0, i1, pred, ok);
+  return finish_blocks<v4d>(w, i0, i1, pred, ok);
 }
-
-template uint32_t integrate_avx2<false, false>(World<double>&, uint32_t, uint32_t, double*, double*, double*);
-template uint32_t integrate_avx2<false, true>(World<double>&, uint32_t, uint32_t, double*, double*, double*);
-template uint32_t integrate_avx2<true, false>(World<double>&, uint32_t, uint32_t, double*, double*, double*);
-template uint32_t integrate_avx2<true, true>(World<double>&, uint32_t, uint32_t, double*, double*, double*);
-template uint32_t finish_avx2<false>(World<double>&, uint32_t, uint32_t, double*, bool*);
-template uint32_t finish_avx2<true>(World<double>&, uint32_t, uint32_t, double*, bool*);
 
 }  // namespace dem
 

@@ -22,9 +22,10 @@ namespace {
 // velocity, without turning, and book no viscous work (they are part of the belt).
 //
 // Discs [i0, i1). With terms null, the viscous sums accumulate in disc order onto *lin
-// and *rot (which hold the sums of the discs before i0); otherwise disc i's two terms go to terms[2 i], terms[2 i + 1] (zeros for a
-// disc that books none) and a serial sum in disc order (integrate_sum) makes the same
-// additions: the parallel step (step.cpp) gives the serial step's bits.
+// and *rot (which hold the sums of the discs before i0); otherwise disc i's two terms
+// go to terms[2 i], terms[2 i + 1] (zeros for a disc that books none) and a serial sum
+// in disc order (integrate_sum) makes the same additions: the parallel step (step.cpp)
+// gives the serial step's bits.
 template <class R, bool kEuler, bool kPeriodic, bool kUnforced, bool kLanes, bool kGlued = false>
 void integrate(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin_out, R* rot_out) {
   const R dt = w.p.dt;

@@ -55,19 +55,7 @@ void integrate_range(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin, R*
   *lin = *rot = R(0);
 #if DEM_PAIR_AVX2
   if constexpr (Num<R>::kFloatingPoint) {  // whole blocks of discs in lanes (disc_lanes.h)
-    if (w.simd >= kSimdAvx2 && !any_glued(w) && !w.any_unforced) {
-      const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER, per = w.p.periodic_x != 0;
-#define DEM_WIDE(N) (euler ? (per ? integrate_##N<true, true>(w, i0, i1, terms, lin, rot)     \
-                                  : integrate_##N<true, false>(w, i0, i1, terms, lin, rot))   \
-                           : (per ? integrate_##N<false, true>(w, i0, i1, terms, lin, rot)    \
-                                  : integrate_##N<false, false>(w, i0, i1, terms, lin, rot)))
-#if DEM_PAIR_AVX512
-      if (w.simd == kSimdAvx512) i0 = DEM_WIDE(avx512);
-      else
-#endif
-        i0 = DEM_WIDE(avx2);
-#undef DEM_WIDE
-    }
+    if (w.simd >= kSimdAvx2 && !any_glued(w) && !w.any_unforced) i0 = integrate_wide(w, i0, i1, terms, lin, rot);
   }
 #endif
   if (!DEM_TINY && w.simd >= kSimdSse2) integrate_dispatch<R, !DEM_TINY>(w, i0, i1, terms, lin, rot);
@@ -215,11 +203,7 @@ FinishOut<R> finish_range(World<R>& w, uint32_t i0, uint32_t i1) {
     if (w.simd >= kSimdAvx2 && w.phase != DEM_PHASE_REST) {
       double pred = 0.0;
       bool ok = true;
-#if DEM_PAIR_AVX512
-      if (w.simd == kSimdAvx512) i0 = euler ? finish_avx512<true>(w, i0, i1, &pred, &ok) : finish_avx512<false>(w, i0, i1, &pred, &ok);
-      else
-#endif
-        i0 = euler ? finish_avx2<true>(w, i0, i1, &pred, &ok) : finish_avx2<false>(w, i0, i1, &pred, &ok);
+      i0 = finish_wide(w, i0, i1, &pred, &ok);
       const FinishOut<R> rest = euler ? finish_pass<R, true, false, kLanes>(w, i0, i1) : finish_pass<R, false, false, kLanes>(w, i0, i1);
       return finish_join(FinishOut<R>{pred, R(0), ok}, rest);
     }
