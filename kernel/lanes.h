@@ -222,8 +222,8 @@ struct Lanes<v4d> {
 };
 #endif
 
-// The AVX-512 lanes, only in the translation unit compiled for AVX-512 (pair_pass_avx512.cpp
-// defines DEM_LANES_AVX512, and DEM_LANES_AVX2 for its tails, before including this file).
+// The AVX-512 lanes, only in the translation units compiled for AVX-512 (the *_avx512.cpp
+// define DEM_LANES_AVX512 before including this file).
 // Eight pairs per vector and 32 registers: the law's constants and both discs' fields fit
 // without the spills of the AVX2 block.
 #if DEM_PAIR_AVX512 && defined(DEM_LANES_AVX512)
@@ -256,12 +256,16 @@ struct Lanes<v8d> {
   // Lanes<v4d>::rows does it.
   template <class P>
   __attribute__((always_inline)) static inline void rows(P p, v8d out[4]) {
-    const v8d r0 = pair_rows(p(0), p(4)), r1 = pair_rows(p(1), p(5));
-    const v8d r2 = pair_rows(p(2), p(6)), r3 = pair_rows(p(3), p(7));
-    const v8d t0 = __builtin_shufflevector(r0, r1, 0, 8, 2, 10, 4, 12, 6, 14);
-    const v8d t1 = __builtin_shufflevector(r0, r1, 1, 9, 3, 11, 5, 13, 7, 15);
-    const v8d t2 = __builtin_shufflevector(r2, r3, 0, 8, 2, 10, 4, 12, 6, 14);
-    const v8d t3 = __builtin_shufflevector(r2, r3, 1, 9, 3, 11, 5, 13, 7, 15);
+    const v8d r[4] = {pair_rows(p(0), p(4)), pair_rows(p(1), p(5)), pair_rows(p(2), p(6)), pair_rows(p(3), p(7))};
+    transpose_halves(r, out);
+  }
+  // The 4x4 transpose of Lanes<v4d>::rows in each half: out[k] = {in[0][k], .., in[3][k]
+  // | in[0][4 + k], .., in[3][4 + k]}.
+  __attribute__((always_inline)) static inline void transpose_halves(const v8d in[4], v8d out[4]) {
+    const v8d t0 = __builtin_shufflevector(in[0], in[1], 0, 8, 2, 10, 4, 12, 6, 14);
+    const v8d t1 = __builtin_shufflevector(in[0], in[1], 1, 9, 3, 11, 5, 13, 7, 15);
+    const v8d t2 = __builtin_shufflevector(in[2], in[3], 0, 8, 2, 10, 4, 12, 6, 14);
+    const v8d t3 = __builtin_shufflevector(in[2], in[3], 1, 9, 3, 11, 5, 13, 7, 15);
     out[0] = __builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13);
     out[1] = __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13);
     out[2] = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
@@ -271,14 +275,8 @@ struct Lanes<v8d> {
   // same shuffles on in[] give {row m, row m + 4} in vector m.
   template <class P>
   __attribute__((always_inline)) static inline void unrows(const v8d in[4], P p) {
-    const v8d t0 = __builtin_shufflevector(in[0], in[1], 0, 8, 2, 10, 4, 12, 6, 14);
-    const v8d t1 = __builtin_shufflevector(in[0], in[1], 1, 9, 3, 11, 5, 13, 7, 15);
-    const v8d t2 = __builtin_shufflevector(in[2], in[3], 0, 8, 2, 10, 4, 12, 6, 14);
-    const v8d t3 = __builtin_shufflevector(in[2], in[3], 1, 9, 3, 11, 5, 13, 7, 15);
-    const v8d r[4] = {__builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13),
-                      __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13),
-                      __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15),
-                      __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15)};
+    v8d r[4];
+    transpose_halves(in, r);
     each_lane<4>([&](auto m) {
       const v4d lo = __builtin_shufflevector(r[m.v], r[m.v], 0, 1, 2, 3);
       const v4d hi = __builtin_shufflevector(r[m.v], r[m.v], 4, 5, 6, 7);

@@ -212,7 +212,7 @@ struct PairPass {
 #if DEM_PAIR_SIMD
       const L work = plastic_work<L, kFriction>(cl, o);  // read for the sliding lanes only
       const typename T::XY g(gx, gy);
-      emit_from<L, 0>(k, tm, st, o.fs, work, g, ti, tj);
+      each_lane<T::kN>([&](auto l) __attribute__((always_inline)) { emit<L, l.v>(k, tm, st, o.fs, work, g, ti, tj); });
 #endif
     }
   }
@@ -245,15 +245,6 @@ struct PairPass {
     }
   }
 
-  // Lanes l .. N - 1 of a vector block, in order.
-  template <class L, int l>
-  __attribute__((always_inline)) inline void emit_from(uint32_t k, int tm, int st, L fs, L work,
-                                                       const typename Lanes<L>::XY& g, L ti, L tj) {
-    if constexpr (l < Lanes<L>::kN) {
-      emit<L, l>(k, tm, st, fs, work, g, ti, tj);
-      emit_from<L, l + 1>(k, tm, st, fs, work, g, ti, tj);
-    }
-  }
 #endif
 
   template <class L>
