@@ -159,6 +159,19 @@ struct Lanes<v4d> {
       else return __builtin_shufflevector(ghi, ghi, l - 1, l);
     }
   };
+  // Lane l's {a[l], b[l], c[l], d[l]} as one vector: a pair's force as a whole
+  // accumulator row (x, y, z, theta), added with one load, add and store per disc.
+  struct Rows {
+    v4d r[4];
+    __attribute__((always_inline)) Rows(v4d a, v4d b, v4d c, v4d d) {
+      const v4d in[4] = {a, b, c, d};
+      rows([&](int l) { return reinterpret_cast<const double*>(&in[l]); }, r);
+    }
+    template <int l>
+    __attribute__((always_inline)) v4d get() const {
+      return r[l];
+    }
+  };
   template <class F>
   __attribute__((always_inline)) static inline v4d make(F f) {
     return v4d{f(0), f(1), f(2), f(3)};
@@ -195,6 +208,7 @@ struct Lanes<v4d> {
     __builtin_memcpy(&v, p, sizeof v);
     return v;
   }
+  __attribute__((always_inline)) static inline void store(double* p, v4d v) { __builtin_memcpy(p, &v, sizeof v); }
   __attribute__((always_inline)) static inline v4d sel(Mask m, v4d a, v4d b) {
     return (v4d)((m & (Mask)a) | (~m & (Mask)b));
   }
@@ -245,6 +259,20 @@ struct Lanes<v8d> {
     __attribute__((always_inline)) v2d get() const {
       if constexpr (l % 2 == 0) return __builtin_shufflevector(glo, glo, l, l + 1);
       else return __builtin_shufflevector(ghi, ghi, l - 1, l);
+    }
+  };
+  // Lane l's {a[l], b[l], c[l], d[l]} as one four-double vector (Lanes<v4d>::Rows):
+  // lanes m and m + 4 in the halves of r[m].
+  struct Rows {
+    v8d r[4];
+    __attribute__((always_inline)) Rows(v8d a, v8d b, v8d c, v8d d) {
+      const v8d in[4] = {a, b, c, d};
+      transpose_halves(in, r);
+    }
+    template <int l>
+    __attribute__((always_inline)) v4d get() const {
+      if constexpr (l < 4) return __builtin_shufflevector(r[l], r[l], 0, 1, 2, 3);
+      else return __builtin_shufflevector(r[l - 4], r[l - 4], 4, 5, 6, 7);
     }
   };
   template <class F>
@@ -301,6 +329,7 @@ struct Lanes<v8d> {
     __builtin_memcpy(&v, p, sizeof v);
     return v;
   }
+  __attribute__((always_inline)) static inline void store(double* p, v8d v) { __builtin_memcpy(p, &v, sizeof v); }
   __attribute__((always_inline)) static inline v8d sel(Mask m, v8d a, v8d b) {
     return (v8d)((m & (Mask)a) | (~m & (Mask)b));
   }

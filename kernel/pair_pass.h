@@ -211,8 +211,23 @@ struct PairPass {
     } else {
 #if DEM_PAIR_SIMD
       const L work = plastic_work<L, kFriction>(cl, o);  // read for the sliding lanes only
-      const typename T::XY g(gx, gy);
-      each_lane<T::kN>([&](auto l) __attribute__((always_inline)) { emit<L, l.v>(k, tm, st, o.fs, work, g, ti, tj); });
+      if constexpr (T::kRows) {
+        // Each lane's forces as whole accumulator rows: (-gx, -gy, ti, -0) on i, (gx, gy,
+        // tj, -0) on j. x + (-g) is x - g (IEEE defines the difference so), and x + (-0)
+        // is x for every x, -0 included: theta, the row's fourth double, keeps its bits.
+        const L mz = T::splat(-0.0);
+        const typename T::Rows ri(-gx, -gy, ti, mz), rj(gx, gy, tj, mz);
+        // The block's tangential forces in one store (0 where apart), its counts at once.
+        T::store(pfs + k, T::sel(touch, o.fs, T::zero()));
+        contacts += static_cast<uint32_t>(__builtin_popcount(tm));
+        sliding += static_cast<uint32_t>(__builtin_popcount(st & tm));
+        each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
+          emit_rows<L, l.v>(k, tm, st, work, ri.template get<l.v>(), rj.template get<l.v>());
+        });
+      } else {
+        const typename T::XY g(gx, gy);
+        each_lane<T::kN>([&](auto l) __attribute__((always_inline)) { emit<L, l.v>(k, tm, st, o.fs, work, g, ti, tj); });
+      }
 #endif
     }
   }
@@ -245,6 +260,40 @@ struct PairPass {
     }
   }
 
+
+#if DEM_PAIR_AVX2
+  // emit with the forces as accumulator rows (kRows lanes: AVX2, AVX-512): one 32-byte
+  // load, add and store per disc instead of two for (x, y) and z.
+  // The block has stored pfs and added the counts (book's other half).
+  template <class L, int l, class V>
+  __attribute__((always_inline)) inline void emit_rows(uint32_t k, int tm, int st, L work, V ri, V rj) {
+    if (!(tm & (1 << l))) {
+      pdiss[k + l] = R(0);
+      flags[k + l] = 0;
+      return;
+    }
+    const bool slide = (st & (1 << l)) != 0;
+    flags[k + l] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
+    if (slide) {
+      pdiss[k + l] = pdiss[k + l] + work[l];
+      if constexpr (kDefer) out.work[out.n_work++] = work[l];
+      else plastic = plastic + work[l];
+    }
+    const uint32_t i = pairs[k + l].i, j = pairs[k + l].j;
+    const bool di = dirty(i), dj = dirty(j);
+    keep(k + l, di, dj, rj[0], rj[1], ri[2], rj[2]);
+    if (!di) add_row(&f[i], ri);
+    if (!dj) add_row(&f[j], rj);
+  }
+  template <class V>
+  __attribute__((always_inline)) static inline void add_row(Vec3<R>* a, V row) {
+    static_assert(sizeof(Vec3<R>) == sizeof(V), "an accumulator is one row of four doubles");
+    V v;
+    __builtin_memcpy(&v, a, sizeof v);
+    v = v + row;
+    __builtin_memcpy(a, &v, sizeof v);
+  }
+#endif
 #endif
 
   template <class L>
