@@ -94,18 +94,30 @@ struct PairPass {
     }
   }
 
-  // Pairs k .. k + N - 1 (N the lanes of L): their geometry and law lane by lane, then
-  // each pair's force added in list order (lane 0 first).
+  // What a block's geometry found: every pair apart, a touching pair with coincident
+  // centres (lanes only: those go one pair at a time), or touching pairs to compute.
+  enum : int { kGeoApart, kGeoCoincident, kGeoTouch };
+
+  // The geometry of pairs k .. k + N - 1 (N the lanes of L) and what the law needs of
+  // their discs, when the block has touching pairs (kGeoTouch). Reads the discs and the
+  // block's own history only, so the next block's can be taken before this one's forces
+  // are added (pair_loop).
   template <class L>
-  __attribute__((always_inline)) inline void block(uint32_t k, LaneAcc<L>& acc, const LawConst<L>& cl) {
+  struct Geo {
+    L nx, ny, h, vt_lin, aom, ar, bom, br, inv_m, inv_ii, inv_ij;
+    typename Lanes<L>::Mask touch;
+    int tm;
+  };
+  template <class L>
+  __attribute__((always_inline)) inline int geo(uint32_t k, L one, Geo<L>* g) const {
     using T = Lanes<L>;
     const PairIJ* pk = pairs + k;
     const Body<R>* bd = body;
     auto a = [pk, bd](int l) -> const Body<R>& { return bd[pk[l].i]; };
     auto b = [pk, bd](int l) -> const Body<R>& { return bd[pk[l].j]; };
-    // The lanes' body fields: on AVX2 each Body's two halves loaded whole and transposed
-    // (Lanes::rows), else gathered field by field (the velocities once a lane touches).
-    // The same values either way.
+    // The lanes' body fields: on AVX2 and AVX-512 each Body's two halves loaded whole and
+    // transposed (Lanes::rows), else gathered field by field (the velocities once a lane
+    // touches). The same values either way.
     L ax, ay, avx, avy, aom, ar, aim, aii, bx, by, bvx, bvy, bom, br, bim, bii;
     if constexpr (T::kRows) {
       static_assert(offsetof(Body<R>, y) == 8 && offsetof(Body<R>, vx) == 16 && offsetof(Body<R>, vy) == 24 &&
@@ -136,27 +148,19 @@ struct PairPass {
     const L d2 = dx * dx + dy * dy;
     const auto touch = d2 < rs * rs;
     const int tm = T::bits(touch);
-    if (tm == 0) {  // all apart (the common case of a near pair): nothing to compute
-      for (int l = 0; l < T::kN; ++l) apart(k + l);
-      return;
-    }
+    g->touch = touch;
+    g->tm = tm;
+    if (tm == 0) return kGeoApart;  // the common case of a near pair: nothing to compute
     L nx, ny, h;
     if constexpr (T::kN == 1) {
-      pair_normal(dx, dy, d2, rs, cl.one, &nx, &ny, &h);
+      pair_normal(dx, dy, d2, rs, one, &nx, &ny, &h);
     } else {
       // Coincident centres (d2 = 0, their normal is +x) go one pair at a time, so the
       // lanes need no select on the normal's critical path.
-      if (T::bits(T::and_(touch, T::not_(d2 > T::zero())))) {
-        LaneAcc<R> acc1 = lane_acc_zero<R>();
-        for (int l = 0; l < T::kN; ++l) block<R>(k + l, acc1, c);
-        acc.deep = T::or_(acc.deep, T::make_mask([&](int) { return acc1.deep; }));
-        acc.stiff = T::or_(acc.stiff, T::make_mask([&](int) { return acc1.stiff; }));
-        return;
-      }
+      if (T::bits(T::and_(touch, T::not_(d2 > T::zero())))) return kGeoCoincident;
       // A lane that is apart is computed too (finite or not: no trap) and ignored.
-      pair_normal_nonzero(dx, dy, d2, rs, cl.one, &nx, &ny, &h);
+      pair_normal_nonzero(dx, dy, d2, rs, one, &nx, &ny, &h);
     }
-    acc.deep = T::or_(acc.deep, T::and_(h > T::min(ar, br), touch));
     if constexpr (!T::kRows) {  // the rest of the fields once a lane touches
       avx = T::make([&](int l) { return a(l).vx; });
       avy = T::make([&](int l) { return a(l).vy; });
@@ -171,19 +175,79 @@ struct PairPass {
     }
     const L dvx = avx - bvx;
     const L dvy = avy - bvy;
-    const L vt_lin = dvy * nx - dvx * ny;  // (v_i - v_j).t, t = (-ny, nx)
+    g->nx = nx;
+    g->ny = ny;
+    g->h = h;
+    g->vt_lin = dvy * nx - dvx * ny;  // (v_i - v_j).t, t = (-ny, nx)
+    g->aom = aom, g->ar = ar, g->bom = bom, g->br = br;
+    g->inv_m = g->inv_ii = g->inv_ij = T::zero();  // kCoulomb: unused
+    if constexpr (kFriction != kCoulomb) {
+      g->inv_m = aim + bim;
+      g->inv_ii = aii;
+      g->inv_ij = bii;
+    }
+    return kGeoTouch;
+  }
+
+  // Pairs k .. k + N - 1: their geometry and law lane by lane, then each pair's force
+  // added in list order (lane 0 first).
+  template <class L>
+  __attribute__((always_inline)) inline void block(uint32_t k, LaneAcc<L>& acc, const LawConst<L>& cl) {
+    using T = Lanes<L>;
+    Geo<L> g;
+    const int s = geo<L>(k, cl.one, &g);
+    if (s == kGeoApart) {
+      for (int l = 0; l < T::kN; ++l) apart(k + l);
+      return;
+    }
+    if constexpr (T::kN > 1) {
+      if (s == kGeoCoincident) {
+        LaneAcc<R> acc1 = lane_acc_zero<R>();
+        for (int l = 0; l < T::kN; ++l) block<R>(k + l, acc1, c);
+        acc.deep = T::or_(acc.deep, T::make_mask([&](int) { return acc1.deep; }));
+        acc.stiff = T::or_(acc.stiff, T::make_mask([&](int) { return acc1.stiff; }));
+        return;
+      }
+    }
+    law<L>(k, g, acc, cl);
+  }
+
+  // Two blocks of lanes, k and k + N: both geometries first (their square roots and
+  // divisions are long and independent), then each block's law and forces in list order.
+  template <class L>
+  __attribute__((always_inline)) inline void block2(uint32_t k, LaneAcc<L>& acc, const LawConst<L>& cl) {
+    constexpr uint32_t kN = Lanes<L>::kN;
+    Geo<L> g0, g1;
+    const int s0 = geo<L>(k, cl.one, &g0), s1 = geo<L>(k + kN, cl.one, &g1);
+    if (s0 == kGeoTouch) law<L>(k, g0, acc, cl);
+    else block_call<L>(k, acc, cl);
+    if (s1 == kGeoTouch) law<L>(k + kN, g1, acc, cl);
+    else block_call<L>(k + kN, acc, cl);
+  }
+
+  // block out of line: the rare and the once-per-pass blocks of pair_loop, which inlined
+  // tripled its code (7 -> 20 KB for AVX-512) and slowed the paper case by a third.
+  template <class L>
+  __attribute__((noinline)) void block_call(uint32_t k, LaneAcc<L>& acc, const LawConst<L>& cl) {
+    block<L>(k, acc, cl);
+  }
+
+  // The law of a block with touching pairs (geo), and its forces and history.
+  template <class L>
+  __attribute__((always_inline)) inline void law(uint32_t k, const Geo<L>& gm, LaneAcc<L>& acc, const LawConst<L>& cl) {
+    using T = Lanes<L>;
+    const auto touch = gm.touch;
+    const int tm = gm.tm;
+    const L nx = gm.nx, ny = gm.ny;
+    acc.deep = T::or_(acc.deep, T::and_(gm.h > T::min(gm.ar, gm.br), touch));
     typename T::Mask was_sliding = T::make_mask([](int) { return false; });
-    L inv_m = T::zero(), inv_ii = inv_m, inv_ij = inv_m;  // zeros (kCoulomb: unused)
     if constexpr (kFriction != kCoulomb) {
       const uint8_t* fl = flags + k;
       was_sliding = T::make_mask([fl](int l) { return (fl[l] & kSliding) != 0; });
-      inv_m = aim + bim;
-      inv_ii = aii;
-      inv_ij = bii;
     }
     const LawOut<L> o = contact_law<L, kLaw, kLever, kFriction, true>(
-        cl, h, vt_lin, aom, ar, bom, br,
-        T::load(pfs + k), was_sliding, inv_m, inv_ii, inv_ij);
+        cl, gm.h, gm.vt_lin, gm.aom, gm.ar, gm.bom, gm.br,
+        T::load(pfs + k), was_sliding, gm.inv_m, gm.inv_ii, gm.inv_ij);
     if constexpr (kFriction != kCoulomb) acc.stiff = T::or_(acc.stiff, T::and_(o.stiff, touch));
     // Force on j: fn n - fs t; on i the opposite, -fn n + fs t.
     const L gx = o.fn * nx + o.fs * ny;
@@ -195,7 +259,7 @@ struct PairPass {
       const bool slide = st != 0;
       const R work = slide ? plastic_work<L, kFriction>(cl, o) : R(0);
       book(k, slide, work);
-      const uint32_t i = pk[0].i, j = pk[0].j;
+      const uint32_t i = pairs[k].i, j = pairs[k].j;
       const bool di = dirty(i), dj = dirty(j);
       keep(k, di, dj, gx, gy, ti, tj);
       if (!di) {
@@ -356,18 +420,32 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
   uint32_t k = k0;
   LaneAcc<L> acc = lane_acc_zero<L>();
   const LawConst<L> cl = pp.template splat_const<L>();
+  // AVX-512 lanes go two blocks at a time (block2): -14% per step at 1e3 discs, -5% at
+  // 1e4 and on the paper case. On AVX2 (16 registers, against 32) the two blocks' values
+  // spill: +6% instructions and no time gained, so it takes one block at a time.
+  constexpr uint32_t kStep = kN == 8 ? 2 * kN : kN;
+  auto step = [&](uint32_t k1) __attribute__((always_inline)) {
+    if constexpr (kStep > kN) pp.template block2<L>(k1, acc, cl);
+    else pp.template block<L>(k1, acc, cl);
+  };
   if constexpr (kPrefetch && kN > 1) {
     constexpr uint32_t kAhead = 16;
-    for (; k + kAhead + kN - 1 < np; k += kN) {
-      for (uint32_t l = 0; l < kN; ++l) {
+    for (; k + kAhead + kStep - 1 < np; k += kStep) {
+      for (uint32_t l = 0; l < kStep; ++l) {
         const uint32_t j = pp.pairs[k + kAhead + l].j;
         __builtin_prefetch(&pp.body[j]);
         __builtin_prefetch(&pp.f[j], 1);
       }
-      pp.template block<L>(k, acc, cl);
+      step(k);
     }
   }
-  for (; k + kN - 1 < np; k += kN) pp.template block<L>(k, acc, cl);
+  for (; k + kStep - 1 < np; k += kStep) step(k);
+  if constexpr (kStep > kN) {
+    if (k + kN - 1 < np) {
+      pp.template block_call<L>(k, acc, cl);
+      k += kN;
+    }
+  }
   bool deep = Lanes<L>::bits(acc.deep) != 0, stiff = Lanes<L>::bits(acc.stiff) != 0;
 #if DEM_PAIR_SIMD
   if constexpr (kN >= 4) {  // at most 7 pairs left: no four-lane tail for eight lanes, it
