@@ -163,7 +163,7 @@ bool half_stencil_pairs(World<R>& w, const Grid<R>& g, R skin, R period, R half,
       for (uint32_t s = start[c]; s < start[c + 1]; ++s) {
         const uint32_t a = cell_disc[s];
         const Body<R>& ba = body[a];
-        auto near = [&](uint32_t b) {
+        auto near = [&](uint32_t b) __attribute__((always_inline)) {
           const Body<R>& bb = body[b];
           R dx = bb.x - ba.x;
           if (per) dx = wrap_dx(dx, period, half);
@@ -171,7 +171,8 @@ bool half_stencil_pairs(World<R>& w, const Grid<R>& g, R skin, R period, R half,
           const R cut = ba.r + bb.r + skin;
           return dx * dx + dy * dy < cut * cut;
         };
-        auto scan = [&](uint32_t s0, uint32_t s1) -> bool {
+        // Inlined: out of line, its calls were half the rebuild's time at 1e3 discs.
+        auto scan = [&](uint32_t s0, uint32_t s1) __attribute__((always_inline)) -> bool {
           if (s1 - s0 > w.cap.pairs - count) {  // the capacity checked pair by pair
             for (uint32_t t = s0; t < s1; ++t) {
               const uint32_t b = cell_disc[t];
