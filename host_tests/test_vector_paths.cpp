@@ -25,6 +25,7 @@ struct Case {
   dem_rsa_def rsa;
   dem_protocol_def proto;
   uint32_t blocks = 40, steps_per_block = 250;
+  uint32_t min_pairs = 0;  // the near pairs the run must reach (a path taken only for long lists)
 };
 
 // The levels this processor offers a double world (scalar first: the reference).
@@ -67,6 +68,7 @@ std::vector<uint64_t> run(const Case& c, dem_simd s, uint64_t* contacts, uint64_
     *sliding += demtest::stats(w).n_sliding;
   }
   EXPECT_EQ(dem_world_phase(w), DEM_PHASE_SHEAR) << c.name << ": the run should reach the shear";
+  EXPECT_GE(demtest::stats(w).n_pairs, c.min_pairs) << c.name << ": the list is too short for the path";
   return out;
 }
 
@@ -161,6 +163,23 @@ TEST(VectorLevels, PeriodicHertzContactLeverPolydisperse) {
   c.rsa.density = 1.0;  // mass pi r^2 (rsa.m is then ignored)
   c.proto.target_width = 30.0;
   c.proto.target_height = 15.0;
+  expect_same_on_every_level(c);
+}
+
+// A list of more than 1024 pairs, which AVX-512 takes three blocks of eight at a time
+// (pair_pass.h, kLongList), polydisperse in periodic x.
+TEST(VectorLevels, LongListPeriodicPolydisperse) {
+  Case c = paper_case("long list");
+  c.params.periodic_x = 1;
+  c.params.box_right = 90.0;
+  static const double radii[] = {0.7, 0.85, 1.0, 1.15};
+  c.rsa.radii = radii;
+  c.rsa.n_radii = 4;
+  c.params.box_top = c.params.box_bottom + 40.0;
+  c.proto.target_width = 90.0;
+  c.proto.target_height = 27.0;
+  c.blocks = 20;
+  c.min_pairs = 1200;
   expect_same_on_every_level(c);
 }
 

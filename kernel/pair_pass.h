@@ -225,6 +225,19 @@ struct PairPass {
     else block_call<L>(k + kN, acc, cl);
   }
 
+  template <class L>
+  __attribute__((always_inline)) inline void block3(uint32_t k, LaneAcc<L>& acc, const LawConst<L>& cl) {
+    constexpr uint32_t kN = Lanes<L>::kN;
+    Geo<L> g0, g1, g2;
+    const int s0 = geo<L>(k, cl.one, &g0), s1 = geo<L>(k + kN, cl.one, &g1), s2 = geo<L>(k + 2 * kN, cl.one, &g2);
+    if (s0 == kGeoTouch) law<L>(k, g0, acc, cl);
+    else block_call<L>(k, acc, cl);
+    if (s1 == kGeoTouch) law<L>(k + kN, g1, acc, cl);
+    else block_call<L>(k + kN, acc, cl);
+    if (s2 == kGeoTouch) law<L>(k + 2 * kN, g2, acc, cl);
+    else block_call<L>(k + 2 * kN, acc, cl);
+  }
+
   // block out of line: the rare and the once-per-pass blocks of pair_loop, which inlined
   // tripled its code (7 -> 20 KB for AVX-512) and slowed the paper case by a third.
   template <class L>
@@ -405,14 +418,22 @@ struct PairPass {
   }
 };
 
+// A large world, whose discs j of the pairs kAhead further on are fetched ahead (the i
+// come in increasing order, the j are scattered; past about 1e4 discs, 96 bytes each,
+// they no longer fit in a 1 MB L2). Measured: -12% per step at 1e5 discs, neutral at
+// 1e4; in a small world it only adds instructions.
+constexpr uint32_t kPrefetchDiscs = 8192;
+// A list long enough for AVX-512's three blocks at a time (pair_loop).
+constexpr uint32_t kLongList = 1024;
+
 // The pass with lanes of L, then the rest of the list two and one pair at a time.
-// kPrefetch: in a large world the discs j of the pairs kAhead further on are fetched
-// ahead (the i come in increasing order, the j are scattered; past about 1e4 discs, 96
-// bytes each, they no longer fit in a 1 MB L2). Measured: -12% per step at 1e5 discs,
-// neutral at 1e4; in a small world it only adds instructions, so it is a separate loop.
+// kPrefetch: w.n >= kPrefetchDiscs (a separate loop). kBlocks: the blocks of AVX-512
+// lanes taken at a time, 2 or 3 (3 fetches ahead when w.n >= kPrefetchDiscs, tested at
+// run time); 1 for the other lanes.
 // Pairs [k0, np) of the list (the whole list, or a chunk's segment in the parallel
 // step); out: the chunk's part (kDefer), else null.
-template <class L, class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kPrefetch, bool kDefer = false>
+template <class L, class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kPrefetch, bool kDefer = false,
+          int kBlocks = 1>
 __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t np,
                                          PairOuts<R>* out) {
   PairPass<R, kPeriodic, kLaw, kLever, kFriction, kDefer> pp(w, out);
@@ -420,31 +441,45 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
   uint32_t k = k0;
   LaneAcc<L> acc = lane_acc_zero<L>();
   const LawConst<L> cl = pp.template splat_const<L>();
-  // AVX-512 lanes go two blocks at a time (block2): -14% per step at 1e3 discs, -5% at
-  // 1e4 and on the paper case. On AVX2 (16 registers, against 32) the two blocks' values
-  // spill: +6% instructions and no time gained, so it takes one block at a time.
-  constexpr uint32_t kStep = kN == 8 ? 2 * kN : kN;
-  auto step = [&](uint32_t k1) __attribute__((always_inline)) {
-    if constexpr (kStep > kN) pp.template block2<L>(k1, acc, cl);
-    else pp.template block<L>(k1, acc, cl);
-  };
-  if constexpr (kPrefetch && kN > 1) {
-    constexpr uint32_t kAhead = 16;
-    for (; k + kAhead + kStep - 1 < np; k += kStep) {
-      for (uint32_t l = 0; l < kStep; ++l) {
-        const uint32_t j = pp.pairs[k + kAhead + l].j;
-        __builtin_prefetch(&pp.body[j]);
-        __builtin_prefetch(&pp.f[j], 1);
-      }
-      step(k);
+  constexpr uint32_t kAhead = 16;
+  // The j discs of pairs [k1 + kAhead, k1 + kAhead + n) fetched ahead (kPrefetch).
+  auto prefetch = [&](uint32_t k1, uint32_t n) __attribute__((always_inline)) {
+    for (uint32_t l = 0; l < n; ++l) {
+      const uint32_t j = pp.pairs[k1 + kAhead + l].j;
+      __builtin_prefetch(&pp.body[j]);
+      __builtin_prefetch(&pp.f[j], 1);
     }
-  }
-  for (; k + kStep - 1 < np; k += kStep) step(k);
-  if constexpr (kStep > kN) {
+  };
+  if constexpr (kBlocks > 1) {
+    // AVX-512 lanes take three blocks at a time (block3) in a long list, two (block2) in
+    // a short one and for a long one's rest: the blocks' geometries first, then their
+    // laws and forces in list order. Against one block at a time: -14% per step at 1e3
+    // discs with two blocks, a further -7% at 1e3 and -10% at 1e4 with three. A short
+    // list (the paper case's 117 pairs) keeps two, in its own loop: three, or two in the
+    // loop that also had three, made the step 4-7% slower (its code about twice the
+    // size). On AVX2 (16 registers, against 32) two blocks' values spilled: +6%
+    // instructions and no time gained, so it takes one block at a time.
+    static_assert(kN == 8 && !kPrefetch, "AVX-512 lanes; kBlocks == 3 fetches ahead at run time");
+    if constexpr (kBlocks == 3) {
+      const bool ahead = w.n >= kPrefetchDiscs;
+      for (; k + 3 * kN - 1 < np; k += 3 * kN) {
+        if (ahead && k + kAhead + 3 * kN - 1 < np) prefetch(k, 3 * kN);
+        pp.template block3<L>(k, acc, cl);
+      }
+    }
+    for (; k + 2 * kN - 1 < np; k += 2 * kN) pp.template block2<L>(k, acc, cl);
     if (k + kN - 1 < np) {
       pp.template block_call<L>(k, acc, cl);
       k += kN;
     }
+  } else {
+    if constexpr (kPrefetch && kN > 1) {
+      for (; k + kAhead + kN - 1 < np; k += kN) {
+        prefetch(k, kN);
+        pp.template block<L>(k, acc, cl);
+      }
+    }
+    for (; k + kN - 1 < np; k += kN) pp.template block<L>(k, acc, cl);
   }
   bool deep = Lanes<L>::bits(acc.deep) != 0, stiff = Lanes<L>::bits(acc.stiff) != 0;
 #if DEM_PAIR_SIMD

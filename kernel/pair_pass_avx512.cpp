@@ -29,9 +29,8 @@ namespace dem {
 
 template <bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
 void pair_pass_avx512(World<double>& w, PassCounts<double>* pc, uint32_t k0, uint32_t k1, PairOuts<double>* out) {
-  constexpr uint32_t kPrefetchDiscs = 8192;
-  if (w.n >= kPrefetchDiscs) pair_loop<v8d, double, kPeriodic, kLaw, kLever, kFriction, true, kDefer>(w, pc, k0, k1, out);
-  else pair_loop<v8d, double, kPeriodic, kLaw, kLever, kFriction, false, kDefer>(w, pc, k0, k1, out);
+  if (k1 - k0 >= kLongList) pair_loop<v8d, double, kPeriodic, kLaw, kLever, kFriction, false, kDefer, 3>(w, pc, k0, k1, out);
+  else pair_loop<v8d, double, kPeriodic, kLaw, kLever, kFriction, false, kDefer, 2>(w, pc, k0, k1, out);
 }
 
 #define DEM_AVX512_INSTANCE(P, L, V, F)                                                                              \

@@ -182,7 +182,6 @@ void pair_pass(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t k1, PairOut
 #endif
 #if DEM_PAIR_SIMD
     if (w.simd == kSimdSse2) {
-      constexpr uint32_t kPrefetchDiscs = 8192;
       if (w.n >= kPrefetchDiscs) pair_loop<v2d, R, kPeriodic, kLaw, kLever, kFriction, true, kDefer>(w, pc, k0, k1, out);
       else pair_loop<v2d, R, kPeriodic, kLaw, kLever, kFriction, false, kDefer>(w, pc, k0, k1, out);
       return;
