@@ -418,18 +418,17 @@ struct PairPass {
   }
 };
 
-// A large world, whose discs j of the pairs kAhead further on are fetched ahead (the i
-// come in increasing order, the j are scattered; past about 1e4 discs, 96 bytes each,
-// they no longer fit in a 1 MB L2). Measured: -12% per step at 1e5 discs, neutral at
-// 1e4; in a small world it only adds instructions.
+// A large world, whose discs j of the pairs kAhead further on are fetched ahead on the
+// SSE2 and AVX2 levels (the i come in increasing order, the j are scattered; past about
+// 1e4 discs, 96 bytes each, they no longer fit in a 1 MB L2). Measured: -12% per step at
+// 1e5 discs, neutral at 1e4; in a small world it only adds instructions.
 constexpr uint32_t kPrefetchDiscs = 8192;
 // A list long enough for AVX-512's three blocks at a time (pair_loop).
 constexpr uint32_t kLongList = 1024;
 
 // The pass with lanes of L, then the rest of the list two and one pair at a time.
 // kPrefetch: w.n >= kPrefetchDiscs (a separate loop). kBlocks: the blocks of AVX-512
-// lanes taken at a time, 2 or 3 (3 fetches ahead when w.n >= kPrefetchDiscs, tested at
-// run time); 1 for the other lanes.
+// lanes taken at a time, 2 or 3; 1 for the other lanes.
 // Pairs [k0, np) of the list (the whole list, or a chunk's segment in the parallel
 // step); out: the chunk's part (kDefer), else null.
 template <class L, class R, bool kPeriodic, int kLaw, int kLever, int kFriction, bool kPrefetch, bool kDefer = false,
@@ -459,13 +458,11 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
     // loop that also had three, made the step 4-7% slower (its code about twice the
     // size). On AVX2 (16 registers, against 32) two blocks' values spilled: +6%
     // instructions and no time gained, so it takes one block at a time.
-    static_assert(kN == 8 && !kPrefetch, "AVX-512 lanes; kBlocks == 3 fetches ahead at run time");
+    // Nothing is fetched ahead: with three blocks, fetching the j discs 16 or 48 pairs
+    // ahead made the step 7-9% slower at 1e4 and 1e5 discs, and at 1e6 0.4-3.5% faster.
+    static_assert(kN == 8 && !kPrefetch, "AVX-512 lanes, not fetched ahead");
     if constexpr (kBlocks == 3) {
-      const bool ahead = w.n >= kPrefetchDiscs;
-      for (; k + 3 * kN - 1 < np; k += 3 * kN) {
-        if (ahead && k + kAhead + 3 * kN - 1 < np) prefetch(k, 3 * kN);
-        pp.template block3<L>(k, acc, cl);
-      }
+      for (; k + 3 * kN - 1 < np; k += 3 * kN) pp.template block3<L>(k, acc, cl);
     }
     for (; k + 2 * kN - 1 < np; k += 2 * kN) pp.template block2<L>(k, acc, cl);
     if (k + kN - 1 < np) {
