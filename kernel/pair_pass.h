@@ -2,9 +2,10 @@
 // gather N pairs into lanes, the contact law (contact_law.h), scatter their forces pair
 // by pair in (i, j) order. N is 1 (double on the scalar level, and the fixed-point type),
 // 2 (an SSE2 vector), 4 (an AVX2 vector: pair_pass_avx2.cpp instantiates this file for
-// AVX2) or 8 (an AVX-512 vector: pair_pass_avx512.cpp). Every lane does the scalar
-// code's IEEE operations on the same operands and the forces are added in the same
-// order, so every level gives the same bits. Private to the force pass.
+// AVX2) or 8 (an AVX-512 vector: pair_pass_avx512.cpp, which takes the geometry of two
+// or three blocks before their laws: pair_loop). Every lane does the scalar code's IEEE
+// operations on the same operands and the forces are added in the same order, so every
+// level gives the same bits. Private to the force pass.
 #ifndef DEM_PAIR_PASS_H
 #define DEM_PAIR_PASS_H
 
