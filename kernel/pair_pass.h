@@ -226,6 +226,7 @@ struct PairPass {
     else block_call<L>(k + kN, acc, cl);
   }
 
+  // Three blocks, as block2 (AVX-512 in a long list: pair_loop).
   template <class L>
   __attribute__((always_inline)) inline void block3(uint32_t k, LaneAcc<L>& acc, const LawConst<L>& cl) {
     constexpr uint32_t kN = Lanes<L>::kN;
@@ -460,7 +461,8 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
     // size). On AVX2 (16 registers, against 32) two blocks' values spilled: +6%
     // instructions and no time gained, so it takes one block at a time.
     // Nothing is fetched ahead: with three blocks, fetching the j discs 16 or 48 pairs
-    // ahead made the step 7-9% slower at 1e4 and 1e5 discs, and at 1e6 0.4-3.5% faster.
+    // ahead made the step 7-9% slower at 1e4 and 1e5 discs; at 1e6 the runs disagreed
+    // (-3.5% to +3.4%).
     static_assert(kN == 8 && !kPrefetch, "AVX-512 lanes, not fetched ahead");
     if constexpr (kBlocks == 3) {
       for (; k + 3 * kN - 1 < np; k += 3 * kN) pp.template block3<L>(k, acc, cl);
