@@ -1,6 +1,15 @@
 // neighbor.cpp - cell grid and near-pair list rebuild (see neighbor.h).
 #include "neighbor.h"
 
+// The half stencil's scan forced inline (out of line, its calls were half the rebuild's
+// time at 1e3 discs), but not in a build for size: it grew the Cortex-M's -Os kernel by
+// 2 KB.
+#if defined(__OPTIMIZE_SIZE__)
+#define DEM_SCAN_INLINE
+#else
+#define DEM_SCAN_INLINE __attribute__((always_inline))
+#endif
+
 namespace dem {
 
 namespace {
@@ -163,7 +172,7 @@ bool half_stencil_pairs(World<R>& w, const Grid<R>& g, R skin, R period, R half,
       for (uint32_t s = start[c]; s < start[c + 1]; ++s) {
         const uint32_t a = cell_disc[s];
         const Body<R>& ba = body[a];
-        auto near = [&](uint32_t b) __attribute__((always_inline)) {
+        auto near = [&](uint32_t b) DEM_SCAN_INLINE {
           const Body<R>& bb = body[b];
           R dx = bb.x - ba.x;
           if (per) dx = wrap_dx(dx, period, half);
@@ -171,8 +180,7 @@ bool half_stencil_pairs(World<R>& w, const Grid<R>& g, R skin, R period, R half,
           const R cut = ba.r + bb.r + skin;
           return dx * dx + dy * dy < cut * cut;
         };
-        // Inlined: out of line, its calls were half the rebuild's time at 1e3 discs.
-        auto scan = [&](uint32_t s0, uint32_t s1) __attribute__((always_inline)) -> bool {
+        auto scan = [&](uint32_t s0, uint32_t s1) DEM_SCAN_INLINE -> bool {
           if (s1 - s0 > w.cap.pairs - count) {  // the capacity checked pair by pair
             for (uint32_t t = s0; t < s1; ++t) {
               const uint32_t b = cell_disc[t];
