@@ -452,8 +452,8 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
     }
   };
   if constexpr (kBlocks > 1) {
-    // AVX-512 lanes take three blocks at a time (block3) in a long list, two (block2) in
-    // a short one and for a long one's rest: the blocks' geometries first, then their
+    // AVX-512 lanes take three blocks at a time (block3) in a long list (the coulomb
+    // law: pair_pass_avx512.cpp), two (block2) in a short one and for a long one's rest: the blocks' geometries first, then their
     // laws and forces in list order. Against one block at a time: -14% per step at 1e3
     // discs with two blocks, a further -7% at 1e3 and -10% at 1e4 with three. A short
     // list (the paper case's 117 pairs) keeps two, in its own loop: three, or two in the

@@ -29,8 +29,16 @@ namespace dem {
 
 template <bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
 void pair_pass_avx512(World<double>& w, PassCounts<double>* pc, uint32_t k0, uint32_t k1, PairOuts<double>* out) {
-  if (k1 - k0 >= kLongList) pair_loop<v8d, double, kPeriodic, kLaw, kLever, kFriction, false, kDefer, 3>(w, pc, k0, k1, out);
-  else pair_loop<v8d, double, kPeriodic, kLaw, kLever, kFriction, false, kDefer, 2>(w, pc, k0, k1, out);
+  // Three blocks at a time for the coulomb law alone (the default, and the one the
+  // benchmarks run): for every law, they took this unit's compile time from 20 to 33 s
+  // (-O2), and more under the sanitizers. The other laws take two in any list.
+  if constexpr (kFriction == kCoulomb) {
+    if (k1 - k0 >= kLongList) {
+      pair_loop<v8d, double, kPeriodic, kLaw, kLever, kFriction, false, kDefer, 3>(w, pc, k0, k1, out);
+      return;
+    }
+  }
+  pair_loop<v8d, double, kPeriodic, kLaw, kLever, kFriction, false, kDefer, 2>(w, pc, k0, k1, out);
 }
 
 #define DEM_AVX512_INSTANCE(P, L, V, F)                                                                              \
