@@ -2,7 +2,8 @@
 // scalar, two pairs per SSE2 vector, four per AVX2 vector, eight per AVX-512 vector)
 // give the same bits on every path the kernel has: the paper's case, periodic x, Hertz
 // contacts, the contact lever, polydisperse discs, the literal Euler scheme, every
-// friction law, walls of their own material. Each case runs on every level this processor has and the state hashes are
+// friction law, walls of their own material, a list long enough for AVX-512's three
+// blocks at a time. Each case runs on every level this processor has and the state hashes are
 // compared block by block with the scalar run's.
 #include <gtest/gtest.h>
 
