@@ -83,16 +83,21 @@ struct PairPass {
     flags[k] = 0;
   }
 
-  // Flags, counts and plastic work of touching pair k.
-  __attribute__((always_inline)) inline void book(uint32_t k, bool slide, R work) {
+  // Flags and plastic work of touching pair k (book without the counts).
+  __attribute__((always_inline)) inline void history(uint32_t k, bool slide, R work) {
     flags[k] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
-    ++contacts;
     if (slide) {
-      ++sliding;
       pdiss[k] = pdiss[k] + work;
       if constexpr (kDefer) out.work[out.n_work++] = work;
       else plastic = plastic + work;
     }
+  }
+
+  // Flags, counts and plastic work of touching pair k.
+  __attribute__((always_inline)) inline void book(uint32_t k, bool slide, R work) {
+    ++contacts;
+    if (slide) ++sliding;
+    history(k, slide, work);
   }
 
   // What a block's geometry found: every pair apart, a touching pair with coincident
@@ -213,31 +218,18 @@ struct PairPass {
     law<L>(k, g, acc, cl);
   }
 
-  // Two blocks of lanes, k and k + N: both geometries first (their square roots and
+  // kB blocks of lanes, k, k + N, ..: all their geometries first (their square roots and
   // divisions are long and independent), then each block's law and forces in list order.
-  template <class L>
-  __attribute__((always_inline)) inline void block2(uint32_t k, LaneAcc<L>& acc, const LawConst<L>& cl) {
+  template <class L, int kB>
+  __attribute__((always_inline)) inline void blocks(uint32_t k, LaneAcc<L>& acc, const LawConst<L>& cl) {
     constexpr uint32_t kN = Lanes<L>::kN;
-    Geo<L> g0, g1;
-    const int s0 = geo<L>(k, cl.one, &g0), s1 = geo<L>(k + kN, cl.one, &g1);
-    if (s0 == kGeoTouch) law<L>(k, g0, acc, cl);
-    else block_call<L>(k, acc, cl);
-    if (s1 == kGeoTouch) law<L>(k + kN, g1, acc, cl);
-    else block_call<L>(k + kN, acc, cl);
-  }
-
-  // Three blocks, as block2 (AVX-512 in a long list: pair_loop).
-  template <class L>
-  __attribute__((always_inline)) inline void block3(uint32_t k, LaneAcc<L>& acc, const LawConst<L>& cl) {
-    constexpr uint32_t kN = Lanes<L>::kN;
-    Geo<L> g0, g1, g2;
-    const int s0 = geo<L>(k, cl.one, &g0), s1 = geo<L>(k + kN, cl.one, &g1), s2 = geo<L>(k + 2 * kN, cl.one, &g2);
-    if (s0 == kGeoTouch) law<L>(k, g0, acc, cl);
-    else block_call<L>(k, acc, cl);
-    if (s1 == kGeoTouch) law<L>(k + kN, g1, acc, cl);
-    else block_call<L>(k + kN, acc, cl);
-    if (s2 == kGeoTouch) law<L>(k + 2 * kN, g2, acc, cl);
-    else block_call<L>(k + 2 * kN, acc, cl);
+    Geo<L> g[kB];
+    int s[kB];
+    each_lane<kB>([&](auto b) __attribute__((always_inline)) { s[b.v] = geo<L>(k + b.v * kN, cl.one, &g[b.v]); });
+    each_lane<kB>([&](auto b) __attribute__((always_inline)) {
+      if (s[b.v] == kGeoTouch) law<L>(k + b.v * kN, g[b.v], acc, cl);
+      else block_call<L>(k + b.v * kN, acc, cl);
+    });
   }
 
   // block out of line: the rare and the once-per-pass blocks of pair_loop, which inlined
@@ -343,21 +335,15 @@ struct PairPass {
 #if DEM_PAIR_AVX2
   // emit with the forces as accumulator rows (kRows lanes: AVX2, AVX-512): one 32-byte
   // load, add and store per disc instead of two for (x, y) and z.
-  // The block has stored pfs and added the counts (book's other half).
+  // The block has stored pfs and added the counts (the rest of book: history).
   template <class L, int l, class V>
   __attribute__((always_inline)) inline void emit_rows(uint32_t k, int tm, int st, L work, V ri, V rj) {
     if (!(tm & (1 << l))) {
-      pdiss[k + l] = R(0);
+      pdiss[k + l] = R(0);  // apart (its pfs is stored)
       flags[k + l] = 0;
       return;
     }
-    const bool slide = (st & (1 << l)) != 0;
-    flags[k + l] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
-    if (slide) {
-      pdiss[k + l] = pdiss[k + l] + work[l];
-      if constexpr (kDefer) out.work[out.n_work++] = work[l];
-      else plastic = plastic + work[l];
-    }
+    history(k + l, (st & (1 << l)) != 0, work[l]);
     const uint32_t i = pairs[k + l].i, j = pairs[k + l].j;
     const bool di = dirty(i), dj = dirty(j);
     keep(k + l, di, dj, rj[0], rj[1], ri[2], rj[2]);
@@ -452,9 +438,9 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
     }
   };
   if constexpr (kBlocks > 1) {
-    // AVX-512 lanes take three blocks at a time (block3) in a long list (the coulomb
-    // law: pair_pass_avx512.cpp), two (block2) in a short one and for a long one's rest: the blocks' geometries first, then their
-    // laws and forces in list order. Against one block at a time: -14% per step at 1e3
+    // AVX-512 lanes take three blocks at a time (blocks) in a long list (the coulomb law:
+    // pair_pass_avx512.cpp), two in a short one and for a long one's rest: the blocks'
+    // geometries first, then their laws and forces in list order. Against one block at a time: -14% per step at 1e3
     // discs with two blocks, a further -7% at 1e3 and -10% at 1e4 with three. A short
     // list (the paper case's 117 pairs) keeps two, in its own loop: three, or two in the
     // loop that also had three, made the step 4-7% slower (its code about twice the
@@ -465,9 +451,9 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
     // (-3.5% to +3.4%).
     static_assert(kN == 8 && !kPrefetch, "AVX-512 lanes, not fetched ahead");
     if constexpr (kBlocks == 3) {
-      for (; k + 3 * kN - 1 < np; k += 3 * kN) pp.template block3<L>(k, acc, cl);
+      for (; k + 3 * kN - 1 < np; k += 3 * kN) pp.template blocks<L, 3>(k, acc, cl);
     }
-    for (; k + 2 * kN - 1 < np; k += 2 * kN) pp.template block2<L>(k, acc, cl);
+    for (; k + 2 * kN - 1 < np; k += 2 * kN) pp.template blocks<L, 2>(k, acc, cl);
     if (k + kN - 1 < np) {
       pp.template block_call<L>(k, acc, cl);
       k += kN;
