@@ -29,11 +29,13 @@ struct Case {
   uint32_t min_pairs = 0;  // the near pairs the run must reach (a path taken only for long lists)
 };
 
-// The levels this processor offers a double world (scalar first: the reference).
-std::vector<dem_simd> levels() {
+// The levels this processor offers a world of that number type (scalar first: the
+// reference). A fixed-point world has scalar and AVX-512 (kernel/fixed_lanes.h).
+std::vector<dem_simd> levels(dem_number number = DEM_NUMBER_DOUBLE) {
   std::vector<dem_simd> out;
   for (dem_simd s : {DEM_SIMD_SCALAR, DEM_SIMD_SSE2, DEM_SIMD_AVX2, DEM_SIMD_AVX512}) {
     dem_params p = dem_default_params();
+    p.number = number;
     p.simd = s;
     if (dem_params_check(&p, nullptr) == DEM_OK) out.push_back(s);
   }
@@ -74,7 +76,7 @@ std::vector<uint64_t> run(const Case& c, dem_simd s, uint64_t* contacts, uint64_
 }
 
 void expect_same_on_every_level(const Case& c) {
-  const std::vector<dem_simd> ls = levels();
+  const std::vector<dem_simd> ls = levels(c.params.number);
   ASSERT_FALSE(ls.empty());
   uint64_t contacts = 0, sliding = 0;
   const std::vector<uint64_t> ref = run(c, ls[0], &contacts, &sliding);
@@ -136,11 +138,22 @@ TEST(VectorLevels, LevelsThisProcessorHas) {
     EXPECT_EQ(offered(DEM_SIMD_AVX2), has("avx2"));
     EXPECT_EQ(offered(DEM_SIMD_AVX512), has("avx512f") && has("avx512dq") && has("avx512bw") && has("avx512vl"));
   }
-  // Fixed point has the scalar level only; asking for a vector one names the field.
+  // Fixed point has scalar and, where the processor has it, AVX-512; asking for SSE2 or
+  // AVX2 names the field.
+  const std::vector<dem_simd> fl = levels(DEM_NUMBER_FIXED);
+  ASSERT_FALSE(fl.empty());
+  EXPECT_EQ(fl[0], DEM_SIMD_SCALAR);
+  EXPECT_EQ(fl.size(), offered(DEM_SIMD_AVX512) ? 2u : 1u);
+  if (fl.size() == 2) {
+    EXPECT_EQ(fl[1], DEM_SIMD_AVX512);
+  }
   dem_params p = dem_default_params();
   p.number = DEM_NUMBER_FIXED;
   p.simd = DEM_SIMD_SSE2;
   dem_refusal why;
+  EXPECT_EQ(dem_params_check(&p, &why), DEM_ERR_RANGE);
+  EXPECT_STREQ(why.field, "simd");
+  p.simd = DEM_SIMD_AVX2;
   EXPECT_EQ(dem_params_check(&p, &why), DEM_ERR_RANGE);
   EXPECT_STREQ(why.field, "simd");
   p.simd = DEM_SIMD_AUTO;
@@ -229,6 +242,72 @@ TEST(VectorLevels, RateLawAtAStableStep) {
   c.proto.rest_max_time = 0.2;
   c.proto.shear_speed = 0.5;
   c.blocks = 30;
+  c.steps_per_block = 1000;
+  expect_same_on_every_level(c);
+}
+
+// The same cases in fixed point: its AVX-512 lanes (kernel/fixed_lanes.h) against its
+// scalar code.
+Case fixed_point(Case c) {
+  c.params.number = DEM_NUMBER_FIXED;
+  return c;
+}
+
+TEST(VectorLevels, FixedPaperCase) { expect_same_on_every_level(fixed_point(paper_case("fixed paper"))); }
+
+TEST(VectorLevels, FixedPeriodicHertzContactLeverPolydisperse) {
+  Case c = fixed_point(paper_case("fixed periodic-hertz-lever-poly"));
+  c.params.periodic_x = 1;
+  c.params.normal_law = DEM_NORMAL_HERTZ;
+  c.params.lever = DEM_LEVER_CONTACT;
+  c.params.box_right = 30.0;
+  static const double radii[] = {0.6, 0.8, 1.0, 1.2};
+  c.rsa.radii = radii;
+  c.rsa.n_radii = 4;
+  c.rsa.density = 1.0;
+  c.proto.target_width = 30.0;
+  c.proto.target_height = 15.0;
+  c.blocks = 20;
+  expect_same_on_every_level(c);
+}
+
+TEST(VectorLevels, FixedRateCappedDiscsStaticKineticWalls) {
+  Case c = fixed_point(paper_case("fixed rate_capped/static_kinetic walls"));
+  c.params.disc.friction_law = DEM_FRICTION_RATE_CAPPED;
+  c.params.disc.v0 = 0.5;
+  c.params.wall_follows_disc = 0;
+  c.params.wall = c.params.disc;
+  c.params.wall.friction_law = DEM_FRICTION_STATIC_KINETIC;
+  c.params.wall.ck = 0.8;
+  c.params.wall.ck_kinetic = 0.4;
+  c.params.wall.cn = 2e4;
+  c.proto.shear_speed = 0.5;
+  c.blocks = 20;
+  expect_same_on_every_level(c);
+}
+
+TEST(VectorLevels, FixedStaticKineticPeriodicHertz) {
+  Case c = fixed_point(paper_case("fixed static_kinetic periodic hertz"));
+  c.params.disc.friction_law = DEM_FRICTION_STATIC_KINETIC;
+  c.params.periodic_x = 1;
+  c.params.normal_law = DEM_NORMAL_HERTZ;
+  c.params.box_right = 30.0;
+  c.proto.target_width = 30.0;
+  c.proto.target_height = 10.0;
+  c.proto.shear_speed = 0.5;
+  c.blocks = 20;
+  expect_same_on_every_level(c);
+}
+
+TEST(VectorLevels, FixedRateLawAtAStableStep) {
+  Case c = fixed_point(paper_case("fixed rate"));
+  c.params.disc.friction_law = DEM_FRICTION_RATE;
+  c.params.dt = 1e-4;
+  c.params.lever = DEM_LEVER_CONTACT;
+  c.proto.compact_speed = 10.0;
+  c.proto.rest_max_time = 0.2;
+  c.proto.shear_speed = 0.5;
+  c.blocks = 15;
   c.steps_per_block = 1000;
   expect_same_on_every_level(c);
 }

@@ -112,16 +112,18 @@ inline int enum_int(const E& e) {
 
 // The vector level a world of this definition runs on (kSimd*), or 0 when the processor
 // (or the number type) lacks the level asked for. Results are the same on every level.
+// A fixed-point world has two: scalar, and AVX-512 (its disc-disc pass eight pairs at a
+// time, fixed_lanes.h); SSE2 and AVX2 have no fixed-point lanes.
 inline uint8_t simd_level(const dem_params& d) {
   const bool floating = enum_int(d.number) == DEM_NUMBER_DOUBLE;
   uint8_t best = kSimdScalar;
   if (floating && DEM_PAIR_SIMD) best = kSimdSse2;
   if (floating && DEM_PAIR_AVX2 && cpu_has_avx2()) best = kSimdAvx2;
-  if (floating && DEM_PAIR_AVX512 && cpu_has_avx512()) best = kSimdAvx512;
+  if (DEM_PAIR_AVX512 && cpu_has_avx512()) best = kSimdAvx512;
   switch (enum_int(d.simd)) {
     case DEM_SIMD_SCALAR: return kSimdScalar;
-    case DEM_SIMD_SSE2: return best >= kSimdSse2 ? kSimdSse2 : 0;
-    case DEM_SIMD_AVX2: return best >= kSimdAvx2 ? kSimdAvx2 : 0;
+    case DEM_SIMD_SSE2: return floating && best >= kSimdSse2 ? kSimdSse2 : 0;
+    case DEM_SIMD_AVX2: return floating && best >= kSimdAvx2 ? kSimdAvx2 : 0;
     case DEM_SIMD_AVX512: return best >= kSimdAvx512 ? kSimdAvx512 : 0;
     default: return best;
   }

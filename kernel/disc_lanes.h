@@ -30,6 +30,9 @@ uint32_t finish_avx2(World<double>& w, uint32_t i0, uint32_t i1, double* pred, b
 #if DEM_PAIR_AVX512
 uint32_t integrate_avx512(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin, double* rot);
 uint32_t finish_avx512(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok);
+// The same for a fixed-point world, eight Fixed per vector (fixed_lanes.h).
+uint32_t integrate_avx512(World<Fixed>& w, uint32_t i0, uint32_t i1, Fixed* terms, Fixed* lin, Fixed* rot);
+uint32_t finish_avx512(World<Fixed>& w, uint32_t i0, uint32_t i1, Fixed* pred, bool* ok);
 #endif
 
 #if DEM_PAIR_AVX2 && !defined(DEM_LANES_AVX2)
@@ -58,21 +61,20 @@ inline uint32_t finish_wide(World<double>& w, uint32_t i0, uint32_t i1, double* 
 namespace dem {
 namespace {
 
-template <class L, bool kEuler, bool kPeriodic>
-uint32_t integrate_lanes(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin_out,
-                         double* rot_out) {
+template <class L, class R, bool kEuler, bool kPeriodic>
+uint32_t integrate_lanes(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin_out, R* rot_out) {
   using T = Lanes<L>;
   constexpr int kN = T::kN;
   const L dt = T::splat(w.p.dt);
   const L x0 = T::splat(w.walls[DEM_WALL_LEFT].pos), x1 = T::splat(w.walls[DEM_WALL_RIGHT].pos);
   const L period = T::splat(w.p.period);
-  double lin = *lin_out, rot = *rot_out;
-  Body<double>* const body = w.body;
-  Vec3<double>* const acc = w.acc;
+  R lin = *lin_out, rot = *rot_out;
+  Body<R>* const body = w.body;
+  Vec3<R>* const acc = w.acc;
   uint32_t i = i0;
   for (; i + kN <= i1; i += kN) {
-    Body<double>* b = body + i;
-    Vec3<double>* a = acc + i;
+    Body<R>* b = body + i;
+    Vec3<R>* a = acc + i;
     L q[4];
     T::rows([&](int l) { return &b[l].x; }, q);
     L x = q[0], y = q[1];
@@ -101,13 +103,13 @@ uint32_t integrate_lanes(World<double>& w, uint32_t i0, uint32_t i1, double* ter
     const L tl = vx0 * (vx0 + vx) + vy0 * (vy0 + vy), tr = w0 * (w0 + om);
     if (terms) {
       each_lane<kN>([&](auto l) {
-        terms[2 * (i + l.v)] = tl[l.v];
-        terms[2 * (i + l.v) + 1] = tr[l.v];
+        terms[2 * (i + l.v)] = T::lane(tl, l.v);
+        terms[2 * (i + l.v) + 1] = T::lane(tr, l.v);
       });
     } else {
       each_lane<kN>([&](auto l) {
-        lin = lin + tl[l.v];
-        rot = rot + tr[l.v];
+        lin = lin + T::lane(tl, l.v);
+        rot = rot + T::lane(tr, l.v);
       });
     }
     x = x + mx;
@@ -123,27 +125,27 @@ uint32_t integrate_lanes(World<double>& w, uint32_t i0, uint32_t i1, double* ter
     T::unrows(row, [&](int l) { return &b[l].x; });
     const L arow[4] = {zero, zero, zero, theta};
     T::unrows(arow, [&](int l) { return &a[l].x; });
-    each_lane<kN>([&](auto l) { b[l.v].omega = om[l.v]; });
+    each_lane<kN>([&](auto l) { b[l.v].omega = T::lane(om, l.v); });
   }
   *lin_out = lin;
   *rot_out = rot;
   return i;
 }
 
-template <class L, bool kEuler>
-uint32_t finish_lanes(World<double>& w, uint32_t i0, uint32_t i1, double* pred_out, bool* ok_out) {
+template <class L, class R, bool kEuler>
+uint32_t finish_lanes(World<R>& w, uint32_t i0, uint32_t i1, R* pred_out, bool* ok_out) {
   using T = Lanes<L>;
   constexpr int kN = T::kN;
   const L dt = T::splat(w.p.dt), cv = T::splat(w.p.cv), cvr = T::splat(w.p.cv_rot);
-  const L huge = T::splat(Num<double>::huge());
+  const L huge = T::splat(Num<R>::huge());
   L pred = T::zero();
   auto ok = T::make_mask([](int) { return true; });
-  const Body<double>* const body = w.body;
-  Vec3<double>* const acc = w.acc;
+  const Body<R>* const body = w.body;
+  Vec3<R>* const acc = w.acc;
   uint32_t i = i0;
   for (; i + kN <= i1; i += kN) {
-    const Body<double>* b = body + i;
-    Vec3<double>* a = acc + i;
+    const Body<R>* b = body + i;
+    Vec3<R>* a = acc + i;
     L q[4];
     T::rows([&](int l) { return &b[l].x; }, q);
     const L vx = q[2], vy = q[3];
@@ -166,30 +168,30 @@ uint32_t finish_lanes(World<double>& w, uint32_t i0, uint32_t i1, double* pred_o
     const L arow[4] = {ax, ay, az, q[3]};
     T::unrows(arow, [&](int l) { return &a[l].x; });
   }
-  double p = *pred_out;
-  each_lane<kN>([&](auto l) { p = num_max(p, pred[l.v]); });
+  R p = *pred_out;
+  each_lane<kN>([&](auto l) { p = num_max(p, T::lane(pred, l.v)); });
   *pred_out = p;
   *ok_out = *ok_out && T::bits(ok) == (1 << kN) - 1;
   return i;
 }
 
 // integrate_lanes on the world's scheme and wrap.
-template <class L>
-uint32_t integrate_blocks(World<double>& w, uint32_t i0, uint32_t i1, double* terms, double* lin, double* rot) {
+template <class L, class R>
+uint32_t integrate_blocks(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin, R* rot) {
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
   if (w.p.periodic_x) {
-    return euler ? integrate_lanes<L, true, true>(w, i0, i1, terms, lin, rot)
-                 : integrate_lanes<L, false, true>(w, i0, i1, terms, lin, rot);
+    return euler ? integrate_lanes<L, R, true, true>(w, i0, i1, terms, lin, rot)
+                 : integrate_lanes<L, R, false, true>(w, i0, i1, terms, lin, rot);
   }
-  return euler ? integrate_lanes<L, true, false>(w, i0, i1, terms, lin, rot)
-               : integrate_lanes<L, false, false>(w, i0, i1, terms, lin, rot);
+  return euler ? integrate_lanes<L, R, true, false>(w, i0, i1, terms, lin, rot)
+               : integrate_lanes<L, R, false, false>(w, i0, i1, terms, lin, rot);
 }
 
 // finish_lanes on the world's scheme.
-template <class L>
-uint32_t finish_blocks(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok) {
-  return w.p.integrator == DEM_INTEGRATOR_EULER ? finish_lanes<L, true>(w, i0, i1, pred, ok)
-                                                : finish_lanes<L, false>(w, i0, i1, pred, ok);
+template <class L, class R>
+uint32_t finish_blocks(World<R>& w, uint32_t i0, uint32_t i1, R* pred, bool* ok) {
+  return w.p.integrator == DEM_INTEGRATOR_EULER ? finish_lanes<L, R, true>(w, i0, i1, pred, ok)
+                                                : finish_lanes<L, R, false>(w, i0, i1, pred, ok);
 }
 
 }  // namespace

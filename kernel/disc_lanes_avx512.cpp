@@ -17,6 +17,7 @@
 #define DEM_LANES_AVX2 1
 #define DEM_LANES_AVX512 1
 #include "lanes.h"
+#include "fixed_lanes.h"
 #include "disc_lanes.h"
 
 namespace dem {
@@ -27,6 +28,14 @@ uint32_t integrate_avx512(World<double>& w, uint32_t i0, uint32_t i1, double* te
 
 uint32_t finish_avx512(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok) {
   return finish_blocks<v8d>(w, i0, i1, pred, ok);
+}
+
+uint32_t integrate_avx512(World<Fixed>& w, uint32_t i0, uint32_t i1, Fixed* terms, Fixed* lin, Fixed* rot) {
+  return integrate_blocks<fx8>(w, i0, i1, terms, lin, rot);
+}
+
+uint32_t finish_avx512(World<Fixed>& w, uint32_t i0, uint32_t i1, Fixed* pred, bool* ok) {
+  return finish_blocks<fx8>(w, i0, i1, pred, ok);
 }
 
 }  // namespace dem

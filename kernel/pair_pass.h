@@ -279,6 +279,41 @@ struct PairPass {
         f[j].y += gy;
         f[j].z += tj;
       }
+    } else if constexpr (!Num<R>::kFloatingPoint) {  // fixed-point lanes (fixed_lanes.h)
+      // The block's tangential forces in one store (0 where apart), its counts at once;
+      // the friction work only when a touching lane slides (a division per lane). Each
+      // lane's forces are then added with Fixed's + and -, in list order.
+      T::store(pfs + k, T::sel(touch, o.fs, T::zero()));
+      contacts += static_cast<uint32_t>(__builtin_popcount(tm));
+      sliding += static_cast<uint32_t>(__builtin_popcount(st & tm));
+      R lv[5][T::kN];  // the lanes' work, gx, gy, ti, tj
+      T::store(lv[0], (st & tm) ? plastic_work<L, kFriction>(cl, o) : T::zero());
+      T::store(lv[1], gx);
+      T::store(lv[2], gy);
+      T::store(lv[3], ti);
+      T::store(lv[4], tj);
+      each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
+        constexpr int m = l.v;
+        if (!(tm & (1 << m))) {
+          pdiss[k + m] = R(0);  // apart (its pfs is stored)
+          flags[k + m] = 0;
+          return;
+        }
+        history(k + m, (st & (1 << m)) != 0, lv[0][m]);
+        const uint32_t i = pairs[k + m].i, j = pairs[k + m].j;
+        const bool di = dirty(i), dj = dirty(j);
+        keep(k + m, di, dj, lv[1][m], lv[2][m], lv[3][m], lv[4][m]);
+        if (!di) {
+          f[i].x -= lv[1][m];
+          f[i].y -= lv[2][m];
+          f[i].z += lv[3][m];
+        }
+        if (!dj) {
+          f[j].x += lv[1][m];
+          f[j].y += lv[2][m];
+          f[j].z += lv[4][m];
+        }
+      });
     } else {
 #if DEM_PAIR_SIMD
       const L work = plastic_work<L, kFriction>(cl, o);  // read for the sliding lanes only
@@ -469,7 +504,7 @@ __attribute__((noinline)) void pair_loop(World<R>& w, PassCounts<R>* pc, uint32_
   }
   bool deep = Lanes<L>::bits(acc.deep) != 0, stiff = Lanes<L>::bits(acc.stiff) != 0;
 #if DEM_PAIR_SIMD
-  if constexpr (kN >= 4) {  // at most 7 pairs left: no four-lane tail for eight lanes, it
+  if constexpr (kN >= 4 && Num<R>::kFloatingPoint) {  // at most 7 pairs left: no four-lane tail for eight lanes, it
                             // cost a third of the AVX-512 unit's compile time
     LaneAcc<v2d> acc2 = lane_acc_zero<v2d>();
     const LawConst<v2d> cl2 = pp.template splat_const<v2d>();

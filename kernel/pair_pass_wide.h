@@ -21,6 +21,9 @@ void pair_pass_avx2(World<double>& w, PassCounts<double>* pc, uint32_t k0, uint3
 #if DEM_PAIR_AVX512
 template <bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
 void pair_pass_avx512(World<double>& w, PassCounts<double>* pc, uint32_t k0, uint32_t k1, PairOuts<double>* out);
+// The same pass for a fixed-point world, eight Fixed per vector (fixed_lanes.h).
+template <bool kPeriodic, int kLaw, int kLever, int kFriction, bool kDefer>
+void pair_pass_avx512_fixed(World<Fixed>& w, PassCounts<Fixed>* pc, uint32_t k0, uint32_t k1, PairOuts<Fixed>* out);
 #endif
 
 }  // namespace dem

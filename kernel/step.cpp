@@ -58,6 +58,11 @@ void integrate_range(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin, R*
     if (w.simd >= kSimdAvx2 && !any_glued(w) && !w.any_unforced) i0 = integrate_wide(w, i0, i1, terms, lin, rot);
   }
 #endif
+#if DEM_PAIR_AVX512
+  if constexpr (!Num<R>::kFloatingPoint) {  // fixed point: its AVX-512 lanes (fixed_lanes.h)
+    if (w.simd == kSimdAvx512 && !any_glued(w) && !w.any_unforced) i0 = integrate_avx512(w, i0, i1, terms, lin, rot);
+  }
+#endif
   if (!DEM_TINY && w.simd >= kSimdSse2) integrate_dispatch<R, !DEM_TINY>(w, i0, i1, terms, lin, rot);
   else integrate_dispatch<R, false>(w, i0, i1, terms, lin, rot);
 }
@@ -188,6 +193,14 @@ void pair_pass(World<R>& w, PassCounts<R>* pc, uint32_t k0, uint32_t k1, PairOut
     }
 #endif
   }
+#if DEM_PAIR_AVX512
+  if constexpr (!Num<R>::kFloatingPoint && !kDefer) {  // the serial pass (pair_pass_avx512.cpp)
+    if (w.simd == kSimdAvx512) {
+      pair_pass_avx512_fixed<kPeriodic, kLaw, kLever, kFriction, kDefer>(w, pc, k0, k1, out);
+      return;
+    }
+  }
+#endif
   pair_loop<R, R, kPeriodic, kLaw, kLever, kFriction, false, kDefer>(w, pc, k0, k1, out);
 }
 
@@ -203,6 +216,17 @@ FinishOut<R> finish_range(World<R>& w, uint32_t i0, uint32_t i1) {
       double pred = 0.0;
       bool ok = true;
       i0 = finish_wide(w, i0, i1, &pred, &ok);
+      const FinishOut<R> rest = euler ? finish_pass<R, true, false, kLanes>(w, i0, i1) : finish_pass<R, false, false, kLanes>(w, i0, i1);
+      return finish_join(FinishOut<R>{pred, R(0), ok}, rest);
+    }
+  }
+#endif
+#if DEM_PAIR_AVX512
+  if constexpr (!Num<R>::kFloatingPoint) {
+    if (w.simd == kSimdAvx512 && w.phase != DEM_PHASE_REST) {
+      R pred = R(0);
+      bool ok = true;
+      i0 = finish_avx512(w, i0, i1, &pred, &ok);
       const FinishOut<R> rest = euler ? finish_pass<R, true, false, kLanes>(w, i0, i1) : finish_pass<R, false, false, kLanes>(w, i0, i1);
       return finish_join(FinishOut<R>{pred, R(0), ok}, rest);
     }
