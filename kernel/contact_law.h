@@ -1,6 +1,6 @@
 // contact_law.h - the contact law, eqs (4)-(9) of the model (docs/model.md), written
-// once over a lane type L (lanes.h: double, the fixed-point type, two or four doubles
-// per vector).
+// once over a lane type L (lanes.h: double, the fixed-point type, two, four or eight
+// doubles per vector, eight Fixed per vector: fixed_lanes.h).
 //
 // Every disc-disc contact (pair_pass.h, on every vector level), every disc-wall contact
 // (wall_pass.h) and every reader (measure.cpp: the contact iterator, stresses,

@@ -1,6 +1,7 @@
 // disc_lanes.h - the kick and drift (integrate.h, step 1) and the finishing pass (the end
 // of step 2) over blocks of N discs in AVX2 (N = 4) or AVX-512 (N = 8) lanes, for the
-// common case: a double world without glued discs, every disc forced, the shear or
+// common case: a double world (or, in AVX-512 lanes of Fixed, a fixed-point one:
+// fixed_lanes.h) without glued discs, every disc forced, the shear or
 // compaction phase (the rest phase's speed maximum stays scalar). Each lane does the
 // scalar code's IEEE operations on the same operands; the viscous sums are still added
 // disc by disc in disc order, so every level gives the same bits (VectorLevels.*).

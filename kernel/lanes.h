@@ -4,7 +4,8 @@
 // A lane type is one number (double, or the fixed-point type: one contact at a time) or
 // a vector of doubles (v2d: two contacts per SSE2 vector; v4d: four per AVX2 vector,
 // defined only in the translation units compiled for AVX2 or AVX-512; v8d: eight per
-// AVX-512 vector, only in those compiled for AVX-512). Every operation does in each lane
+// AVX-512 vector, only in those compiled for AVX-512), or of Fixed (fx8: eight per
+// AVX-512 vector, fixed_lanes.h). Every operation does in each lane
 // what the scalar operation does on the same operands, so the law gives the same bits
 // on every lane type. rows/unrows move whole Body and accumulator rows in and out of
 // lanes (pair_pass.h, disc_lanes.h).

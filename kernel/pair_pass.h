@@ -1,9 +1,10 @@
 // pair_pass.h - the disc-disc contacts of a force pass over the sorted near-pair list:
 // gather N pairs into lanes, the contact law (contact_law.h), scatter their forces pair
-// by pair in (i, j) order. N is 1 (double on the scalar level, and the fixed-point type),
-// 2 (an SSE2 vector), 4 (an AVX2 vector: pair_pass_avx2.cpp instantiates this file for
-// AVX2) or 8 (an AVX-512 vector: pair_pass_avx512.cpp, which takes the geometry of two
-// or three blocks before their laws: pair_loop). Every lane does the scalar code's IEEE
+// by pair in (i, j) order. N is 1 (the scalar level, double or fixed point), 2 (an SSE2
+// vector), 4 (an AVX2 vector: pair_pass_avx2.cpp instantiates this file for AVX2) or 8
+// (an AVX-512 vector: pair_pass_avx512.cpp, which takes the geometry of two or three
+// blocks before their laws: pair_loop; and eight Fixed per vector for a fixed-point
+// world, pair_pass_avx512_fixed.cpp, fixed_lanes.h). Every lane does the scalar code's IEEE
 // operations on the same operands and the forces are added in the same order, so every
 // level gives the same bits. Private to the force pass.
 #ifndef DEM_PAIR_PASS_H

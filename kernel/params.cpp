@@ -255,7 +255,7 @@ dem_status params_check(const dem_params* p, dem_refusal* why) {
   if (read_int(&p->number, 0) == DEM_NUMBER_FIXED) {
     const int simd = read_int(&p->simd, 0);
     if (simd == DEM_SIMD_SSE2 || simd == DEM_SIMD_AVX2) {
-      refuse(why, "simd", "must be auto or scalar for the fixed-point type (it has no vector lanes)");
+      refuse(why, "simd", "must be auto, scalar or avx512 for the fixed-point type (it has no SSE2 or AVX2 lanes)");
       return DEM_ERR_RANGE;
     }
   }

@@ -9,7 +9,7 @@
 // (pair_pass_avx2.cpp, disc_lanes_avx2.cpp), with AVX-512 eight (the *_avx512.cpp;
 // cpu.h). Each lane does the IEEE operations of the scalar code on the same operands,
 // so the results are the same bits (checked against -DDEM_PAIR_SIMD=0, the scalar code,
-// which the fixed-point type and other targets use, against -DDEM_PAIR_AVX2=0, and
+// which other targets use (and fixed point below AVX-512), against -DDEM_PAIR_AVX2=0, and
 // level by level: VectorLevels.*).
 #ifndef DEM_SIMD_H
 #define DEM_SIMD_H

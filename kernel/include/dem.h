@@ -135,10 +135,11 @@ typedef struct dem_material {
  * the speed differs. */
 typedef enum dem_simd {
   DEM_SIMD_AUTO = 0,   /* the best this processor has (default) */
-  DEM_SIMD_SCALAR = 1, /* one contact at a time (every target; the only level of fixed point) */
+  DEM_SIMD_SCALAR = 1, /* one contact at a time (every target) */
   DEM_SIMD_SSE2 = 2,   /* two contacts per SSE2 vector (x86-64) */
   DEM_SIMD_AVX2 = 3,   /* four per AVX2 vector (x86-64 processors with AVX2) */
-  DEM_SIMD_AVX512 = 4  /* eight per AVX-512 vector (x86-64 with AVX-512 F, DQ, BW, VL) */
+  DEM_SIMD_AVX512 = 4  /* eight per AVX-512 vector (x86-64 with AVX-512 F, DQ, BW, VL);
+                          with scalar, the levels of fixed point */
 } dem_simd;
 
 /* ---- World definition ------------------------------------------------------------ */
