@@ -12,12 +12,7 @@
 #include "world.h"
 
 #if DEM_PAIR_AVX512
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2,avx512f,avx512dq,avx512bw,avx512vl"))), apply_to = function)
-#else
-#pragma GCC target("avx2,avx512f,avx512dq,avx512bw,avx512vl")
-#endif
-#define DEM_LANES_AVX512 1
+#include "avx512_begin.h"
 #include "fixed_lanes.h"
 
 namespace FIXED_LANES_PROBE_NS {
@@ -51,9 +46,7 @@ void apply(int op, const int64_t* a, const int64_t* b, int64_t* out) {
 
 }  // namespace FIXED_LANES_PROBE_NS
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#endif
+#include "avx512_end.h"
 
 #else
 

@@ -165,8 +165,8 @@ TEST(VectorLevels, PaperCase) { expect_same_on_every_level(paper_case("paper"));
 
 // Periodic x (the seam's minimum image in the lanes), Hertz contacts, the contact lever
 // and a table of radii: every branch of the geometry in the lanes.
-TEST(VectorLevels, PeriodicHertzContactLeverPolydisperse) {
-  Case c = paper_case("periodic-hertz-lever-poly");
+Case periodic_hertz_lever_poly(const char* name) {
+  Case c = paper_case(name);
   c.params.periodic_x = 1;
   c.params.normal_law = DEM_NORMAL_HERTZ;
   c.params.lever = DEM_LEVER_CONTACT;
@@ -177,7 +177,10 @@ TEST(VectorLevels, PeriodicHertzContactLeverPolydisperse) {
   c.rsa.density = 1.0;  // mass pi r^2 (rsa.m is then ignored)
   c.proto.target_width = 30.0;
   c.proto.target_height = 15.0;
-  expect_same_on_every_level(c);
+  return c;
+}
+TEST(VectorLevels, PeriodicHertzContactLeverPolydisperse) {
+  expect_same_on_every_level(periodic_hertz_lever_poly("periodic-hertz-lever-poly"));
 }
 
 // A list of more than 1024 pairs, which AVX-512 takes three blocks of eight at a time
@@ -197,18 +200,19 @@ TEST(VectorLevels, LongListPeriodicPolydisperse) {
   expect_same_on_every_level(c);
 }
 
-TEST(VectorLevels, EulerScheme) {
-  Case c = paper_case("euler");
+Case euler(const char* name) {
+  Case c = paper_case(name);
   c.params.integrator = DEM_INTEGRATOR_EULER;
   c.params.cv = c.params.cv_rot = 30.0;  // the literal scheme gains energy: damp it harder
   c.blocks = 20;
-  expect_same_on_every_level(c);
+  return c;
 }
+TEST(VectorLevels, EulerScheme) { expect_same_on_every_level(euler("euler")); }
 
 // The friction laws on disc-disc contacts (their lanes), walls of their own material with
 // another law (the wall pass), in four walls and periodic x.
-TEST(VectorLevels, RateCappedDiscsStaticKineticWalls) {
-  Case c = paper_case("rate_capped/static_kinetic walls");
+Case rate_capped_discs_static_kinetic_walls(const char* name) {
+  Case c = paper_case(name);
   c.params.disc.friction_law = DEM_FRICTION_RATE_CAPPED;
   c.params.disc.v0 = 0.5;
   c.params.wall_follows_disc = 0;
@@ -218,11 +222,14 @@ TEST(VectorLevels, RateCappedDiscsStaticKineticWalls) {
   c.params.wall.ck_kinetic = 0.4;
   c.params.wall.cn = 2e4;
   c.proto.shear_speed = 0.5;
-  expect_same_on_every_level(c);
+  return c;
+}
+TEST(VectorLevels, RateCappedDiscsStaticKineticWalls) {
+  expect_same_on_every_level(rate_capped_discs_static_kinetic_walls("rate_capped/static_kinetic walls"));
 }
 
-TEST(VectorLevels, StaticKineticPeriodicHertz) {
-  Case c = paper_case("static_kinetic periodic hertz");
+Case static_kinetic_periodic_hertz(const char* name) {
+  Case c = paper_case(name);
   c.params.disc.friction_law = DEM_FRICTION_STATIC_KINETIC;
   c.params.periodic_x = 1;
   c.params.normal_law = DEM_NORMAL_HERTZ;
@@ -230,11 +237,14 @@ TEST(VectorLevels, StaticKineticPeriodicHertz) {
   c.proto.target_width = 30.0;
   c.proto.target_height = 10.0;  // 88 unit discs: area fraction 0.92
   c.proto.shear_speed = 0.5;
-  expect_same_on_every_level(c);
+  return c;
+}
+TEST(VectorLevels, StaticKineticPeriodicHertz) {
+  expect_same_on_every_level(static_kinetic_periodic_hertz("static_kinetic periodic hertz"));
 }
 
-TEST(VectorLevels, RateLawAtAStableStep) {
-  Case c = paper_case("rate");
+Case rate_law(const char* name) {
+  Case c = paper_case(name);
   c.params.disc.friction_law = DEM_FRICTION_RATE;
   c.params.dt = 1e-4;  // stable for overlaps up to 0.67 (DEM_ERR_TIMESTEP beyond)
   c.params.lever = DEM_LEVER_CONTACT;
@@ -243,8 +253,9 @@ TEST(VectorLevels, RateLawAtAStableStep) {
   c.proto.shear_speed = 0.5;
   c.blocks = 30;
   c.steps_per_block = 1000;
-  expect_same_on_every_level(c);
+  return c;
 }
+TEST(VectorLevels, RateLawAtAStableStep) { expect_same_on_every_level(rate_law("rate")); }
 
 // The same cases in fixed point: its AVX-512 lanes (kernel/fixed_lanes.h) against its
 // scalar code.
@@ -255,61 +266,29 @@ Case fixed_point(Case c) {
 
 TEST(VectorLevels, FixedPaperCase) { expect_same_on_every_level(fixed_point(paper_case("fixed paper"))); }
 
+// Shorter runs than double's: fixed point steps about six times slower.
+Case fewer_blocks(Case c, uint32_t blocks) {
+  c.blocks = blocks;
+  return c;
+}
+
 TEST(VectorLevels, FixedPeriodicHertzContactLeverPolydisperse) {
-  Case c = fixed_point(paper_case("fixed periodic-hertz-lever-poly"));
-  c.params.periodic_x = 1;
-  c.params.normal_law = DEM_NORMAL_HERTZ;
-  c.params.lever = DEM_LEVER_CONTACT;
-  c.params.box_right = 30.0;
-  static const double radii[] = {0.6, 0.8, 1.0, 1.2};
-  c.rsa.radii = radii;
-  c.rsa.n_radii = 4;
-  c.rsa.density = 1.0;
-  c.proto.target_width = 30.0;
-  c.proto.target_height = 15.0;
-  c.blocks = 20;
-  expect_same_on_every_level(c);
+  expect_same_on_every_level(fixed_point(fewer_blocks(periodic_hertz_lever_poly("fixed periodic-hertz-lever-poly"), 20)));
 }
 
 TEST(VectorLevels, FixedRateCappedDiscsStaticKineticWalls) {
-  Case c = fixed_point(paper_case("fixed rate_capped/static_kinetic walls"));
-  c.params.disc.friction_law = DEM_FRICTION_RATE_CAPPED;
-  c.params.disc.v0 = 0.5;
-  c.params.wall_follows_disc = 0;
-  c.params.wall = c.params.disc;
-  c.params.wall.friction_law = DEM_FRICTION_STATIC_KINETIC;
-  c.params.wall.ck = 0.8;
-  c.params.wall.ck_kinetic = 0.4;
-  c.params.wall.cn = 2e4;
-  c.proto.shear_speed = 0.5;
-  c.blocks = 20;
-  expect_same_on_every_level(c);
+  expect_same_on_every_level(
+      fixed_point(fewer_blocks(rate_capped_discs_static_kinetic_walls("fixed rate_capped/static_kinetic walls"), 20)));
 }
 
 TEST(VectorLevels, FixedStaticKineticPeriodicHertz) {
-  Case c = fixed_point(paper_case("fixed static_kinetic periodic hertz"));
-  c.params.disc.friction_law = DEM_FRICTION_STATIC_KINETIC;
-  c.params.periodic_x = 1;
-  c.params.normal_law = DEM_NORMAL_HERTZ;
-  c.params.box_right = 30.0;
-  c.proto.target_width = 30.0;
-  c.proto.target_height = 10.0;
-  c.proto.shear_speed = 0.5;
-  c.blocks = 20;
-  expect_same_on_every_level(c);
+  expect_same_on_every_level(fixed_point(fewer_blocks(static_kinetic_periodic_hertz("fixed static_kinetic periodic hertz"), 20)));
 }
 
+TEST(VectorLevels, FixedEulerScheme) { expect_same_on_every_level(fixed_point(euler("fixed euler"))); }
+
 TEST(VectorLevels, FixedRateLawAtAStableStep) {
-  Case c = fixed_point(paper_case("fixed rate"));
-  c.params.disc.friction_law = DEM_FRICTION_RATE;
-  c.params.dt = 1e-4;
-  c.params.lever = DEM_LEVER_CONTACT;
-  c.proto.compact_speed = 10.0;
-  c.proto.rest_max_time = 0.2;
-  c.proto.shear_speed = 0.5;
-  c.blocks = 15;
-  c.steps_per_block = 1000;
-  expect_same_on_every_level(c);
+  expect_same_on_every_level(fixed_point(fewer_blocks(rate_law("fixed rate"), 15)));
 }
 
 }  // namespace

@@ -9,13 +9,8 @@
 
 #if DEM_PAIR_AVX512
 
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2,avx512f,avx512dq,avx512bw,avx512vl"))), apply_to = function)
-#else
-#pragma GCC target("avx2,avx512f,avx512dq,avx512bw,avx512vl")
-#endif
+#include "avx512_begin.h"
 #define DEM_LANES_AVX2 1
-#define DEM_LANES_AVX512 1
 #include "lanes.h"
 #include "fixed_lanes.h"
 #include "disc_lanes.h"
@@ -40,8 +35,6 @@ uint32_t finish_avx512(World<Fixed>& w, uint32_t i0, uint32_t i1, Fixed* pred, b
 
 }  // namespace dem
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#endif
+#include "avx512_end.h"
 
 #endif

@@ -44,6 +44,7 @@ namespace dem {
 namespace {
 
 typedef unsigned long long v8u __attribute__((vector_size(64)));
+typedef unsigned long long v4u __attribute__((vector_size(32)));
 typedef int v16i __attribute__((vector_size(64)));
 
 namespace fx8_detail {
@@ -284,10 +285,29 @@ struct Lanes<fx8> {
   __attribute__((always_inline)) static inline fx8 make(F f) {
     return fx8{v8l{f(0).raw(), f(1).raw(), f(2).raw(), f(3).raw(), f(4).raw(), f(5).raw(), f(6).raw(), f(7).raw()}};
   }
+  // Lane l's {a[l], b[l], c[l], d[l]}: a pair's force as a whole accumulator row
+  // (Lanes<v8d>::Rows's transposes on the raw values).
+  struct Rows {
+    Lanes<v8d>::Rows r;
+    __attribute__((always_inline)) Rows(fx8 a, fx8 b, fx8 c, fx8 d) : r((v8d)a.v, (v8d)b.v, (v8d)c.v, (v8d)d.v) {}
+    template <int l>
+    __attribute__((always_inline)) v4l get() const {
+      return (v4l)r.template get<l>();
+    }
+  };
+  // Fixed's + on the four raw values of an accumulator row and a force row.
+  __attribute__((always_inline)) static inline void add_row(Fixed* acc, v4l row) {
+    v4l a;
+    __builtin_memcpy(&a, acc, sizeof a);
+    const v4l p = v4l{fixed_detail::kPoison, fixed_detail::kPoison, fixed_detail::kPoison, fixed_detail::kPoison};
+    const v4l r = (v4l)((v4u)a + (v4u)row);
+    const v4l bad = (a == p) | (row == p) | (((a ^ r) & (row ^ r)) < 0);
+    const v4l out = bad ? p : r;
+    __builtin_memcpy(static_cast<void*>(acc), &out, sizeof out);
+  }
   template <class F>
   __attribute__((always_inline)) static inline Mask make_mask(F f) {
-    return Mask{f(0) ? -1 : 0, f(1) ? -1 : 0, f(2) ? -1 : 0, f(3) ? -1 : 0,
-                f(4) ? -1 : 0, f(5) ? -1 : 0, f(6) ? -1 : 0, f(7) ? -1 : 0};
+    return (Mask)Lanes<v8d>::make_mask(f);  // the same lanes (long against long long)
   }
   __attribute__((always_inline)) static inline fx8 load(const Fixed* p) {
     fx8 v;

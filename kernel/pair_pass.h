@@ -282,17 +282,18 @@ struct PairPass {
       }
     } else if constexpr (!Num<R>::kFloatingPoint) {  // fixed-point lanes (fixed_lanes.h)
       // The block's tangential forces in one store (0 where apart), its counts at once;
-      // the friction work only when a touching lane slides (a division per lane). Each
-      // lane's forces are then added with Fixed's + and -, in list order.
+      // the friction work only when a touching lane slides (a division per lane); then
+      // each pair's forces in list order.
       T::store(pfs + k, T::sel(touch, o.fs, T::zero()));
       contacts += static_cast<uint32_t>(__builtin_popcount(tm));
       sliding += static_cast<uint32_t>(__builtin_popcount(st & tm));
-      R lv[5][T::kN];  // the lanes' work, gx, gy, ti, tj
-      T::store(lv[0], (st & tm) ? plastic_work<L, kFriction>(cl, o) : T::zero());
-      T::store(lv[1], gx);
-      T::store(lv[2], gy);
-      T::store(lv[3], ti);
-      T::store(lv[4], tj);
+      R work[T::kN];
+      T::store(work, (st & tm) ? plastic_work<L, kFriction>(cl, o) : T::zero());
+      // Each lane's forces as whole accumulator rows, (-gx, -gy, ti, 0) on i and (gx,
+      // gy, tj, 0) on j, added with Fixed's + lane by lane of the row: x + (-g) is
+      // exactly Fixed's x - g (poison and overflow included: -g is exact, and -poison is
+      // poison), and theta + 0 is theta.
+      const typename T::Rows ri(-gx, -gy, ti, T::zero()), rj(gx, gy, tj, T::zero());
       each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
         constexpr int m = l.v;
         if (!(tm & (1 << m))) {
@@ -300,20 +301,13 @@ struct PairPass {
           flags[k + m] = 0;
           return;
         }
-        history(k + m, (st & (1 << m)) != 0, lv[0][m]);
+        history(k + m, (st & (1 << m)) != 0, work[m]);
         const uint32_t i = pairs[k + m].i, j = pairs[k + m].j;
         const bool di = dirty(i), dj = dirty(j);
-        keep(k + m, di, dj, lv[1][m], lv[2][m], lv[3][m], lv[4][m]);
-        if (!di) {
-          f[i].x -= lv[1][m];
-          f[i].y -= lv[2][m];
-          f[i].z += lv[3][m];
-        }
-        if (!dj) {
-          f[j].x += lv[1][m];
-          f[j].y += lv[2][m];
-          f[j].z += lv[4][m];
-        }
+        const auto vi = ri.template get<m>(), vj = rj.template get<m>();
+        keep(k + m, di, dj, R::from_raw(vj[0]), R::from_raw(vj[1]), R::from_raw(vi[2]), R::from_raw(vj[2]));
+        if (!di) T::add_row(&f[i].x, vi);
+        if (!dj) T::add_row(&f[j].x, vj);
       });
     } else {
 #if DEM_PAIR_SIMD

@@ -14,12 +14,7 @@
 
 #if DEM_PAIR_AVX512
 
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2,avx512f,avx512dq,avx512bw,avx512vl"))), apply_to = function)
-#else
-#pragma GCC target("avx2,avx512f,avx512dq,avx512bw,avx512vl")
-#endif
-#define DEM_LANES_AVX512 1
+#include "avx512_begin.h"
 #include "contact_law.h"
 #include "fixed_lanes.h"
 #include "lanes.h"
@@ -52,8 +47,6 @@ DEM_AVX512_FIXED_INSTANCES(kAnyLaw)
 
 }  // namespace dem
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#endif
+#include "avx512_end.h"
 
 #endif
