@@ -173,7 +173,7 @@ TEST(FixedLanes, MinimumImageWrap) {
     const uint64_t k = g.rng() % 4;
     *a = k == 0 ? g.special() : k == 1 ? half + static_cast<int64_t>(g.rng() % 5) - 2
                                        : static_cast<int64_t>(g.rng() % uint64_t(4 * period)) - 2 * period;
-    if (g.rng() & 1) *a = -*a;
+    if (g.rng() & 1) *a = static_cast<int64_t>(0 - static_cast<uint64_t>(*a));  // modulo 2^64: poison stays
     *b = 0;
   };
   check(probe::kWrap, 20000, pick, period, half);

@@ -1,6 +1,7 @@
 // fixed_lanes.h - eight fixed-point numbers per AVX-512 vector (fx8), and their lane type
-// Lanes<fx8>: the contact law of the fixed-point worlds eight pairs at a time
-// (pair_pass_avx512.cpp includes this file under its AVX-512 target).
+// Lanes<fx8>: the contact law, kick, drift and finishing of the fixed-point worlds eight
+// at a time (pair_pass_avx512_fixed.cpp and disc_lanes_avx512.cpp include this file
+// under their AVX-512 target).
 //
 // Every operation gives in each lane the raw value Fixed's operation gives on the same
 // operands (kernel/fixed.h): the same rounding to nearest (ties to even), the same poison
@@ -13,23 +14,26 @@
 //   *      the 128-bit product of the magnitudes from four 32 x 32 -> 64 products
 //          (vpmuludq), rounded, range-tested, its sign put back: Fixed's product is an
 //          odd function, round-to-nearest-even being symmetric
-//   /      an estimate in double precision, then the exact remainder and a correction:
-//          the quotient below 2^50 (1/d, the normal, the friction work: a result below
-//          2^18) is the estimate within one unit, and the remainder a - q b is computed
-//          modulo 2^64 (|a - q b| < 2 |b| < 2^62); a lane the estimate does not cover
-//          (a larger quotient, |b| >= 2^61 raw, or a check that fails) takes Fixed's
-//          own division
-//   sqrt   the same: the double square root within one unit of the nearest integer
-//          root, the exact remainder raw 2^32 - r^2 modulo 2^64, one step each way, and
-//          Fixed's own square root for a lane the checks reject
-// The estimates are the only floating point, and they cannot change a bit: each result
-// is the one the exact remainder admits (the correction is the proof, the estimate only
-// makes it short), and their instructions take their rounding from the instruction
-// ({rn-sae}: round to nearest, no exception raised or flagged), not from the MXCSR, whose
-// rounding direction, flush-to-zero or unmasked exceptions (a caller's, a signal
-// handler's) therefore change nothing either; their inputs are integers, never subnormal.
+//   /      a double-precision estimate of the quotient, corrected by one unit each
+//          way from the remainder |a| 2^32 - q |b| (modulo 2^64), and kept only when
+//          an integer certificate holds: q |b| + rem = |a| 2^32 exactly (the high
+//          words compared too) with 0 <= rem < |b|, which makes q the floor whatever
+//          the estimate was; a lane the certificate rejects, or outside the estimate's
+//          range (a quotient of 2^51 raw or more, |b| >= 2^61 raw), takes Fixed's own
+//          division. The law's quotients (1/d, the normal, the friction work) are far
+//          below that range.
+//   sqrt   the same: the double square root, one step each way, kept when r^2 + rem =
+//          raw 2^32 exactly with -r < rem <= r (the nearest root), else Fixed's own
 //
-// Internal linkage, like lanes.h: compiled only in the AVX-512 translation unit.
+// The estimates are the only floating point, and a result never depends on them: the
+// certificate is integer arithmetic, and an estimate can only be rejected (then the lane
+// costs more), never change a bit (FixedLanes.IntegerCertificatesAloneDecide skews every
+// estimate). The division, square root and conversions take their rounding from the
+// instruction ({rn-sae}: round to nearest, no exception raised or flagged), not from the
+// MXCSR; the one other operation, the scaling by 2^32, is exact. Their inputs are
+// integers, never subnormal.
+//
+// Internal linkage, like lanes.h: compiled only in the AVX-512 translation units.
 #ifndef DEM_FIXED_LANES_H
 #define DEM_FIXED_LANES_H
 
@@ -199,8 +203,8 @@ struct fx8 {
     using namespace fx8_detail;
     const v8l ua = abs64(a.v), ub = abs64(b.v);
     const v8d qd = div_d(to_d(ua) * splatd(4294967296.0), to_d(ub));
-    // The estimate's relative error is below 3 2^-53 (three roundings), so below 2^50 it
-    // is within 0.4 of the quotient and its truncation within one unit of the floor.
+    // The estimate's relative error is below 3 2^-53 (three roundings), so below 2^51 it
+    // is within 0.75 of the quotient and its truncation within one unit of the floor.
     v8l q = add(trunc_l(qd), splat(kSkewQ));
     v8l rem = sub(shl32(ua), mul(q, ub));  // |rem| < 2 |b| < 2^62
     const v8l lt = rem < 0;
