@@ -104,13 +104,13 @@ uint32_t integrate_lanes(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin
     const L tl = vx0 * (vx0 + vx) + vy0 * (vy0 + vy), tr = w0 * (w0 + om);
     if (terms) {
       each_lane<kN>([&](auto l) {
-        terms[2 * (i + l.v)] = T::lane(tl, l.v);
-        terms[2 * (i + l.v) + 1] = T::lane(tr, l.v);
+        terms[2 * (i + l.v)] = tl[l.v];
+        terms[2 * (i + l.v) + 1] = tr[l.v];
       });
     } else {
       each_lane<kN>([&](auto l) {
-        lin = lin + T::lane(tl, l.v);
-        rot = rot + T::lane(tr, l.v);
+        lin = lin + tl[l.v];
+        rot = rot + tr[l.v];
       });
     }
     x = x + mx;
@@ -126,7 +126,7 @@ uint32_t integrate_lanes(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin
     T::unrows(row, [&](int l) { return &b[l].x; });
     const L arow[4] = {zero, zero, zero, theta};
     T::unrows(arow, [&](int l) { return &a[l].x; });
-    each_lane<kN>([&](auto l) { b[l.v].omega = T::lane(om, l.v); });
+    each_lane<kN>([&](auto l) { b[l.v].omega = om[l.v]; });
   }
   *lin_out = lin;
   *rot_out = rot;
@@ -170,7 +170,7 @@ uint32_t finish_lanes(World<R>& w, uint32_t i0, uint32_t i1, R* pred_out, bool* 
     T::unrows(arow, [&](int l) { return &a[l].x; });
   }
   R p = *pred_out;
-  each_lane<kN>([&](auto l) { p = num_max(p, T::lane(pred, l.v)); });
+  each_lane<kN>([&](auto l) { p = num_max(p, pred[l.v]); });
   *pred_out = p;
   *ok_out = *ok_out && T::bits(ok) == (1 << kN) - 1;
   return i;

@@ -161,6 +161,9 @@ __attribute__((noinline)) v8l sqrt_fallback(v8l a, v8l r, int slow) {
 struct fx8 {
   v8l v;
 
+  // Lane l as a Fixed (disc_lanes.h reads the lanes as it reads v8d's).
+  __attribute__((always_inline)) inline Fixed operator[](int l) const { return Fixed::from_raw(v[l]); }
+
   friend __attribute__((always_inline)) inline fx8 operator+(fx8 a, fx8 b) {
     using namespace fx8_detail;
     const v8l r = (v8l)((v8u)a.v + (v8u)b.v);
