@@ -92,7 +92,7 @@ struct Gen {
   // |a| 2^32 / |b| = q + 1/2 exactly (a tie): |b| = 2^33 c, |a| = (2q + 1) c.
   void div_tie(int64_t* a, int64_t* b) {
     const int64_t c = static_cast<int64_t>(rng() >> (34 + rng() % 28)) | 1;
-    const int64_t q = static_cast<int64_t>(rng() >> (rng() % 64 + 34));
+    const int64_t q = static_cast<int64_t>(rng() >> (34 + rng() % 30));  // shifts below 64
     *b = c << 33;
     *a = (2 * q + 1) * c;
     if (*b <= 0 || *a < 0) *a = 1, *b = int64_t(1) << 33;
