@@ -281,34 +281,21 @@ struct PairPass {
         f[j].z += tj;
       }
     } else if constexpr (!Num<R>::kFloatingPoint) {  // fixed-point lanes (fixed_lanes.h)
-      // The block's tangential forces in one store (0 where apart), its counts at once;
-      // the friction work only when a touching lane slides (a division per lane); then
-      // each pair's forces in list order.
+#if DEM_PAIR_AVX2
+      // As double's rows below, with two differences: the friction work only when a
+      // touching lane slides (a division per lane), and the rows are Fixed's raw values,
+      // added with Fixed's + lane by lane (Lanes<fx8>::add_row): x + (-g) is exactly
+      // Fixed's x - g (poison and overflow included: -g is exact, and -poison is poison),
+      // and theta + 0 is theta.
       T::store(pfs + k, T::sel(touch, o.fs, T::zero()));
       contacts += static_cast<uint32_t>(__builtin_popcount(tm));
       sliding += static_cast<uint32_t>(__builtin_popcount(st & tm));
-      R work[T::kN];
-      T::store(work, (st & tm) ? plastic_work<L, kFriction>(cl, o) : T::zero());
-      // Each lane's forces as whole accumulator rows, (-gx, -gy, ti, 0) on i and (gx,
-      // gy, tj, 0) on j, added with Fixed's + lane by lane of the row: x + (-g) is
-      // exactly Fixed's x - g (poison and overflow included: -g is exact, and -poison is
-      // poison), and theta + 0 is theta.
+      const L work = (st & tm) ? plastic_work<L, kFriction>(cl, o) : T::zero();
       const typename T::Rows ri(-gx, -gy, ti, T::zero()), rj(gx, gy, tj, T::zero());
       each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
-        constexpr int m = l.v;
-        if (!(tm & (1 << m))) {
-          pdiss[k + m] = R(0);  // apart (its pfs is stored)
-          flags[k + m] = 0;
-          return;
-        }
-        history(k + m, (st & (1 << m)) != 0, work[m]);
-        const uint32_t i = pairs[k + m].i, j = pairs[k + m].j;
-        const bool di = dirty(i), dj = dirty(j);
-        const auto vi = ri.template get<m>(), vj = rj.template get<m>();
-        keep(k + m, di, dj, R::from_raw(vj[0]), R::from_raw(vj[1]), R::from_raw(vi[2]), R::from_raw(vj[2]));
-        if (!di) T::add_row(&f[i].x, vi);
-        if (!dj) T::add_row(&f[j].x, vj);
+        emit_rows<L, l.v>(k, tm, st, work, ri.template get<l.v>(), rj.template get<l.v>());
       });
+#endif
     } else {
 #if DEM_PAIR_SIMD
       const L work = plastic_work<L, kFriction>(cl, o);  // read for the sliding lanes only
@@ -376,17 +363,31 @@ struct PairPass {
     history(k + l, (st & (1 << l)) != 0, work[l]);
     const uint32_t i = pairs[k + l].i, j = pairs[k + l].j;
     const bool di = dirty(i), dj = dirty(j);
-    keep(k + l, di, dj, rj[0], rj[1], ri[2], rj[2]);
-    if (!di) add_row(&f[i], ri);
-    if (!dj) add_row(&f[j], rj);
+    keep(k + l, di, dj, row_value(rj[0]), row_value(rj[1]), row_value(ri[2]), row_value(rj[2]));
+    if (!di) add_row<L>(&f[i], ri);
+    if (!dj) add_row<L>(&f[j], rj);
   }
-  template <class V>
+  // A row's element as R: a double, or a Fixed's raw value (fixed_lanes.h's rows).
+  template <class E>
+  __attribute__((always_inline)) static inline R row_value(E e) {
+    if constexpr (Num<R>::kFloatingPoint) {
+      return e;
+    } else {
+      return R::from_raw(e);
+    }
+  }
+  // An accumulator row plus a force row: the IEEE add, or Fixed's + per raw value.
+  template <class L, class V>
   __attribute__((always_inline)) static inline void add_row(Vec3<R>* a, V row) {
-    static_assert(sizeof(Vec3<R>) == sizeof(V), "an accumulator is one row of four doubles");
-    V v;
-    __builtin_memcpy(&v, a, sizeof v);
-    v = v + row;
-    __builtin_memcpy(a, &v, sizeof v);
+    static_assert(sizeof(Vec3<R>) == sizeof(V), "an accumulator is one row of four numbers");
+    if constexpr (Num<R>::kFloatingPoint) {
+      V v;
+      __builtin_memcpy(&v, a, sizeof v);
+      v = v + row;
+      __builtin_memcpy(a, &v, sizeof v);
+    } else {
+      Lanes<L>::add_row(&a->x, row);
+    }
   }
 #endif
 #endif
