@@ -214,7 +214,10 @@ test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM) $(SHLIB) $(ABI_LAYOUT)
 # Distinct exit codes, so a report cannot pass for a test's expected exit 1 or 2;
 # verify_asan_link_order=0 for the test that preloads a library setting FTZ/DAZ.
 # About 6 minutes to build and 2 to run on 2 cores.
-SAN_OPT := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+# -g1: line tables and function names, what the sanitizers' stack traces print. With -g,
+# GCC tracked every variable of the AVX-512 lane functions: pair_pass_avx512.cpp took
+# 1,018 s to compile (347 s with -g1), the longest step of CI.
+SAN_OPT := -O1 -g1 -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
 .PHONY: sanitize test-suites
 sanitize: tsan
 	ASAN_OPTIONS=exitcode=86:verify_asan_link_order=0:detect_leaks=1 \
@@ -234,8 +237,12 @@ tsan:
 # any crash, sanitizer report or broken promise fails. Seeds: tools/fuzz/seeds.sh.
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS := snapshot_raw snapshot_payload init_csv keys exp checkpoint
-FUZZ_OPT     := -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow \
-                -fno-sanitize-recover=all
+# No AVX-512 units (-DDEM_PAIR_AVX512=0: worlds take the AVX2 lanes, the same bits). The
+# targets fuzz the inputs, and instrumented for them the two AVX-512 units took clang
+# 735 s to compile; make sanitize runs those lanes under ASan and UBSan (VectorLevels.*).
+FUZZ_OPT     := -O1 -gline-tables-only -fno-omit-frame-pointer \
+                -fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all \
+                -DDEM_PAIR_AVX512=0
 HOST_LIB_OBJ := $(filter-out $(BUILD)/host/main.o,$(HOST_OBJ))
 .PHONY: fuzz fuzz-targets
 $(BUILD)/fuzz/fuzz_%: tools/fuzz/fuzz_%.cpp tools/fuzz/fuzz_world.h $(HOST_LIB_OBJ) $(LIB)

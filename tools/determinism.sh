@@ -88,7 +88,13 @@ for c in "${CONFIGS[@]}"; do
   version=$($cxx --version 2>/dev/null | head -1)
   echo "== $name: $cxx $opt $extra ${runenv:+(run: $runenv)} [$version]"
   build=ok golden=- snap=- cex=- cli=-
-  if [ "$kind" = full ]; then targets="all"; else targets="$dir/c_example"; fi
+  # What the checks below run: not the shared library (a second, position-independent
+  # compile of the whole kernel, half a build's time; make test checks it) nor c_tiny.
+  if [ "$kind" = full ]; then
+    targets="$dir/libdem.a $dir/demsim $dir/host_tests $dir/c_example"
+  else
+    targets="$dir/c_example"
+  fi
   # shellcheck disable=SC2086
   if ! make -j"$JOBS" BUILD="$dir" CXX="$cxx" CC="$cc" OPT="$opt" EXTRA="$extra" $targets >>"$log" 2>&1; then
     build=FAIL
