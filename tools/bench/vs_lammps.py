@@ -2,6 +2,7 @@
 """vs_lammps.py - demsim's kernel against LAMMPS, side by side on one core (make bench-vs-lammps).
 
     vs_lammps.py [--repeats 3] [--cases paper,lattice_1e3,...] [--scale 1] [--machine NAME] [--no-save]
+    vs_lammps.py --snapshots DIR [--cases ...]   (only the prepared worlds, for cg_step)
 
 Each case's state is made once by `demsim export-lammps` (the same discs, masses,
 inertia, constants and walls on both sides, docs/lammps.md), then stepped the same
@@ -217,13 +218,15 @@ def main():
     ap.add_argument("--machine", default=None)
     ap.add_argument("--no-save", action="store_true")
     ap.add_argument("--cpu", type=int, default=None, help="the core both programs run on (default: the last)")
+    ap.add_argument("--snapshots", default=None, metavar="DIR",
+                    help="only write each case's prepared world as DIR/vs_<case>.snap (for cg_step; no lmp)")
     a = ap.parse_args()
     # Both programs on one core: the cores of a VM of this kind can differ by 1.4x
     # (BM_Step/paper_60 measured 1390-1425 ns on one, 970-1170 on the other), and a
     # ratio across cores would measure them, not the programs. lmp inherits it.
     cpu = a.cpu if a.cpu is not None else max(os.sched_getaffinity(0))
     os.sched_setaffinity(0, {cpu})
-    if not shutil.which(a.lmp):
+    if not a.snapshots and not shutil.which(a.lmp):
         fail("no lmp (make deps installs Debian's lammps)")
     a.demsim = os.path.abspath(a.demsim)
     os.makedirs(a.work, exist_ok=True)
@@ -238,6 +241,15 @@ def main():
         w, n = demsim_world(deck)
         prepared[c] = dict(deck=deck, steps=steps, n=n, blob=w.snapshot())
         del w
+    if a.snapshots:
+        os.makedirs(a.snapshots, exist_ok=True)
+        for c in names:
+            path = os.path.join(a.snapshots, "vs_%s.snap" % c)
+            with open(path + ".tmp", "wb") as f:
+                f.write(prepared[c]["blob"])
+            os.replace(path + ".tmp", path)
+            print("%s: %d discs, %d bytes" % (path, prepared[c]["n"], len(prepared[c]["blob"])))
+        return
     best = {c: dict(lmp=float("inf"), lmp_proc=float("inf"), dem=float("inf")) for c in names}
     for rep in range(a.repeats):
         for c in names:
