@@ -190,8 +190,10 @@ test: $(LIB) $(SHLIB) $(ABI_LAYOUT) $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM)
 	$(MAKE) --no-print-directory check-freestanding
 	$(MAKE) --no-print-directory test-suites
 
-# Every test of make test but the symbol check (make sanitize runs these too).
-test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM) $(SHLIB) $(ABI_LAYOUT)
+# Every test of make test but the symbol check (make sanitize runs these too). Under the
+# sanitizers without the shared library: its users (the Python and install tests) do not
+# run there, and its position-independent kernel was a second build of the whole kernel.
+test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM) $(if $(findstring -fsanitize,$(OPT)),,$(SHLIB) $(ABI_LAYOUT))
 	$(call exe,$(CEXAMPLE)) host_tests/golden/paper_u5.txt 5
 	$(call exe,$(CEXAMPLE)) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
 	$(call exe,$(CEXAMPLE)) host_tests/golden/paper_rate_capped_u005.txt 0.05 double rate_capped
