@@ -215,7 +215,7 @@ test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM) $(if $(findstring -fsanitiz
 # report fatal. Not check-freestanding: the sanitizer runtimes are outside the kernel.
 # Distinct exit codes, so a report cannot pass for a test's expected exit 1 or 2;
 # verify_asan_link_order=0 for the test that preloads a library setting FTZ/DAZ.
-# About 6 minutes to build and 2 to run on 2 cores.
+# With make tsan before it: 14.5 minutes from clean folders on 2 cores (docs/tests.md).
 # -g1: line tables and function names, what the sanitizers' stack traces print. With -g,
 # GCC tracked every variable of the AVX-512 lane functions: pair_pass_avx512.cpp took
 # 1,018 s to compile (347 s with -g1), the longest step of CI.
