@@ -331,7 +331,6 @@ struct Lanes<fx8> {
   __attribute__((always_inline)) static inline Mask or_(Mask a, Mask b) { return a | b; }
   __attribute__((always_inline)) static inline Mask not_(Mask a) { return ~a; }
   __attribute__((always_inline)) static inline int bits(Mask m) { return fx8_detail::bits(m); }
-  __attribute__((always_inline)) static inline Fixed lane(fx8 v, int l) { return Fixed::from_raw(v.v[l]); }
   // wrap_dx per lane: dx - period beyond half, dx + period below -half, else dx.
   __attribute__((always_inline)) static inline fx8 wrap(fx8 dx, Fixed period, Fixed half) {
     const fx8 pv = splat(period), hv = splat(half);

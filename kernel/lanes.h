@@ -70,7 +70,6 @@ struct ScalarLanes {
   __attribute__((always_inline)) static inline bool or_(bool a, bool b) { return a || b; }
   __attribute__((always_inline)) static inline bool not_(bool a) { return !a; }
   __attribute__((always_inline)) static inline int bits(bool m) { return m ? 1 : 0; }
-  __attribute__((always_inline)) static inline R lane(R v, int) { return v; }
   // Minimum-image x separation (neighbor.h).
   __attribute__((always_inline)) static inline R wrap(R dx, R period, R half) { return wrap_dx(dx, period, half); }
 };
@@ -127,7 +126,6 @@ struct Lanes<v2d> {
   __attribute__((always_inline)) static inline Mask or_(Mask a, Mask b) { return a | b; }
   __attribute__((always_inline)) static inline Mask not_(Mask a) { return ~a; }
   __attribute__((always_inline)) static inline int bits(Mask m) { return __builtin_ia32_movmskpd((v2d)m); }
-  __attribute__((always_inline)) static inline double lane(v2d v, int l) { return v[l]; }
   // wrap_dx per lane: dx - period, dx - (-period) = dx + period, or dx - 0 = dx.
   __attribute__((always_inline)) static inline v2d wrap(v2d dx, double period, double half) {
     const v2d pv = v2d{period, period};
@@ -227,7 +225,6 @@ struct Lanes<v4d> {
   __attribute__((always_inline)) static inline Mask or_(Mask a, Mask b) { return a | b; }
   __attribute__((always_inline)) static inline Mask not_(Mask a) { return ~a; }
   __attribute__((always_inline)) static inline int bits(Mask m) { return __builtin_ia32_movmskpd256((v4d)m); }
-  __attribute__((always_inline)) static inline double lane(v4d v, int l) { return v[l]; }
   __attribute__((always_inline)) static inline v4d wrap(v4d dx, double period, double half) {
     const v4d pv = v4d{period, period, period, period};
     const v4d hv = v4d{half, half, half, half};
@@ -357,7 +354,6 @@ struct Lanes<v8d> {
   __attribute__((always_inline)) static inline Mask not_(Mask a) { return ~a; }
   // vpmovq2m: each lane's sign bit.
   __attribute__((always_inline)) static inline int bits(Mask m) { return __builtin_ia32_cvtq2mask512((v8l)m); }
-  __attribute__((always_inline)) static inline double lane(v8d v, int l) { return v[l]; }
   __attribute__((always_inline)) static inline v8d wrap(v8d dx, double period, double half) {
     const v8d pv = splat(period), hv = splat(half);
     const Mask up = dx > hv, down = dx < -hv;
