@@ -4,7 +4,8 @@
 // contacts, the contact lever, polydisperse discs, the literal Euler scheme, every
 // friction law, walls of their own material, a list long enough for AVX-512's three
 // blocks at a time. Each case runs on every level this processor has and the state hashes are
-// compared block by block with the scalar run's.
+// compared block by block with the scalar run's, and so are the contacts' measurements
+// (each pair's plastic work, which the state hash leaves out: dem_contact.dissipation).
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -46,7 +47,32 @@ const char* level_name(dem_simd s) {
   return s == DEM_SIMD_SCALAR ? "scalar" : s == DEM_SIMD_SSE2 ? "sse2" : s == DEM_SIMD_AVX2 ? "avx2" : "avx512";
 }
 
-// The hash after every block of the case on level s; the contacts seen, summed.
+// FNV-1a of every contact's (kind, i, j, sliding, dissipation, fs) in dem_contact_next's
+// order: the measurements the state hash leaves out, bit for bit.
+uint64_t contacts_digest(const dem_world* w) {
+  uint64_t h = 1469598103934665603ull;
+  auto add = [&h](const void* p, size_t n) {
+    const unsigned char* b = static_cast<const unsigned char*>(p);
+    for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
+  };
+  dem_contact_cursor cur{};
+  dem_contact c;
+  dem_status st;
+  while ((st = dem_contact_next(w, &cur, &c)) == DEM_OK) {
+    const int kind = static_cast<int>(c.kind);
+    add(&kind, sizeof kind);
+    add(&c.i, sizeof c.i);
+    add(&c.j, sizeof c.j);
+    add(&c.sliding, sizeof c.sliding);
+    add(&c.dissipation, sizeof c.dissipation);
+    add(&c.fs, sizeof c.fs);
+  }
+  EXPECT_EQ(st, DEM_END);
+  return h;
+}
+
+// After every block of the case on level s: the state hash and the contacts' digest
+// (two entries per block); the contacts seen, summed.
 std::vector<uint64_t> run(const Case& c, dem_simd s, uint64_t* contacts, uint64_t* sliding) {
   std::vector<uint64_t> out;
   dem_params p = c.params;
@@ -67,6 +93,7 @@ std::vector<uint64_t> run(const Case& c, dem_simd s, uint64_t* contacts, uint64_
     uint64_t h = 0;
     EXPECT_EQ(dem_state_hash(w, &h), DEM_OK);
     out.push_back(h);
+    out.push_back(contacts_digest(w));
     *contacts += demtest::stats(w).n_contacts;
     *sliding += demtest::stats(w).n_sliding;
   }
@@ -80,7 +107,7 @@ void expect_same_on_every_level(const Case& c) {
   ASSERT_FALSE(ls.empty());
   uint64_t contacts = 0, sliding = 0;
   const std::vector<uint64_t> ref = run(c, ls[0], &contacts, &sliding);
-  ASSERT_EQ(ref.size(), c.blocks) << c.name;
+  ASSERT_EQ(ref.size(), 2 * c.blocks) << c.name;
   // The comparison means something only if the pairs touched and slid.
   EXPECT_GT(contacts, c.blocks * 10ull) << c.name;
   EXPECT_GT(sliding, 0ull) << c.name;
@@ -90,8 +117,9 @@ void expect_same_on_every_level(const Case& c) {
     const std::vector<uint64_t> got = run(c, ls[k], &c2, &s2);
     ASSERT_EQ(got.size(), ref.size()) << c.name << " on " << level_name(ls[k]);
     for (size_t b = 0; b < ref.size(); ++b) {
-      ASSERT_EQ(got[b], ref[b]) << c.name << ": " << level_name(ls[k]) << " and scalar differ after "
-                                << (b + 1) * c.steps_per_block << " steps";
+      ASSERT_EQ(got[b], ref[b]) << c.name << ": " << level_name(ls[k]) << " and scalar differ in "
+                                << (b % 2 ? "the contacts' measurements" : "the state hash") << " after "
+                                << (b / 2 + 1) * c.steps_per_block << " steps";
     }
   }
 }

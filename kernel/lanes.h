@@ -328,6 +328,10 @@ struct Lanes<v8d> {
     return v;
   }
   __attribute__((always_inline)) static inline void store(double* p, v8d v) { __builtin_memcpy(p, &v, sizeof v); }
+  // The lanes l with bit l of m set stored (vmovupd with a mask: the others untouched).
+  __attribute__((always_inline)) static inline void store_lanes(double* p, v8d v, int m) {
+    __builtin_ia32_storeupd512_mask(p, v, static_cast<unsigned char>(m));
+  }
   __attribute__((always_inline)) static inline v8d sel(Mask m, v8d a, v8d b) {
     return (v8d)((m & (Mask)a) | (~m & (Mask)b));
   }

@@ -34,6 +34,20 @@ inline LaneAcc<L> lane_acc_zero() {
   return LaneAcc<L>{none, none};
 }
 
+// kSpreadBits.v[m]: bit l of m as byte l (1 or 0), for a block's flags in one store.
+struct SpreadBits {
+  uint64_t v[256];
+  constexpr SpreadBits() : v() {
+    for (int m = 0; m < 256; ++m) {
+      uint64_t s = 0;
+      for (int l = 0; l < 8; ++l)
+        if ((m >> l) & 1) s |= uint64_t(1) << (8 * l);
+      v[m] = s;
+    }
+  }
+};
+constexpr SpreadBits kSpreadBits{};
+
 // kDefer: the owner-computes pass of one chunk of the parallel step (pass_counts.h): a
 // touching pair's force goes to a disc's accumulator unless the disc is dirty, and to
 // out when either disc is; the sliding pairs' work goes to out; everything else
@@ -309,9 +323,19 @@ struct PairPass {
         T::store(pfs + k, T::sel(touch, o.fs, T::zero()));
         contacts += static_cast<uint32_t>(__builtin_popcount(tm));
         sliding += static_cast<uint32_t>(__builtin_popcount(st & tm));
-        each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
-          emit_rows<L, l.v>(k, tm, st, work, ri.template get<l.v>(), rj.template get<l.v>());
-        });
+        // The serial AVX-512 pass writes the block's history at once (block_history):
+        // -5 to -8% per step on the paper's case, the same elsewhere within the noise.
+        // AVX2 keeps it pair by pair: a first form of it made its paper case 4-6% slower.
+        if constexpr (!kDefer && T::kN == 8) {
+          block_history<L>(k, tm, st, touch, work);
+          each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
+            emit_forces<L, l.v>(k, tm, ri.template get<l.v>(), rj.template get<l.v>());
+          });
+        } else {
+          each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
+            emit_rows<L, l.v>(k, tm, st, work, ri.template get<l.v>(), rj.template get<l.v>());
+          });
+        }
       } else {
         const typename T::XY g(gx, gy);
         each_lane<T::kN>([&](auto l) __attribute__((always_inline)) { emit<L, l.v>(k, tm, st, o.fs, work, g, ti, tj); });
@@ -366,6 +390,36 @@ struct PairPass {
     keep(k + l, di, dj, row_value(rj[0]), row_value(rj[1]), row_value(ri[2]), row_value(rj[2]));
     if (!di) add_row<L>(&f[i], ri);
     if (!dj) add_row<L>(&f[j], rj);
+  }
+  // The serial pass's history of a block of eight at once, what history() does pair by
+  // pair: a sliding pair's plastic work added to its own, 0 for a pair apart (the lanes
+  // written are those two kinds only: a masked store, and a load only when one slides),
+  // the flags in one store, and the step's friction work in list order. Without a branch
+  // per pair on touching and sliding.
+  template <class L>
+  __attribute__((always_inline)) inline void block_history(uint32_t k, int tm, int st, typename Lanes<L>::Mask touch,
+                                                           L work) {
+    using T = Lanes<L>;
+    constexpr int kAll = (1 << T::kN) - 1;
+    static_assert(T::kN == 8, "eight flags in one 64-bit store");
+    const int sl = st & tm, apart = ~tm & kAll;
+    if (sl) {
+      const L pd = T::load(pdiss + k);
+      T::store_lanes(pdiss + k, T::sel(touch, pd + work, T::zero()), sl | apart);
+    } else if (apart) {
+      T::store_lanes(pdiss + k, T::zero(), apart);
+    }
+    const uint64_t fl = kSpreadBits.v[tm] * kTouching | kSpreadBits.v[sl] * kSliding;
+    __builtin_memcpy(flags + k, &fl, sizeof fl);
+    for (int m = sl; m; m &= m - 1) plastic = plastic + work[__builtin_ctz(static_cast<unsigned>(m))];
+  }
+  // Lane l's forces added, when it touches (its history is block_history's).
+  template <class L, int l, class V>
+  __attribute__((always_inline)) inline void emit_forces(uint32_t k, int tm, V ri, V rj) {
+    if (!(tm & (1 << l))) return;
+    const uint32_t i = pairs[k + l].i, j = pairs[k + l].j;
+    add_row<L>(&f[i], ri);
+    add_row<L>(&f[j], rj);
   }
   // A row's element as R: a double, or a Fixed's raw value (fixed_lanes.h's rows).
   template <class E>
