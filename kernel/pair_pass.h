@@ -324,8 +324,9 @@ struct PairPass {
         contacts += static_cast<uint32_t>(__builtin_popcount(tm));
         sliding += static_cast<uint32_t>(__builtin_popcount(st & tm));
         // The serial AVX-512 pass writes the block's history at once (block_history):
-        // -5 to -8% per step on the paper's case, the same elsewhere within the noise.
-        // AVX2 keeps it pair by pair: a first form of it made its paper case 4-6% slower.
+        // 5-8% less per step on the paper's case, the same elsewhere within the noise
+        // (docs/performance.md). AVX2 keeps it pair by pair: a first form of it made its
+        // paper case 3.6-5.9% slower (16 registers).
         if constexpr (!kDefer && T::kN == 8) {
           block_history<L>(k, tm, st, touch, work);
           each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
