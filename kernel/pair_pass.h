@@ -330,7 +330,7 @@ struct PairPass {
         if constexpr (!kDefer && T::kN == 8) {
           block_history<L>(k, tm, st, touch, work);
           each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
-            emit_forces<L, l.v>(k, tm, ri.template get<l.v>(), rj.template get<l.v>());
+            if (tm & (1 << l.v)) emit_forces<L, l.v>(k, ri.template get<l.v>(), rj.template get<l.v>());
           });
         } else {
           each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
@@ -386,11 +386,7 @@ struct PairPass {
       return;
     }
     history(k + l, (st & (1 << l)) != 0, work[l]);
-    const uint32_t i = pairs[k + l].i, j = pairs[k + l].j;
-    const bool di = dirty(i), dj = dirty(j);
-    keep(k + l, di, dj, row_value(rj[0]), row_value(rj[1]), row_value(ri[2]), row_value(rj[2]));
-    if (!di) add_row<L>(&f[i], ri);
-    if (!dj) add_row<L>(&f[j], rj);
+    emit_forces<L, l>(k, ri, rj);
   }
   // The serial pass's history of a block of eight at once, what history() does pair by
   // pair: a sliding pair's plastic work added to its own, 0 for a pair apart (the lanes
@@ -414,13 +410,14 @@ struct PairPass {
     __builtin_memcpy(flags + k, &fl, sizeof fl);
     for (int m = sl; m; m &= m - 1) plastic = plastic + work[__builtin_ctz(static_cast<unsigned>(m))];
   }
-  // Lane l's forces added, when it touches (its history is block_history's).
+  // Touching pair k + l's forces added as rows (or kept, when a disc is dirty).
   template <class L, int l, class V>
-  __attribute__((always_inline)) inline void emit_forces(uint32_t k, int tm, V ri, V rj) {
-    if (!(tm & (1 << l))) return;
+  __attribute__((always_inline)) inline void emit_forces(uint32_t k, V ri, V rj) {
     const uint32_t i = pairs[k + l].i, j = pairs[k + l].j;
-    add_row<L>(&f[i], ri);
-    add_row<L>(&f[j], rj);
+    const bool di = dirty(i), dj = dirty(j);
+    keep(k + l, di, dj, row_value(rj[0]), row_value(rj[1]), row_value(ri[2]), row_value(rj[2]));
+    if (!di) add_row<L>(&f[i], ri);
+    if (!dj) add_row<L>(&f[j], rj);
   }
   // A row's element as R: a double, or a Fixed's raw value (fixed_lanes.h's rows).
   template <class E>
