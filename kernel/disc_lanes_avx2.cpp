@@ -9,12 +9,7 @@
 
 #if DEM_PAIR_AVX2
 
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#else
-#pragma GCC target("avx2")
-#endif
-#define DEM_LANES_AVX2 1
+#include "avx2_begin.h"
 #include "lanes.h"
 #include "disc_lanes.h"
 
@@ -30,8 +25,6 @@ uint32_t finish_avx2(World<double>& w, uint32_t i0, uint32_t i1, double* pred, b
 
 }  // namespace dem
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#endif
+#include "avx2_end.h"
 
 #endif

@@ -79,14 +79,36 @@ struct Lanes<double> : ScalarLanes<double> {};
 template <>
 struct Lanes<Fixed> : ScalarLanes<Fixed> {};
 
+// What the vectors of doubles (v2d, v4d, v8d) do alike, over the compilers' vector
+// extensions: the masks' logic, select, sign flips and the periodic wrap. D, the lane
+// type, adds what takes its target's own instructions (zero, splat, loads, square root,
+// min, bits, rows).
+template <class V, class D>
+struct VectorLanes {
+  using Mask = decltype(V{} < V{});  // the compiler's comparison result (long or long long lanes)
+  static constexpr int kN = static_cast<int>(sizeof(V) / sizeof(double));
+  static constexpr bool kReciprocalOk = true;
+  __attribute__((always_inline)) static inline V sel(Mask m, V a, V b) { return (V)((m & (Mask)a) | (~m & (Mask)b)); }
+  // The sign bit in every lane.
+  __attribute__((always_inline)) static inline Mask sign() { return (Mask)D::splat(-0.0); }
+  __attribute__((always_inline)) static inline V neg_if(Mask m, V v) { return (V)((Mask)v ^ (m & sign())); }
+  __attribute__((always_inline)) static inline V abs(V v) { return (V)((Mask)v & ~sign()); }
+  __attribute__((always_inline)) static inline Mask and_(Mask a, Mask b) { return a & b; }
+  __attribute__((always_inline)) static inline Mask or_(Mask a, Mask b) { return a | b; }
+  __attribute__((always_inline)) static inline Mask not_(Mask a) { return ~a; }
+  // wrap_dx per lane: dx - period, dx - (-period) = dx + period, or dx - 0 = dx.
+  __attribute__((always_inline)) static inline V wrap(V dx, double period, double half) {
+    const V pv = D::splat(period), hv = D::splat(half);
+    const Mask up = dx > hv, down = dx < -hv;
+    return dx - (V)((up & (Mask)pv) | (down & (Mask)(-pv)));
+  }
+};
+
 #if DEM_PAIR_SIMD
 // Two doubles per SSE2 vector (baseline on x86-64).
 template <>
-struct Lanes<v2d> {
-  using Mask = decltype(v2d{} < v2d{});  // the compiler's comparison result (long or long long lanes)
-  static constexpr int kN = 2;
+struct Lanes<v2d> : VectorLanes<v2d, Lanes<v2d>> {
   static constexpr bool kRows = false;
-  static constexpr bool kReciprocalOk = true;
   __attribute__((always_inline)) static inline v2d zero() { return v2d{0.0, 0.0}; }
   __attribute__((always_inline)) static inline v2d splat(double v) { return v2d{v, v}; }
   // The (x, y) force of each lane as one vector: {gx[l], gy[l]} (unpcklpd, unpckhpd).
@@ -108,25 +130,12 @@ struct Lanes<v2d> {
     return Mask{f(0) ? -1 : 0, f(1) ? -1 : 0};
   }
   __attribute__((always_inline)) static inline v2d load(const double* p) { return load2(p); }
-  __attribute__((always_inline)) static inline v2d sel(Mask m, v2d a, v2d b) {
-    return (v2d)((m & (Mask)a) | (~m & (Mask)b));
-  }
-  __attribute__((always_inline)) static inline v2d neg_if(Mask m, v2d v) {
-    const long long s = (long long)0x8000000000000000ull;
-    return (v2d)((Mask)v ^ (m & Mask{s, s}));
-  }
-  __attribute__((always_inline)) static inline v2d abs(v2d v) {
-    const long long s = (long long)0x8000000000000000ull;
-    return (v2d)((v2l)v & ~v2l{s, s});
-  }
   __attribute__((always_inline)) static inline v2d sqrt(v2d v) { return __builtin_ia32_sqrtpd(v); }
   // minpd(b, a) is b < a ? b : a per lane, num_min(a, b).
   __attribute__((always_inline)) static inline v2d min(v2d a, v2d b) { return __builtin_ia32_minpd(b, a); }
-  __attribute__((always_inline)) static inline Mask and_(Mask a, Mask b) { return a & b; }
-  __attribute__((always_inline)) static inline Mask or_(Mask a, Mask b) { return a | b; }
-  __attribute__((always_inline)) static inline Mask not_(Mask a) { return ~a; }
   __attribute__((always_inline)) static inline int bits(Mask m) { return __builtin_ia32_movmskpd((v2d)m); }
-  // wrap_dx per lane: dx - period, dx - (-period) = dx + period, or dx - 0 = dx.
+  // VectorLanes::wrap with -half as a constant: the same operations, but the shared
+  // form (-hv) made GCC 12 lay out step.cpp's SSE2 code differently; this keeps it.
   __attribute__((always_inline)) static inline v2d wrap(v2d dx, double period, double half) {
     const v2d pv = v2d{period, period};
     const Mask up = dx > v2d{half, half}, down = dx < v2d{-half, -half};
@@ -139,11 +148,8 @@ struct Lanes<v2d> {
 // defines DEM_LANES_AVX2 and its target before including this file).
 #if DEM_PAIR_AVX2 && defined(DEM_LANES_AVX2)
 template <>
-struct Lanes<v4d> {
-  using Mask = decltype(v4d{} < v4d{});
-  static constexpr int kN = 4;
+struct Lanes<v4d> : VectorLanes<v4d, Lanes<v4d>> {
   static constexpr bool kRows = true;  // rows(): bodies loaded whole and transposed
-  static constexpr bool kReciprocalOk = true;
   __attribute__((always_inline)) static inline v4d zero() { return v4d{0.0, 0.0, 0.0, 0.0}; }
   __attribute__((always_inline)) static inline v4d splat(double v) { return v4d{v, v, v, v}; }
   // {gx[l], gy[l]} per lane: (x, y) of lanes 0 and 2 in one vector, of 1 and 3 in another,
@@ -208,29 +214,9 @@ struct Lanes<v4d> {
     return v;
   }
   __attribute__((always_inline)) static inline void store(double* p, v4d v) { __builtin_memcpy(p, &v, sizeof v); }
-  __attribute__((always_inline)) static inline v4d sel(Mask m, v4d a, v4d b) {
-    return (v4d)((m & (Mask)a) | (~m & (Mask)b));
-  }
-  __attribute__((always_inline)) static inline v4d neg_if(Mask m, v4d v) {
-    const long long s = (long long)0x8000000000000000ull;
-    return (v4d)((Mask)v ^ (m & Mask{s, s, s, s}));
-  }
-  __attribute__((always_inline)) static inline v4d abs(v4d v) {
-    const long long s = (long long)0x8000000000000000ull;
-    return (v4d)((v4l)v & ~v4l{s, s, s, s});
-  }
   __attribute__((always_inline)) static inline v4d sqrt(v4d v) { return __builtin_ia32_sqrtpd256(v); }
   __attribute__((always_inline)) static inline v4d min(v4d a, v4d b) { return __builtin_ia32_minpd256(b, a); }
-  __attribute__((always_inline)) static inline Mask and_(Mask a, Mask b) { return a & b; }
-  __attribute__((always_inline)) static inline Mask or_(Mask a, Mask b) { return a | b; }
-  __attribute__((always_inline)) static inline Mask not_(Mask a) { return ~a; }
   __attribute__((always_inline)) static inline int bits(Mask m) { return __builtin_ia32_movmskpd256((v4d)m); }
-  __attribute__((always_inline)) static inline v4d wrap(v4d dx, double period, double half) {
-    const v4d pv = v4d{period, period, period, period};
-    const v4d hv = v4d{half, half, half, half};
-    const Mask up = dx > hv, down = dx < -hv;
-    return dx - (v4d)((up & (Mask)pv) | (down & (Mask)(-pv)));
-  }
 };
 #endif
 
@@ -240,11 +226,8 @@ struct Lanes<v4d> {
 // without the spills of the AVX2 block.
 #if DEM_PAIR_AVX512 && defined(DEM_LANES_AVX512)
 template <>
-struct Lanes<v8d> {
-  using Mask = decltype(v8d{} < v8d{});
-  static constexpr int kN = 8;
+struct Lanes<v8d> : VectorLanes<v8d, Lanes<v8d>> {
   static constexpr bool kRows = true;
-  static constexpr bool kReciprocalOk = true;
   __attribute__((always_inline)) static inline v8d zero() { return v8d{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}; }
   __attribute__((always_inline)) static inline v8d splat(double v) { return v8d{v, v, v, v, v, v, v, v}; }
   // {gx[l], gy[l]} per lane: (x, y) of the even lanes in one vector, of the odd in another.
@@ -332,17 +315,6 @@ struct Lanes<v8d> {
   __attribute__((always_inline)) static inline void store_lanes(double* p, v8d v, int m) {
     __builtin_ia32_storeupd512_mask(p, v, static_cast<unsigned char>(m));
   }
-  __attribute__((always_inline)) static inline v8d sel(Mask m, v8d a, v8d b) {
-    return (v8d)((m & (Mask)a) | (~m & (Mask)b));
-  }
-  __attribute__((always_inline)) static inline v8d neg_if(Mask m, v8d v) {
-    const long long s = (long long)0x8000000000000000ull;
-    return (v8d)((Mask)v ^ (m & Mask{s, s, s, s, s, s, s, s}));
-  }
-  __attribute__((always_inline)) static inline v8d abs(v8d v) {
-    const long long s = (long long)0x8000000000000000ull;
-    return (v8d)((v8l)v & ~v8l{s, s, s, s, s, s, s, s});
-  }
   // vsqrtpd, correctly rounded as sqrtsd (4: the current rounding direction).
   __attribute__((always_inline)) static inline v8d sqrt(v8d v) {
 #if defined(__clang__)
@@ -353,16 +325,8 @@ struct Lanes<v8d> {
   }
   // b < a ? b : a per lane: minpd(b, a), num_min(a, b).
   __attribute__((always_inline)) static inline v8d min(v8d a, v8d b) { return sel(b < a, b, a); }
-  __attribute__((always_inline)) static inline Mask and_(Mask a, Mask b) { return a & b; }
-  __attribute__((always_inline)) static inline Mask or_(Mask a, Mask b) { return a | b; }
-  __attribute__((always_inline)) static inline Mask not_(Mask a) { return ~a; }
   // vpmovq2m: each lane's sign bit.
   __attribute__((always_inline)) static inline int bits(Mask m) { return __builtin_ia32_cvtq2mask512((v8l)m); }
-  __attribute__((always_inline)) static inline v8d wrap(v8d dx, double period, double half) {
-    const v8d pv = splat(period), hv = splat(half);
-    const Mask up = dx > hv, down = dx < -hv;
-    return dx - (v8d)((up & (Mask)pv) | (down & (Mask)(-pv)));
-  }
 };
 #endif
 

@@ -16,12 +16,7 @@
 
 #if DEM_PAIR_AVX2
 
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#else
-#pragma GCC target("avx2")
-#endif
-#define DEM_LANES_AVX2 1
+#include "avx2_begin.h"
 #include "contact_law.h"
 #include "lanes.h"
 #include "pair_pass.h"
@@ -53,8 +48,6 @@ DEM_AVX2_INSTANCES(kAnyLaw)
 
 }  // namespace dem
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#endif
+#include "avx2_end.h"
 
 #endif
