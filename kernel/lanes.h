@@ -144,8 +144,9 @@ struct Lanes<v2d> : VectorLanes<v2d, Lanes<v2d>> {
 };
 #endif
 
-// The AVX2 lanes, only in the translation unit compiled for AVX2 (pair_pass_avx2.cpp
-// defines DEM_LANES_AVX2 and its target before including this file).
+// The AVX2 lanes, only in the translation units compiled for AVX2 or beyond (avx2_begin.h
+// defines DEM_LANES_AVX2 and the target before this file is included;
+// disc_lanes_avx512.cpp defines it for disc_lanes.h's templates).
 #if DEM_PAIR_AVX2 && defined(DEM_LANES_AVX2)
 template <>
 struct Lanes<v4d> : VectorLanes<v4d, Lanes<v4d>> {
@@ -220,8 +221,8 @@ struct Lanes<v4d> : VectorLanes<v4d, Lanes<v4d>> {
 };
 #endif
 
-// The AVX-512 lanes, only in the translation units compiled for AVX-512 (the *_avx512.cpp
-// define DEM_LANES_AVX512 before including this file).
+// The AVX-512 lanes, only in the translation units compiled for AVX-512 (their
+// avx512_begin.h defines DEM_LANES_AVX512 and the target before this file is included).
 // Eight pairs per vector and 32 registers: the law's constants and both discs' fields fit
 // without the spills of the AVX2 block.
 #if DEM_PAIR_AVX512 && defined(DEM_LANES_AVX512)
