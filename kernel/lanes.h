@@ -98,8 +98,8 @@ struct VectorLanes {
   __attribute__((always_inline)) static inline Mask not_(Mask a) { return ~a; }
   // wrap_dx per lane: dx - period, dx - (-period) = dx + period, or dx - 0 = dx.
   __attribute__((always_inline)) static inline V wrap(V dx, double period, double half) {
-    const V pv = D::splat(period), hv = D::splat(half);
-    const Mask up = dx > hv, down = dx < -hv;
+    const V pv = D::splat(period);
+    const Mask up = dx > D::splat(half), down = dx < D::splat(-half);
     return dx - (V)((up & (Mask)pv) | (down & (Mask)(-pv)));
   }
 };
@@ -134,13 +134,6 @@ struct Lanes<v2d> : VectorLanes<v2d, Lanes<v2d>> {
   // minpd(b, a) is b < a ? b : a per lane, num_min(a, b).
   __attribute__((always_inline)) static inline v2d min(v2d a, v2d b) { return __builtin_ia32_minpd(b, a); }
   __attribute__((always_inline)) static inline int bits(Mask m) { return __builtin_ia32_movmskpd((v2d)m); }
-  // VectorLanes::wrap with -half as a constant: the same operations, but the shared
-  // form (-hv) made GCC 12 lay out step.cpp's SSE2 code differently; this keeps it.
-  __attribute__((always_inline)) static inline v2d wrap(v2d dx, double period, double half) {
-    const v2d pv = v2d{period, period};
-    const Mask up = dx > v2d{half, half}, down = dx < v2d{-half, -half};
-    return dx - (v2d)((up & (Mask)pv) | (down & (Mask)(-pv)));
-  }
 };
 #endif
 

@@ -8,20 +8,21 @@
 # hardware counters still has cpu-clock). docs/performance.md, 2026-12-25.
 set -e
 B=$1; S=$2; N=$3; D=$4
+F=4000  # samples per second
 [ -n "$D" ] || { echo "usage: parts.sh BUILD SNAP STEPS DISCS" >&2; exit 2; }
 command -v perf >/dev/null || { echo "parts.sh: no perf (apt-get install linux-perf)" >&2; exit 2; }
 cpu=$(($(nproc) - 1))
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
-taskset -c $cpu perf record -q -F 4000 -o "$out" "$B/cg_step" run "$S" "$N" >/dev/null
+taskset -c $cpu perf record -q -F $F -o "$out" "$B/cg_step" run "$S" "$N" >/dev/null
 perf report -i "$out" -n --no-children --sort symbol 2>/dev/null |
-  awk -v n="$N" -v d="$D" '
+  awk -v n="$N" -v d="$D" -v f="$F" '
     /^#/ || NF < 4 { next }
     $4 ~ /^dem::/ || $4 ~ /^dem_/ {
       name = $4
       for (i = 5; i <= NF && $i != "-"; ++i) name = name " " $i
       sub(/^dem::\(anonymous namespace\)::/, "", name); sub(/^dem::/, "", name)
       sub(/<.*/, "", name); sub(/\(.*/, "", name)
-      ns[name] += $2 / 4000 / (n * d) * 1e9
+      ns[name] += $2 / f / (n * d) * 1e9
     }
     END { for (k in ns) if (ns[k] >= 0.005) printf "%-28s %8.2f ns per disc-step\n", k, ns[k] }' | sort -k2 -rn
