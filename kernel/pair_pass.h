@@ -115,6 +115,16 @@ struct PairPass {
     history(k, slide, work);
   }
 
+  // A block's pairs and the accumulators, as locals of the block's law: the forces are
+  // stored as bytes (add_row's memcpy), which may alias anything whose address is known,
+  // and this pass's is (block_call): read through its members, both pointers were
+  // loaded again from the stack for every pair (perf annotate). 4-7% of a step at 1e4.
+  struct Sink {
+    const PairIJ* pk;  // pairs + k
+    Vec3<R>* f;
+  };
+  __attribute__((always_inline)) inline Sink sink(uint32_t k) const { return Sink{pairs + k, f}; }
+
   // What a block's geometry found: every pair apart, a touching pair with coincident
   // centres (lanes only: those go one pair at a time), or touching pairs to compute.
   enum : int { kGeoApart, kGeoCoincident, kGeoTouch };
@@ -306,8 +316,9 @@ struct PairPass {
       sliding += static_cast<uint32_t>(__builtin_popcount(st & tm));
       const L work = (st & tm) ? plastic_work<L, kFriction>(cl, o) : T::zero();
       const typename T::Rows ri(-gx, -gy, ti, T::zero()), rj(gx, gy, tj, T::zero());
+      const Sink sk = sink(k);
       each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
-        emit_rows<L, l.v>(k, tm, st, work, ri.template get<l.v>(), rj.template get<l.v>());
+        emit_rows<L, l.v>(sk, k, tm, st, work, ri.template get<l.v>(), rj.template get<l.v>());
       });
 #endif
     } else {
@@ -327,14 +338,15 @@ struct PairPass {
         // 5-8% less per step on the paper's case, the same elsewhere within the noise
         // (docs/performance.md). AVX2 keeps it pair by pair: a first form of it made its
         // paper case 3.6-5.9% slower (16 registers).
+        const Sink sk = sink(k);
         if constexpr (!kDefer && T::kN == 8) {
           block_history<L>(k, tm, st, touch, work);
           each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
-            if (tm & (1 << l.v)) emit_forces<L, l.v>(k, ri.template get<l.v>(), rj.template get<l.v>());
+            if (tm & (1 << l.v)) emit_forces<L, l.v>(sk, k, ri.template get<l.v>(), rj.template get<l.v>());
           });
         } else {
           each_lane<T::kN>([&](auto l) __attribute__((always_inline)) {
-            emit_rows<L, l.v>(k, tm, st, work, ri.template get<l.v>(), rj.template get<l.v>());
+            emit_rows<L, l.v>(sk, k, tm, st, work, ri.template get<l.v>(), rj.template get<l.v>());
           });
         }
       } else {
@@ -379,14 +391,14 @@ struct PairPass {
   // load, add and store per disc instead of two for (x, y) and z.
   // The block has stored pfs and added the counts (the rest of book: history).
   template <class L, int l, class V>
-  __attribute__((always_inline)) inline void emit_rows(uint32_t k, int tm, int st, L work, V ri, V rj) {
+  __attribute__((always_inline)) inline void emit_rows(Sink sk, uint32_t k, int tm, int st, L work, V ri, V rj) {
     if (!(tm & (1 << l))) {
       pdiss[k + l] = R(0);  // apart (its pfs is stored)
       flags[k + l] = 0;
       return;
     }
     history(k + l, (st & (1 << l)) != 0, work[l]);
-    emit_forces<L, l>(k, ri, rj);
+    emit_forces<L, l>(sk, k, ri, rj);
   }
   // The serial pass's history of a block of eight at once, what history() does pair by
   // pair: a sliding pair's plastic work added to its own, 0 for a pair apart (the lanes
@@ -412,12 +424,12 @@ struct PairPass {
   }
   // Touching pair k + l's forces added as rows (or kept, when a disc is dirty).
   template <class L, int l, class V>
-  __attribute__((always_inline)) inline void emit_forces(uint32_t k, V ri, V rj) {
-    const uint32_t i = pairs[k + l].i, j = pairs[k + l].j;
+  __attribute__((always_inline)) inline void emit_forces(Sink sk, uint32_t k, V ri, V rj) {
+    const uint32_t i = sk.pk[l].i, j = sk.pk[l].j;
     const bool di = dirty(i), dj = dirty(j);
     keep(k + l, di, dj, row_value(rj[0]), row_value(rj[1]), row_value(ri[2]), row_value(rj[2]));
-    if (!di) add_row<L>(&f[i], ri);
-    if (!dj) add_row<L>(&f[j], rj);
+    if (!di) add_row<L>(sk.f + i, ri);
+    if (!dj) add_row<L>(sk.f + j, rj);
   }
   // A row's element as R: a double, or a Fixed's raw value (fixed_lanes.h's rows).
   template <class E>
