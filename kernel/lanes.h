@@ -287,12 +287,20 @@ struct Lanes<v8d> : VectorLanes<v8d, Lanes<v8d>> {
       __builtin_memcpy(p(m.v + 4), &hi, sizeof hi);
     });
   }
-  // Row a (4 doubles) in the low half, row b in the high half.
+  // Row a (4 doubles) in the low half, row b in the high half. GCC 12 loads b and then
+  // joins the halves with a shuffle; its insert builtin takes b from memory in the same
+  // instruction (vinsertf64x4 with a memory operand, which clang makes of the shuffle
+  // itself): one instruction less per row pair, 16 per block of the pair pass.
   __attribute__((always_inline)) static inline v8d pair_rows(const double* a, const double* b) {
     v4d lo, hi;
     __builtin_memcpy(&lo, a, sizeof lo);
     __builtin_memcpy(&hi, b, sizeof hi);
+#if defined(__GNUC__) && !defined(__clang__)
+    const v8d w = __builtin_shufflevector(lo, lo, 0, 1, 2, 3, -1, -1, -1, -1);
+    return __builtin_ia32_insertf64x4_mask(w, hi, 1, w, static_cast<unsigned char>(0xff));
+#else
     return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+#endif
   }
   template <class F>
   __attribute__((always_inline)) static inline Mask make_mask(F f) {
