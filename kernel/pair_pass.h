@@ -98,14 +98,18 @@ struct PairPass {
     flags[k] = 0;
   }
 
-  // Flags and plastic work of touching pair k (book without the counts).
-  __attribute__((always_inline)) inline void history(uint32_t k, bool slide, R work) {
-    flags[k] = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
+  // Flags and plastic work of touching pair k (book without the counts), at fl = flags +
+  // k and pd = pdiss + k.
+  __attribute__((always_inline)) inline void history_at(uint8_t* fl, R* pd, bool slide, R work) {
+    *fl = static_cast<uint8_t>(kTouching | (slide ? kSliding : 0));
     if (slide) {
-      pdiss[k] = pdiss[k] + work;
+      *pd = *pd + work;
       if constexpr (kDefer) out.work[out.n_work++] = work;
       else plastic = plastic + work;
     }
+  }
+  __attribute__((always_inline)) inline void history(uint32_t k, bool slide, R work) {
+    history_at(flags + k, pdiss + k, slide, work);
   }
 
   // Flags, counts and plastic work of touching pair k.
@@ -115,15 +119,18 @@ struct PairPass {
     history(k, slide, work);
   }
 
-  // A block's pairs and the accumulators, as locals of the block's law: the forces are
-  // stored as bytes (add_row's memcpy), which may alias anything whose address is known,
-  // and this pass's is (block_call): read through its members, both pointers were
-  // loaded again from the stack for every pair (perf annotate). 4-7% of a step at 1e4.
+  // A block's pairs, the accumulators and the block's history, as locals of the block's
+  // law: the forces are stored as bytes (add_row's memcpy), which may alias anything
+  // whose address is known, and this pass's is (block_call): read through its members,
+  // the pointers were loaded again from the stack for every pair (perf annotate). Through
+  // these: -4.5% per step at 1e4 discs on AVX-512, -2.5% on AVX2 (docs/performance.md).
   struct Sink {
     const PairIJ* pk;  // pairs + k
     Vec3<R>* f;
+    R* pdiss;          // pdiss + k
+    uint8_t* flags;    // flags + k
   };
-  __attribute__((always_inline)) inline Sink sink(uint32_t k) const { return Sink{pairs + k, f}; }
+  __attribute__((always_inline)) inline Sink sink(uint32_t k) const { return Sink{pairs + k, f, pdiss + k, flags + k}; }
 
   // What a block's geometry found: every pair apart, a touching pair with coincident
   // centres (lanes only: those go one pair at a time), or touching pairs to compute.
@@ -393,11 +400,11 @@ struct PairPass {
   template <class L, int l, class V>
   __attribute__((always_inline)) inline void emit_rows(Sink sk, uint32_t k, int tm, int st, L work, V ri, V rj) {
     if (!(tm & (1 << l))) {
-      pdiss[k + l] = R(0);  // apart (its pfs is stored)
-      flags[k + l] = 0;
+      sk.pdiss[l] = R(0);  // apart (its pfs is stored)
+      sk.flags[l] = 0;
       return;
     }
-    history(k + l, (st & (1 << l)) != 0, work[l]);
+    history_at(sk.flags + l, sk.pdiss + l, (st & (1 << l)) != 0, work[l]);
     emit_forces<L, l>(sk, k, ri, rj);
   }
   // The serial pass's history of a block of eight at once, what history() does pair by
