@@ -101,6 +101,7 @@ int main(void) {
   FIELD(dem_stats, first_warning_step);
   FIELD(dem_stats, deep_overlap_step);
   FIELD(dem_stats, rest_timeout_step);
+  FIELD(dem_stats, n_rechecks);
   SIZE(dem_halt);
   FIELD(dem_halt, status);
   FIELD(dem_halt, step);

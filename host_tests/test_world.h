@@ -313,6 +313,7 @@ inline std::string diff(const Snapshot& a, const Snapshot& b, bool pair_bookkeep
   if (pair_bookkeeping) {
     D.i("n_pairs", s.n_pairs, t.n_pairs);
     D.i("n_rebuilds", s.n_rebuilds, t.n_rebuilds);
+    D.i("n_rechecks", s.n_rechecks, t.n_rechecks);
   }
   D.d("kinetic_energy", s.kinetic_energy, t.kinetic_energy);
   D.d("max_speed", s.max_speed, t.max_speed);

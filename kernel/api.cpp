@@ -268,6 +268,8 @@ void reset_caches(World<R>& w) {
   w.travel = R(0);
   w.next_move = R(0);
   w.n_rebuilds = 0;
+  w.n_rechecks = 0;
+  w.recheck_kept = w.recheck_backoff = w.recheck_skip = 0;
   w.max_speed2 = R(0);
   // The level asked for, or (a snapshot from a processor with more) the best this one
   // has: the results are the same on every level.
@@ -889,6 +891,7 @@ dem_status dem_get_stats(const dem_world* h, dem_stats* out) {
     out->n_sliding = w.n_sliding;
     out->n_pairs = w.np;
     out->n_rebuilds = w.n_rebuilds;
+    out->n_rechecks = w.n_rechecks;
     R s2 = R(0);
     for (uint32_t i = 0; i < w.n; ++i)
       if (!w.glued[i]) s2 = num_max(s2, disc_speed2(w.body[i]));  // glued discs: part of a belt

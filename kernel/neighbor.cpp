@@ -31,9 +31,10 @@ inline int32_t cell_index(R v, R origin, R inv, int32_t n) {
   return static_cast<int32_t>(Num<R>::to_int(t));
 }
 
-// Cell size from the cut-off, the caller's preference and the cell capacity.
+// Cell size from the cut-off, the caller's preference and the room for cells (at most
+// the cell capacity).
 template <class R>
-bool make_grid(const World<R>& w, R cutoff, Grid<R>* g) {
+bool make_grid(const World<R>& w, R cutoff, Grid<R>* g, uint64_t room) {
   // 2^-20 relative margin: a disc misplaced by rounding at a cell border is still
   // within one cell of every disc closer than the cut-off.
   R c = num_max(cutoff, w.p.cell_size) * Num<R>::from_ratio(1048577, 1048576);
@@ -58,7 +59,7 @@ bool make_grid(const World<R>& w, R cutoff, Grid<R>* g) {
     }
     ncy = Num<R>::to_int(ly / c) + 1;
     // Both below 2^30 before their product is taken (it then fits an int64).
-    if (ncx < 0x40000000 && ncy < 0x40000000 && ncx * ncy <= static_cast<int64_t>(w.cap.cells)) {
+    if (ncx < 0x40000000 && ncy < 0x40000000 && ncx * ncy <= static_cast<int64_t>(room)) {
       g->ncx = static_cast<int32_t>(ncx);
       g->ncy = static_cast<int32_t>(ncy);
       break;
@@ -76,6 +77,9 @@ bool make_grid(const World<R>& w, R cutoff, Grid<R>* g) {
   }
   return true;
 }
+
+// A cell and its forward neighbours: each neighbouring pair of cells met once.
+constexpr int8_t kForward[5][2] = {{0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
 
 // Sort out[lo, hi) by j (rows are short: insertion sort).
 inline void sort_row(PairIJ* out, uint32_t lo, uint32_t hi) {
@@ -270,7 +274,7 @@ dem_status rebuild_pairs(World<R>& w) {
 
   if (n > 0) {
     Grid<R> g;
-    make_grid(w, cutoff, &g);
+    make_grid(w, cutoff, &g, w.cap.cells);
     const uint32_t ncells = static_cast<uint32_t>(g.ncx) * static_cast<uint32_t>(g.ncy);
     // Counting sort of discs by cell; each cell's discs end up in increasing id order.
     uint32_t* start = w.cell_start;
@@ -391,6 +395,41 @@ dem_status rebuild_pairs(World<R>& w) {
   }
   w.n_near_wall = nw;
   for (int k = 0; k < kWalls; ++k) w.wall_at_build[k] = w.walls[k].pos;
+  // What list_recheck measures from: the positions the list was built from (dem_fill_rsa's
+  // scratch holds centres beyond n only, and any disc it adds invalidates the list), and
+  // each disc's cell of a grid at least two cut-offs wide, with bit 31 set for the discs
+  // of the near-wall list (cell_of is the rebuild's scratch, free from here on). The
+  // cells' boxes go in the inactive buffer's force and work columns: two values each.
+  w.check_ncx = w.check_ncy = 0;  // no grid: list_recheck rebuilds
+  w.recheck_kept = 0;
+  if (n > 0) {
+    Grid<R> g;
+    g.ncx = g.ncy = 0;
+    const uint64_t room = w.cap.cells < w.cap.pairs / 2 ? w.cap.cells : w.cap.pairs / 2;
+    if (room > 0) {
+      make_grid(w, cutoff + cutoff, &g, room);
+      w.check_ncx = static_cast<uint32_t>(g.ncx);
+      w.check_ncy = static_cast<uint32_t>(g.ncy);
+      w.check_far = cutoff + cutoff - rmax - rmax;  // cells two apart: this gap at least
+    }
+    uint32_t k = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+      const Body<R>& b = w.body[i];
+      w.rsa_x[i] = b.x;
+      w.rsa_y[i] = b.y;
+      uint32_t code = 0;
+      if (w.check_ncx) {
+        const int32_t cx = cell_index(b.x, g.x0, g.inv_cx, g.ncx);
+        const int32_t cy = cell_index(b.y, g.y0, g.inv_cy, g.ncy);
+        code = static_cast<uint32_t>(cx) + static_cast<uint32_t>(cy) * static_cast<uint32_t>(g.ncx);
+      }
+      if (k < nw && w.near_wall[k] == i) {
+        code |= 0x80000000u;
+        ++k;
+      }
+      w.cell_of[i] = code;
+    }
+  }
 
   // Success: swap the new list in and restart the displacement bookkeeping.
   w.cur = nb;
@@ -403,7 +442,149 @@ dem_status rebuild_pairs(World<R>& w) {
   return DEM_OK;
 }
 
+// Why a recheck: the travel bound sums each step's largest move, so every step is charged
+// the fastest disc's move, whichever disc it is and whichever way it goes, and both discs
+// of a pair are charged it. A packing's discs vibrate and turn back, and sheared discs
+// move together with their neighbours, so the bound outgrows what the list needs: that no
+// pair left out of it (farther apart than r_i + r_j + skin at the rebuild) has closed its
+// gap, and no disc left out of the near-wall list has reached a wall.
+//
+// What it measures, from the positions of the last rebuild (rsa_x, rsa_y) to now, in one
+// sweep over the discs and one over the cells of a grid at least two cut-offs wide
+// (binned by the rebuild's positions, cell_of):
+// - per cell, the box of its discs' displacements. Two discs of one cell or of two
+//   neighbouring cells have closed their gap by at most the diagonal of the two boxes'
+//   union, dpair;
+// - the largest displacement, dmax: two discs of cells two or more apart started more
+//   than two cut-offs apart, so they touch only after closing check_far, more than
+//   2 dmax;
+// - the smallest gap to a wall now of the discs not in the near-wall list, gmin (a wall
+//   may still move up to half the skin from where it is: walls_moved bounds its move
+//   from the rebuild by a quarter).
+// From then on every disc moves at most the travel summed since, so the list stays
+// complete while that travel is below the headroom left by all three; the new travel
+// bound is the rebuild limit less that headroom. When the headroom, less the coming move,
+// is an eighth of the limit or less, the list is rebuilt instead (rechecks would come
+// every few steps). Rounding: the sums, products and the square root are rounded by far
+// less than the margins (the limit is 0.4995 skin, the cells 2^-20 wider). Returns 0 (rebuild),
+// 1 (kept) or 2 (kept with more than a quarter of the limit to spare: worth its sweep).
+namespace {
+
+template <class R>
+int recheck_measure(World<R>& w) {
+  const uint32_t n = w.n;
+  const uint32_t ncx = w.check_ncx, ncy = w.check_ncy;
+  if (n == 0 || ncx == 0) return 0;
+  const R period = w.p.period;
+  const R phalf = period * Num<R>::from_ratio(1, 2);
+  const bool per = w.p.periodic_x != 0;
+  const uint32_t ncells = ncx * ncy;
+  const uint8_t nb = static_cast<uint8_t>(1 - w.cur);
+  R* bx = w.pair_fs[nb];    // cell k: lowest and highest x displacement at 2k, 2k + 1
+  R* by = w.pair_diss[nb];  // the same for y
+  const R big = Num<R>::from_int(0x40000000);  // empty: lowest > highest
+  for (uint32_t k = 0; k < ncells; ++k) {
+    bx[2 * k] = by[2 * k] = big;
+    bx[2 * k + 1] = by[2 * k + 1] = -big;
+  }
+
+  R dmax2 = R(0);
+  R gmin = big;  // no disc outside the near-wall list: no limit
+  const R top = w.walls[DEM_WALL_TOP].pos, bottom = w.walls[DEM_WALL_BOTTOM].pos;
+  const R left = w.walls[DEM_WALL_LEFT].pos, right = w.walls[DEM_WALL_RIGHT].pos;
+  // Locals: the boxes' stores could alias the world's fields, which GCC then reloads.
+  const Body<R>* body = w.body;
+  const R* rx = w.rsa_x;
+  const R* ry = w.rsa_y;
+  const uint32_t* cell = w.cell_of;
+  for (uint32_t i = 0; i < n; ++i) {
+    const Body<R>& b = body[i];
+    R dx = b.x - rx[i];
+    if (per) dx = wrap_dx(dx, period, phalf);  // a disc wrapped by the period
+    const R dy = b.y - ry[i];
+    const R d2 = dx * dx + dy * dy;
+    if (!(d2 <= dmax2)) {
+      if (!(d2 > dmax2)) return 0;  // NaN (or Fixed's poison): rebuild, which reports it
+      dmax2 = d2;
+    }
+    const uint32_t code = cell[i];
+    const uint32_t k = code & 0x7fffffffu;
+    bx[2 * k] = num_min(bx[2 * k], dx);
+    bx[2 * k + 1] = num_max(bx[2 * k + 1], dx);
+    by[2 * k] = num_min(by[2 * k], dy);
+    by[2 * k + 1] = num_max(by[2 * k + 1], dy);
+    if (code >> 31) continue;  // in the near-wall list
+    R gap = num_min((top - b.y) - b.r, (b.y - bottom) - b.r);
+    if (!per) gap = num_min(gap, num_min((b.x - left) - b.r, (right - b.x) - b.r));
+    gmin = num_min(gmin, gap);
+  }
+
+  // The largest diagonal of a cell's box joined with its own and its forward neighbours'.
+  R dpair2 = R(0);
+  for (uint32_t cy = 0; cy < ncy; ++cy) {
+    for (uint32_t cx = 0; cx < ncx; ++cx) {
+      const uint32_t k = cx + cy * ncx;
+      if (bx[2 * k] > bx[2 * k + 1]) continue;  // empty
+      for (int o = 0; o < 5; ++o) {
+        int64_t xx = int64_t(cx) + kForward[o][0];
+        const uint32_t yy = cy + static_cast<uint32_t>(kForward[o][1]);
+        if (yy >= ncy) continue;
+        if (per) {
+          if (xx < 0) xx += ncx;
+          if (xx >= int64_t(ncx)) xx -= ncx;
+        } else if (xx < 0 || xx >= int64_t(ncx)) {
+          continue;
+        }
+        const uint32_t m = static_cast<uint32_t>(xx) + yy * ncx;
+        const R ux = num_max(bx[2 * k + 1], bx[2 * m + 1]) - num_min(bx[2 * k], bx[2 * m]);
+        const R uy = num_max(by[2 * k + 1], by[2 * m + 1]) - num_min(by[2 * k], by[2 * m]);
+        dpair2 = num_max(dpair2, ux * ux + uy * uy);  // an empty m leaves k's own box
+      }
+    }
+  }
+
+  // Headrooms for the travel from now on (each disc moves at most that much).
+  const R limit = w.rebuild_limit;  // 0.4995 skin
+  const R half_skin = w.skin_used * Num<R>::from_ratio(1, 2);
+  R head = limit - Num<R>::sqrt(dpair2) * Num<R>::from_ratio(1, 2);  // two discs: twice the travel
+  head = num_min(head, w.check_far * Num<R>::from_ratio(999, 2000) - Num<R>::sqrt(dmax2));
+  head = num_min(head, gmin - half_skin * Num<R>::from_ratio(1001, 1000));
+  const R room = head - w.next_move;
+  if (!(room > limit * Num<R>::from_ratio(1, 8))) return 0;
+  w.travel = limit - head;
+  return room > limit * Num<R>::from_ratio(1, 4) ? 2 : 1;
+}
+
+}  // namespace
+
+// A recheck's sweep costs about a seventh of a rebuild (tools/bench/cg, 2026-12-25). When the
+// first recheck of a list fails or keeps it with a quarter of the limit or less to spare,
+// the discs close their gaps about as fast as the travel bound grows (discs sliding past
+// each other at a belt) and the recheck barely pays: the first rechecks of the next 1, 3,
+// 7, .. 63 lists are skipped (rebuilt at once) until one pays again. Later rechecks of a
+// list that was kept end it when they fail: that is their normal end.
+template <class R>
+bool list_recheck(World<R>& w) {
+  const bool first = !w.recheck_kept;
+  if (first && w.recheck_skip) {
+    --w.recheck_skip;
+    return false;
+  }
+  ++w.n_rechecks;
+  const int kept = recheck_measure(w);
+  if (kept) w.recheck_kept = 1;
+  if (first && kept == 2) {
+    w.recheck_backoff = 0;
+  } else if (first) {
+    if (w.recheck_backoff < 6) ++w.recheck_backoff;
+    w.recheck_skip = static_cast<uint8_t>((1u << w.recheck_backoff) - 1u);
+  }
+  return kept != 0;
+}
+
 template dem_status rebuild_pairs<double>(World<double>&);
+template bool list_recheck<double>(World<double>&);
+template bool list_recheck<Fixed>(World<Fixed>&);
 template double max_radius<double>(const World<double>&);
 template dem_status rebuild_pairs<Fixed>(World<Fixed>&);
 template Fixed max_radius<Fixed>(const World<Fixed>&);

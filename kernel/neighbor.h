@@ -40,6 +40,13 @@ inline R wrap_dx(R dx, R period, R half) {
 template <class R>
 dem_status rebuild_pairs(World<R>& w);
 
+// The travel bound (world_step) has reached its limit: measures every disc's actual
+// displacement since the last rebuild. When the largest, plus the coming step's move,
+// leaves an eighth of the limit free, it becomes the new bound and the list is kept
+// (true); otherwise (or for a NaN) the list must be rebuilt (false).
+template <class R>
+bool list_recheck(World<R>& w);
+
 // Largest cut-off a pair of these discs can have: 2 r_max + skin.
 template <class R>
 R max_radius(const World<R>& w);

@@ -421,8 +421,9 @@ dem_status world_step_t(World<R>& w, Par<R>* par) {
   if (w.halted != DEM_OK) return w.halted;
   // The list holds every pair closer than r_i + r_j + skin at the rebuild; it stays
   // complete while no disc has moved half the skin (travel bounds every disc's
-  // displacement: the sum of each step's largest move).
-  if (!w.list_valid || !(w.travel + w.next_move < w.rebuild_limit) || walls_moved(w)) {
+  // displacement: the sum of each step's largest move; when it reaches the limit, the
+  // displacements themselves are measured, and the list kept while they are smaller).
+  if (!w.list_valid || walls_moved(w) || (!(w.travel + w.next_move < w.rebuild_limit) && !list_recheck(w))) {
     const dem_status s = rebuild_pairs(w);
     if (s != DEM_OK) return s;
     ++w.n_rebuilds;  // counted here: a reader's rebuild of a stale list is not a step's

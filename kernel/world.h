@@ -211,20 +211,28 @@ struct alignas(8) World {  // alignas: 8 on 32-bit x86 too, where double members
   R skin_used;                 // skin of the current list (>= p.skin)
   R rebuild_limit;             // rebuild before travel + next_move reaches this
   R travel;                    // >= every disc's displacement since the last rebuild: the
-                               // sum over the steps since of each step's largest move
+                               // sum over the steps since of each step's largest move,
+                               // from the last list_recheck's measured largest on
   R next_move;                 // largest move of any disc in the coming step
   R wall_at_build[kWalls];     // wall positions at the last rebuild
+  uint32_t check_ncx, check_ncy;  // list_recheck's grid (0: none), its cells in cell_of
+  R check_far;                 // least gap of two discs two of its cells apart, at rebuild
   uint32_t n_near_wall;        // discs that may touch a wall before the next rebuild:
   Arr<uint32_t> near_wall;     // their ids, increasing
   uint64_t n_rebuilds;
+  uint64_t n_rechecks;         // list_recheck's measurements (dem_stats)
+  uint8_t recheck_kept;        // a recheck has kept the current list
+  uint8_t recheck_backoff;     // first rechecks that failed in a row (at most 6)
+  uint8_t recheck_skip;        // first rechecks still to skip (rebuild at once)
   R max_speed2;                // max over discs of disc_speed2, last step of the rest phase
   dem_refusal refusal;         // the field the last refused call named
 
   // ---- Scratch: written and read within one call ------------------------------------
-  Arr<R> rsa_x, rsa_y;         // dem_fill_rsa's centres not yet added
+  Arr<R> rsa_x, rsa_y;         // dem_fill_rsa's centres not yet added (beyond n); below n,
+                               // the positions of the last rebuild (list_recheck)
   Arr<uint32_t> cell_start;    // the uniform grid (cells + 1), rebuilt from positions,
   Arr<uint32_t> cell_disc;     // also used by dem_fill_rsa
-  Arr<uint32_t> cell_of;
+  Arr<uint32_t> cell_of;       // and, between rebuilds, list_recheck's cells
 };
 
 // The arrays of a world of capacities c, in order, each at a 64-byte boundary of the

@@ -490,6 +490,10 @@ typedef struct dem_stats {
   uint64_t first_warning_step; /* step at which the first of them was raised */
   uint64_t deep_overlap_step;  /* step of the first DEM_WARN_DEEP_OVERLAP (0: none) */
   uint64_t rest_timeout_step;  /* step of DEM_WARN_REST_TIMEOUT (0: none) */
+  uint64_t n_rechecks;      /* measurements of the discs' displacements since the list's
+                               rebuild, each made instead of a rebuild when the travel
+                               bound ran out (a rebuild follows the ones that find too
+                               much); docs/model.md "The near-pair list" */
 } dem_stats;
 
 dem_status dem_get_stats(const dem_world* w, dem_stats* out);

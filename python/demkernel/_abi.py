@@ -39,7 +39,7 @@ Stats = _struct("dem_stats", [
     ("step", c_uint64), ("time", c_double), ("phase", c_int), ("n_discs", c_uint32), ("n_contacts", c_uint32),
     ("n_wall_contacts", c_uint32), ("n_sliding", c_uint32), ("n_pairs", c_uint32), ("n_rebuilds", c_uint64),
     ("kinetic_energy", c_double), ("max_speed", c_double), ("warnings", c_uint32), ("first_warning_step", c_uint64),
-    ("deep_overlap_step", c_uint64), ("rest_timeout_step", c_uint64)])
+    ("deep_overlap_step", c_uint64), ("rest_timeout_step", c_uint64), ("n_rechecks", c_uint64)])
 Halt = _struct("dem_halt", [
     ("status", c_int), ("step", c_uint64), ("kind", c_int), ("i", c_uint32), ("j", c_uint32), ("overlap", c_double),
     ("ratio", c_double), ("dt_max", c_double), ("dt_max_radius", c_double)])
