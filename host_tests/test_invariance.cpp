@@ -105,3 +105,75 @@ TEST(Invariance, OneCallOrManyCallsGiveTheSameSteps) {
   EXPECT_EQ(diff(one, many), "");
   EXPECT_EQ(one.st.step, uint64_t(N));
 }
+
+// ---- Rechecks of the near-pair list (kernel/neighbor.cpp, list_recheck) ------------------
+namespace {
+
+// 7 x 11 discs of radius 1.000001 on a triangular lattice of spacing 2 (overlaps 2e-6), rows
+// from y = y0, in the periodic box of period 14 (7 columns tile it), all moving at (vx,
+// vy), no damping: a packing that moves as one body (its rows drift apart only slowly).
+Snapshot run_moving_lattice(double skin, double vx, double vy, double y0, uint32_t steps,
+                            uint32_t* max_wall_contacts) {
+  TestWorld& tw = shared_world();
+  dem_params p = periodic_params();
+  p.cv = 0.0;
+  p.cv_rot = 0.0;
+  p.skin = skin;
+  EXPECT_EQ(tw.init(p), DEM_OK);
+  for (int row = 0; row < 11; ++row) {
+    for (int col = 0; col < 7; ++col) {
+      dem_disc_def d = dem_default_disc_def();
+      d.r = 1.000001;
+      d.x = std::fmod(1.0 + 2.0 * col + (row % 2), 14.0);  // in [0, 14)
+      d.y = y0 + row * std::sqrt(3.0);
+      d.vx = vx;
+      d.vy = vy;
+      EXPECT_EQ(dem_add_disc(tw, &d, nullptr), DEM_OK);
+    }
+  }
+  *max_wall_contacts = 0;
+  for (uint32_t k = 0; k < steps; k += 50) {
+    uint32_t done = 0;
+    EXPECT_EQ(dem_step(tw, 50, &done), DEM_OK);
+    const uint32_t nw = stats(tw).n_wall_contacts;
+    if (nw > *max_wall_contacts) *max_wall_contacts = nw;
+  }
+  return take_snapshot(tw);
+}
+
+}  // namespace
+
+// The travel bound runs out every 0.1 / (4 dt) = 25 steps, which without rechecks is a
+// rebuild each time (80 in 2000 steps). The neighbours' displacements stay nearly equal,
+// so the rechecks keep the list until the largest displacement nears the bound for discs
+// of cells two apart (about 1.2 here): a few rebuilds. The results are those of the skins
+// 0.05 and 0.6, which rebuild at other steps.
+TEST(Invariance, RechecksKeepTheListOfAPackingMovingAsOneBody) {
+  uint32_t nw = 0;
+  const Snapshot a = run_moving_lattice(0.2, 4.0, 0.0, 6.0, 2000, &nw);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_EQ(a.st.step, 2000u);
+  // Each row's 7 contacts hold (a row is balanced); the rows' 140 push them slowly apart.
+  EXPECT_GE(a.st.n_contacts, 77u);
+  EXPECT_GE(a.st.n_rechecks, 40u);
+  EXPECT_LE(a.st.n_rebuilds, 12u) << "rechecks " << a.st.n_rechecks;
+  EXPECT_GE(a.st.n_rebuilds, 4u);   // the largest displacement (8) does force rebuilds
+  EXPECT_EQ(nw, 0u);
+  expect_same(a, run_moving_lattice(0.05, 4.0, 0.0, 6.0, 2000, &nw), "skin 0.05");
+  expect_same(a, run_moving_lattice(0.6, 4.0, 0.0, 6.0, 2000, &nw), "skin 0.6");
+}
+
+// The same packing moving up and sideways into the top wall: the discs outside the
+// near-wall list approach it, and a recheck must rebuild before they can reach it (a disc
+// that touched the wall unlisted would feel no force: the skins would part).
+TEST(Invariance, RechecksRebuildBeforeADiscReachesAWall) {
+  uint32_t nw = 0, nw2 = 0;
+  const Snapshot a = run_moving_lattice(0.2, 3.0, 5.0, 4.0, 2000, &nw);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_GT(nw, 0u);  // it did reach the wall
+  EXPECT_GE(a.st.n_rechecks, 10u);
+  expect_same(a, run_moving_lattice(0.05, 3.0, 5.0, 4.0, 2000, &nw2), "skin 0.05");
+  EXPECT_EQ(nw, nw2);
+  expect_same(a, run_moving_lattice(0.6, 3.0, 5.0, 4.0, 2000, &nw2), "skin 0.6");
+  EXPECT_EQ(nw, nw2);
+}
