@@ -31,23 +31,34 @@ inline int32_t cell_index(R v, R origin, R inv, int32_t n) {
   return static_cast<int32_t>(Num<R>::to_int(t));
 }
 
+template <class R>
+struct Bounds {  // of the discs' centres
+  R xmin, xmax, ymin, ymax;
+};
+
+template <class R>
+Bounds<R> bounds_of(const World<R>& w) {  // w.n > 0
+  const Body<R>* b = w.body;
+  Bounds<R> o{b[0].x, b[0].x, b[0].y, b[0].y};
+  for (uint32_t i = 1; i < w.n; ++i) {
+    o.xmin = num_min(o.xmin, b[i].x);
+    o.xmax = num_max(o.xmax, b[i].x);
+    o.ymin = num_min(o.ymin, b[i].y);
+    o.ymax = num_max(o.ymax, b[i].y);
+  }
+  return o;
+}
+
 // Cell size from the cut-off, the caller's preference and the room for cells (at most
 // the cell capacity).
 template <class R>
-bool make_grid(const World<R>& w, R cutoff, Grid<R>* g, uint64_t room) {
+bool make_grid(const World<R>& w, const Bounds<R>& bb, R cutoff, Grid<R>* g, uint64_t room) {
   // 2^-20 relative margin: a disc misplaced by rounding at a cell border is still
   // within one cell of every disc closer than the cut-off.
   R c = num_max(cutoff, w.p.cell_size) * Num<R>::from_ratio(1048577, 1048576);
-  const Body<R>* b = w.body;
-  R xmin = b[0].x, xmax = b[0].x, ymin = b[0].y, ymax = b[0].y;
-  for (uint32_t i = 1; i < w.n; ++i) {
-    xmin = num_min(xmin, b[i].x);
-    xmax = num_max(xmax, b[i].x);
-    ymin = num_min(ymin, b[i].y);
-    ymax = num_max(ymax, b[i].y);
-  }
+  const R xmin = bb.xmin, xmax = bb.xmax, ymin = bb.ymin;
   const R lx = w.p.periodic_x ? w.p.period : xmax - xmin;
-  const R ly = ymax - ymin;
+  const R ly = bb.ymax - ymin;
   for (;;) {
     int64_t ncx, ncy;
     if (w.p.periodic_x) {
@@ -272,9 +283,11 @@ dem_status rebuild_pairs(World<R>& w) {
   PairIJ* out = w.pairs[nb];
   uint32_t count = 0;
 
+  Bounds<R> bb{R(0), R(0), R(0), R(0)};
   if (n > 0) {
+    bb = bounds_of(w);
     Grid<R> g;
-    make_grid(w, cutoff, &g, w.cap.cells);
+    make_grid(w, bb, cutoff, &g, w.cap.cells);
     const uint32_t ncells = static_cast<uint32_t>(g.ncx) * static_cast<uint32_t>(g.ncy);
     // Counting sort of discs by cell; each cell's discs end up in increasing id order.
     uint32_t* start = w.cell_start;
@@ -379,9 +392,24 @@ dem_status rebuild_pairs(World<R>& w) {
     carry_history(w, nb, count);
   }
 
+  // What list_recheck measures from: a grid at least two cut-offs wide (its boxes go in
+  // the inactive buffer's force and work columns, two values per cell each), and for each
+  // disc the position the list was built from (dem_fill_rsa's scratch holds centres beyond
+  // n only, and any disc it adds invalidates the list) and its cell, with bit 31 set for
+  // the discs of the near-wall list (cell_of is the rebuild's scratch, free from here on).
+  Grid<R> cg;
+  cg.ncx = cg.ncy = 0;  // no grid: list_recheck rebuilds
+  const uint64_t room = w.cap.cells < w.cap.pairs / 2 ? w.cap.cells : w.cap.pairs / 2;
+  if (n > 0 && room > 0) make_grid(w, bb, cutoff + cutoff, &cg, room);
+  w.check_ncx = static_cast<uint32_t>(cg.ncx);
+  w.check_ncy = static_cast<uint32_t>(cg.ncy);
+  w.check_far = cutoff + cutoff - rmax - rmax;  // cells two apart: this gap at least
+  w.recheck_kept = 0;
+
   // Discs that may touch a wall before the next rebuild: a disc moves less than half the
-  // skin and a wall less than a quarter of it (world_step rebuilds otherwise), so a gap
-  // of at least 0.75 skin cannot close. Listed with a margin: gap < skin.
+  // skin and a wall less than a quarter of it (world_step rebuilds otherwise, or
+  // list_recheck has measured that it cannot), so a gap of at least 0.75 skin cannot
+  // close. Listed with a margin: gap < skin.
   uint32_t nw = 0;
   for (uint32_t i = 0; i < n; ++i) {
     const Body<R>& b = w.body[i];
@@ -391,45 +419,20 @@ dem_status rebuild_pairs(World<R>& w) {
       gap = num_min(gap, (b.x - w.walls[DEM_WALL_LEFT].pos) - b.r);
       gap = num_min(gap, (w.walls[DEM_WALL_RIGHT].pos - b.x) - b.r);
     }
-    if (!(gap >= skin)) w.near_wall[nw++] = i;  // NaN-safe: listed
+    const bool near = !(gap >= skin);  // NaN-safe: listed
+    if (near) w.near_wall[nw++] = i;
+    w.rsa_x[i] = b.x;
+    w.rsa_y[i] = b.y;
+    uint32_t code = near ? 0x80000000u : 0u;
+    if (cg.ncx) {
+      const int32_t cx = cell_index(b.x, cg.x0, cg.inv_cx, cg.ncx);
+      const int32_t cy = cell_index(b.y, cg.y0, cg.inv_cy, cg.ncy);
+      code |= static_cast<uint32_t>(cx) + static_cast<uint32_t>(cy) * static_cast<uint32_t>(cg.ncx);
+    }
+    w.cell_of[i] = code;
   }
   w.n_near_wall = nw;
   for (int k = 0; k < kWalls; ++k) w.wall_at_build[k] = w.walls[k].pos;
-  // What list_recheck measures from: the positions the list was built from (dem_fill_rsa's
-  // scratch holds centres beyond n only, and any disc it adds invalidates the list), and
-  // each disc's cell of a grid at least two cut-offs wide, with bit 31 set for the discs
-  // of the near-wall list (cell_of is the rebuild's scratch, free from here on). The
-  // cells' boxes go in the inactive buffer's force and work columns: two values each.
-  w.check_ncx = w.check_ncy = 0;  // no grid: list_recheck rebuilds
-  w.recheck_kept = 0;
-  if (n > 0) {
-    Grid<R> g;
-    g.ncx = g.ncy = 0;
-    const uint64_t room = w.cap.cells < w.cap.pairs / 2 ? w.cap.cells : w.cap.pairs / 2;
-    if (room > 0) {
-      make_grid(w, cutoff + cutoff, &g, room);
-      w.check_ncx = static_cast<uint32_t>(g.ncx);
-      w.check_ncy = static_cast<uint32_t>(g.ncy);
-      w.check_far = cutoff + cutoff - rmax - rmax;  // cells two apart: this gap at least
-    }
-    uint32_t k = 0;
-    for (uint32_t i = 0; i < n; ++i) {
-      const Body<R>& b = w.body[i];
-      w.rsa_x[i] = b.x;
-      w.rsa_y[i] = b.y;
-      uint32_t code = 0;
-      if (w.check_ncx) {
-        const int32_t cx = cell_index(b.x, g.x0, g.inv_cx, g.ncx);
-        const int32_t cy = cell_index(b.y, g.y0, g.inv_cy, g.ncy);
-        code = static_cast<uint32_t>(cx) + static_cast<uint32_t>(cy) * static_cast<uint32_t>(g.ncx);
-      }
-      if (k < nw && w.near_wall[k] == i) {
-        code |= 0x80000000u;
-        ++k;
-      }
-      w.cell_of[i] = code;
-    }
-  }
 
   // Success: swap the new list in and restart the displacement bookkeeping.
   w.cur = nb;
