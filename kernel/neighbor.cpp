@@ -560,7 +560,8 @@ int recheck_measure(World<R>& w) {
 
 }  // namespace
 
-// A recheck's sweep costs about a seventh of a rebuild (tools/bench/cg, 2026-12-25). When the
+// A recheck's sweep costs an eighth to a tenth of a rebuild (docs/performance.md, 2026-12-25,
+// third session). When the
 // first recheck of a list fails or keeps it with a quarter of the limit or less to spare,
 // the discs close their gaps about as fast as the travel bound grows (discs sliding past
 // each other at a belt) and the recheck barely pays: the first rechecks of the next 1, 3,

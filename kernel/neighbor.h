@@ -40,10 +40,11 @@ inline R wrap_dx(R dx, R period, R half) {
 template <class R>
 dem_status rebuild_pairs(World<R>& w);
 
-// The travel bound (world_step) has reached its limit: measures every disc's actual
-// displacement since the last rebuild. When the largest, plus the coming step's move,
-// leaves an eighth of the limit free, it becomes the new bound and the list is kept
-// (true); otherwise (or for a NaN) the list must be rebuilt (false).
+// The travel bound (world_step) has reached its limit: measures the discs' displacements
+// since the last rebuild (how much neighbours can have closed their gaps, the largest
+// displacement, the gaps to the walls). When what they leave free, less the coming step's
+// move, is more than an eighth of the limit, it becomes the bound's headroom and the list
+// is kept (true); otherwise (or for a NaN) the list must be rebuilt (false).
 template <class R>
 bool list_recheck(World<R>& w);
 

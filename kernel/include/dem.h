@@ -493,7 +493,7 @@ typedef struct dem_stats {
   uint64_t n_rechecks;      /* measurements of the discs' displacements since the list's
                                rebuild, each made instead of a rebuild when the travel
                                bound ran out (a rebuild follows the ones that find too
-                               much); docs/model.md "The near-pair list" */
+                               much); docs/model.md "Finding the contacts" */
 } dem_stats;
 
 dem_status dem_get_stats(const dem_world* w, dem_stats* out);
