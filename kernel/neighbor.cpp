@@ -92,6 +92,31 @@ bool make_grid(const World<R>& w, const Bounds<R>& bb, R cutoff, Grid<R>* g, uin
 // A cell and its forward neighbours: each neighbouring pair of cells met once.
 constexpr int8_t kForward[5][2] = {{0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
 
+// The walls' positions, as locals (stores of reals could alias the world's fields).
+template <class R>
+struct WallPos {
+  R top, bottom, left, right;
+};
+template <class R>
+inline WallPos<R> wall_pos(const World<R>& w) {
+  return {w.walls[DEM_WALL_TOP].pos, w.walls[DEM_WALL_BOTTOM].pos, w.walls[DEM_WALL_LEFT].pos,
+          w.walls[DEM_WALL_RIGHT].pos};
+}
+
+// Disc b's least gap to the walls that bound it (top and bottom; left and right unless x
+// is periodic): what the near-wall list is made of, and what list_recheck measures of the
+// discs outside it. A NaN stays NaN (the rebuild lists such a disc).
+template <class R>
+inline R wall_gap(const Body<R>& b, const WallPos<R>& wp, bool per) {
+  R gap = (wp.top - b.y) - b.r;
+  gap = num_min(gap, (b.y - wp.bottom) - b.r);
+  if (!per) {
+    gap = num_min(gap, (b.x - wp.left) - b.r);
+    gap = num_min(gap, (wp.right - b.x) - b.r);
+  }
+  return gap;
+}
+
 // Sort out[lo, hi) by j (rows are short: insertion sort).
 inline void sort_row(PairIJ* out, uint32_t lo, uint32_t hi) {
   for (uint32_t a = lo + 1; a < hi; ++a) {
@@ -410,16 +435,11 @@ dem_status rebuild_pairs(World<R>& w) {
   // skin and a wall less than a quarter of it (world_step rebuilds otherwise, or
   // list_recheck has measured that it cannot), so a gap of at least 0.75 skin cannot
   // close. Listed with a margin: gap < skin.
+  const WallPos<R> wp = wall_pos(w);
   uint32_t nw = 0;
   for (uint32_t i = 0; i < n; ++i) {
     const Body<R>& b = w.body[i];
-    R gap = (w.walls[DEM_WALL_TOP].pos - b.y) - b.r;
-    gap = num_min(gap, (b.y - w.walls[DEM_WALL_BOTTOM].pos) - b.r);
-    if (!w.p.periodic_x) {
-      gap = num_min(gap, (b.x - w.walls[DEM_WALL_LEFT].pos) - b.r);
-      gap = num_min(gap, (w.walls[DEM_WALL_RIGHT].pos - b.x) - b.r);
-    }
-    const bool near = !(gap >= skin);  // NaN-safe: listed
+    const bool near = !(wall_gap(b, wp, per) >= skin);  // NaN-safe: listed
     if (near) w.near_wall[nw++] = i;
     w.rsa_x[i] = b.x;
     w.rsa_y[i] = b.y;
@@ -493,8 +513,7 @@ int recheck_measure(World<R>& w) {
 
   R dmax2 = R(0);
   R gmin = big;  // no disc outside the near-wall list: no limit
-  const R top = w.walls[DEM_WALL_TOP].pos, bottom = w.walls[DEM_WALL_BOTTOM].pos;
-  const R left = w.walls[DEM_WALL_LEFT].pos, right = w.walls[DEM_WALL_RIGHT].pos;
+  const WallPos<R> wp = wall_pos(w);
   // Locals: the boxes' stores could alias the world's fields, which GCC then reloads.
   const Body<R>* body = w.body;
   const R* rx = w.rsa_x;
@@ -517,9 +536,7 @@ int recheck_measure(World<R>& w) {
     by[2 * k] = num_min(by[2 * k], dy);
     by[2 * k + 1] = num_max(by[2 * k + 1], dy);
     if (code >> 31) continue;  // in the near-wall list
-    R gap = num_min((top - b.y) - b.r, (b.y - bottom) - b.r);
-    if (!per) gap = num_min(gap, num_min((b.x - left) - b.r, (right - b.x) - b.r));
-    gmin = num_min(gmin, gap);
+    gmin = num_min(gmin, wall_gap(b, wp, per));
   }
 
   // The largest diagonal of a cell's box joined with its own and its forward neighbours'.
