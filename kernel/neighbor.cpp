@@ -422,10 +422,13 @@ dem_status rebuild_pairs(World<R>& w) {
   // disc the position the list was built from (dem_fill_rsa's scratch holds centres beyond
   // n only, and any disc it adds invalidates the list) and its cell, with bit 31 set for
   // the discs of the near-wall list (cell_of is the rebuild's scratch, free from here on).
+  // A list built while the first rechecks are skipped (list_recheck) is never rechecked:
+  // its first recheck rebuilds at once, so none of this is made for it.
   Grid<R> cg;
   cg.ncx = cg.ncy = 0;  // no grid: list_recheck rebuilds
+  const bool checked = w.recheck_skip == 0;
   const uint64_t room = w.cap.cells < w.cap.pairs / 2 ? w.cap.cells : w.cap.pairs / 2;
-  if (n > 0 && room > 0) make_grid(w, bb, cutoff + cutoff, &cg, room);
+  if (checked && n > 0 && room > 0) make_grid(w, bb, cutoff + cutoff, &cg, room);
   w.check_ncx = static_cast<uint32_t>(cg.ncx);
   w.check_ncy = static_cast<uint32_t>(cg.ncy);
   w.check_far = cutoff + cutoff - rmax - rmax;  // cells two apart: this gap at least
@@ -441,15 +444,13 @@ dem_status rebuild_pairs(World<R>& w) {
     const Body<R>& b = w.body[i];
     const bool near = !(wall_gap(b, wp, per) >= skin);  // NaN-safe: listed
     if (near) w.near_wall[nw++] = i;
+    if (!cg.ncx) continue;
     w.rsa_x[i] = b.x;
     w.rsa_y[i] = b.y;
-    uint32_t code = near ? 0x80000000u : 0u;
-    if (cg.ncx) {
-      const int32_t cx = cell_index(b.x, cg.x0, cg.inv_cx, cg.ncx);
-      const int32_t cy = cell_index(b.y, cg.y0, cg.inv_cy, cg.ncy);
-      code |= static_cast<uint32_t>(cx) + static_cast<uint32_t>(cy) * static_cast<uint32_t>(cg.ncx);
-    }
-    w.cell_of[i] = code;
+    const int32_t cx = cell_index(b.x, cg.x0, cg.inv_cx, cg.ncx);
+    const int32_t cy = cell_index(b.y, cg.y0, cg.inv_cy, cg.ncy);
+    w.cell_of[i] = (near ? 0x80000000u : 0u) |
+                   (static_cast<uint32_t>(cx) + static_cast<uint32_t>(cy) * static_cast<uint32_t>(cg.ncx));
   }
   w.n_near_wall = nw;
   for (int k = 0; k < kWalls; ++k) w.wall_at_build[k] = w.walls[k].pos;
