@@ -229,10 +229,11 @@ struct alignas(8) World {  // alignas: 8 on 32-bit x86 too, where double members
 
   // ---- Scratch: written and read within one call ------------------------------------
   Arr<R> rsa_x, rsa_y;         // dem_fill_rsa's centres not yet added (beyond n); below n,
-                               // the positions of the last rebuild (list_recheck)
+                               // the positions of the last rebuild (list_recheck; only
+                               // while check_ncx is not 0)
   Arr<uint32_t> cell_start;    // the uniform grid (cells + 1), rebuilt from positions,
   Arr<uint32_t> cell_disc;     // also used by dem_fill_rsa
-  Arr<uint32_t> cell_of;       // and, between rebuilds, list_recheck's cells
+  Arr<uint32_t> cell_of;       // and, between rebuilds, list_recheck's cells (the same)
 };
 
 // The arrays of a world of capacities c, in order, each at a 64-byte boundary of the
