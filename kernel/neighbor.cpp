@@ -578,13 +578,13 @@ int recheck_measure(World<R>& w) {
 
 }  // namespace
 
-// A recheck's sweep costs an eighth to a tenth of a rebuild (docs/performance.md, 2026-12-25,
-// third session). When the
-// first recheck of a list fails or keeps it with a quarter of the limit or less to spare,
-// the discs close their gaps about as fast as the travel bound grows (discs sliding past
-// each other at a belt) and the recheck barely pays: the first rechecks of the next 1, 3,
-// 7, .. 63 lists are skipped (rebuilt at once) until one pays again. Later rechecks of a
-// list that was kept end it when they fail: that is their normal end.
+// A recheck's sweep costs an eighth to a tenth of a rebuild (docs/performance.md,
+// 2026-12-25, third session). When the first recheck of a list fails or keeps it with a
+// quarter of the limit or less to spare, the discs close their gaps about as fast as the
+// travel bound grows (discs sliding past each other at a belt) and the recheck barely
+// pays: the first rechecks of the next 1, 3, 7, .. 63 lists are skipped (rebuilt at once,
+// and built without the recheck's data: rebuild_pairs) until one pays again. Later
+// rechecks of a list that was kept end it when they fail: that is their normal end.
 template <class R>
 bool list_recheck(World<R>& w) {
   const bool first = !w.recheck_kept;
