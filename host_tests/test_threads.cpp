@@ -3,7 +3,8 @@
 // chunking: the paper's case, a periodic lattice of 1e4 discs under shear, polydisperse
 // Hertz discs with the contact lever, glued belts, every friction law, fixed point,
 // every vector level; the same halt (DEM_ERR_TIMESTEP); and refuses bad arguments
-// without stepping; the host pool runs every chunk once.
+// without stepping; the host pool runs every chunk once. dem_step_joined gives the same
+// bits on every one of these cases too (its own tests: test_joined.cpp).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -55,7 +56,7 @@ std::vector<uint64_t> run(const Case& c, int slot, const std::function<dem_statu
 }
 
 // The serial run, then threads 1, 2 and 3 with chunks of min_items (small: many chunks
-// even in a small world), block by block.
+// even in a small world), then dem_step_joined, block by block.
 void expect_same_for_any_threads(const Case& c, uint32_t min_items, dem_status expect_last = DEM_OK) {
   dem_status last_ref;
   uint64_t contacts = 0;
@@ -76,6 +77,15 @@ void expect_same_for_any_threads(const Case& c, uint32_t min_items, dem_status e
       ASSERT_EQ(got[k + 1], ref[k + 1]) << c.name << ": steps done, " << t << " threads, block " << k / 2;
       ASSERT_EQ(got[k], ref[k]) << c.name << ": " << t << " threads and dem_step differ after block " << k / 2;
     }
+  }
+  dem_status last;
+  uint64_t c2 = 0;
+  const std::vector<uint64_t> got = run(c, 1, dem_step_joined, &last, &c2);
+  EXPECT_EQ(last, last_ref) << c.name << ", dem_step_joined";
+  ASSERT_EQ(got.size(), ref.size()) << c.name << ", dem_step_joined";
+  for (size_t k = 0; k < ref.size(); k += 2) {
+    ASSERT_EQ(got[k + 1], ref[k + 1]) << c.name << ": steps done, dem_step_joined, block " << k / 2;
+    ASSERT_EQ(got[k], ref[k]) << c.name << ": dem_step_joined and dem_step differ after block " << k / 2;
   }
 }
 

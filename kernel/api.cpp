@@ -270,6 +270,7 @@ void reset_caches(World<R>& w) {
   w.n_rebuilds = 0;
   w.n_rechecks = 0;
   w.recheck_kept = w.recheck_backoff = w.recheck_skip = 0;
+  w.finish_pending = 0;
   w.max_speed2 = R(0);
   // The level asked for, or (a snapshot from a processor with more) the best this one
   // has: the results are the same on every level.
@@ -857,6 +858,20 @@ uint32_t dem_world_warnings(const dem_world* h) {
 dem_status dem_step(dem_world* h, uint32_t n, uint32_t* out_done) {
   if (out_done) *out_done = 0;
   return with_world(h, [&](auto& w) { return step_n(w, n, out_done, [](auto& x) { return world_step(x); }); });
+}
+
+dem_status dem_step_joined(dem_world* h, uint32_t n, uint32_t* out_done) {
+  if (out_done) *out_done = 0;
+  return with_world(h, [&](auto& w) {
+    if (w.halted != DEM_OK) return w.halted;  // nothing done
+    // A step is done when it counts: the joined sweep that finds the last step's state
+    // not finite halts the world before this step counts (world_step_t).
+    const uint64_t start = w.step;
+    dem_status s = DEM_OK;
+    for (uint32_t k = 0; k < n && s == DEM_OK; ++k) s = world_step_joined(w, k + 1 < n);
+    if (out_done) *out_done = static_cast<uint32_t>(w.step - start);
+    return s;
+  });
 }
 
 size_t dem_step_scratch_bytes(const dem_world* h) {

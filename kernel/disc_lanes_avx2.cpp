@@ -23,6 +23,10 @@ uint32_t finish_avx2(World<double>& w, uint32_t i0, uint32_t i1, double* pred, b
   return finish_blocks<v4d>(w, i0, i1, pred, ok);
 }
 
+uint32_t joined_avx2(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok, double* lin, double* rot) {
+  return joined_blocks<v4d>(w, i0, i1, pred, ok, lin, rot);
+}
+
 }  // namespace dem
 
 #include "avx2_end.h"

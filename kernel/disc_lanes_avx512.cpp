@@ -25,6 +25,10 @@ uint32_t finish_avx512(World<double>& w, uint32_t i0, uint32_t i1, double* pred,
   return finish_blocks<v8d>(w, i0, i1, pred, ok);
 }
 
+uint32_t joined_avx512(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok, double* lin, double* rot) {
+  return joined_blocks<v8d>(w, i0, i1, pred, ok, lin, rot);
+}
+
 uint32_t integrate_avx512(World<Fixed>& w, uint32_t i0, uint32_t i1, Fixed* terms, Fixed* lin, Fixed* rot) {
   return integrate_blocks<fx8>(w, i0, i1, terms, lin, rot);
 }

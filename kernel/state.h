@@ -245,7 +245,9 @@ void visit_state(World<R>& w, V& v) {
   v.u64(w.warning_step[0]);
   v.u64(w.warning_step[1]);
   const int32_t halted = visit_enum(v, w.halted);
-  v.check(halted == DEM_OK || halted == DEM_ERR_UNSTABLE || halted == DEM_ERR_TIMESTEP);
+  // dem_step_joined halts a world whose rebuild after the kick fails (step.h).
+  v.check(halted == DEM_OK || halted == DEM_ERR_UNSTABLE || halted == DEM_ERR_TIMESTEP ||
+          halted == DEM_ERR_CAPACITY || halted == DEM_ERR_GEOMETRY);
   // Where it halted: saved always, hashed for DEM_ERR_TIMESTEP (the paper's goldens
   // predate it and never halt so).
   if (!V::kHashOnly || w.halted == DEM_ERR_TIMESTEP) {

@@ -67,6 +67,29 @@ void integrate_range(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin, R*
   else integrate_dispatch<R, false>(w, i0, i1, terms, lin, rot);
 }
 
+// ---- dem_step_joined (step.h) ----------------------------------------------------------
+// How a step is taken: dem_step's (both false), or dem_step_joined's.
+struct StepMode {
+  bool joined;     // the list test after the kick; a failure found one kick on
+  bool may_defer;  // joined, and not the call's last step: the finishing may wait for
+                   // the next step's kick (joinable worlds)
+};
+
+// Whether this world's finishing can wait for the next kick: a double world on a lane
+// level (joined_wide), no glued discs (their finishing loads the belts), and a phase in
+// which protocol_update does nothing (the compaction's end may zero the accelerations;
+// the rest phase's finishing also takes the largest speed).
+template <class R>
+bool joinable(const World<R>& w) {
+#if DEM_PAIR_AVX2 && !DEM_TINY
+  return Num<R>::kFloatingPoint && w.simd >= kSimdAvx2 && !any_glued(w) &&
+         (w.phase == DEM_PHASE_SHEAR || w.phase == DEM_PHASE_IDLE);
+#else
+  (void)w;
+  return false;
+#endif
+}
+
 // ---- The parallel step's chunks (dem_step_parallel) ----------------------------------
 // A stage (the kick and drift, the contact law, the finishing) runs as chunks of
 // consecutive discs or pairs on the caller's executor; each chunk writes only its own
@@ -240,6 +263,23 @@ FinishOut<R> finish_range(World<R>& w, uint32_t i0, uint32_t i1) {
   return euler ? finish_pass<R, true, false, false>(w, i0, i1) : finish_pass<R, false, false, false>(w, i0, i1);
 }
 
+// The left finishing of the last force pass (w.finish_pending) and this step's kick and
+// drift, in one sweep of whole blocks (joined_wide) and the two passes over the rest:
+// the same operations as finish_range then integrate_range. Returns the finishing's check.
+template <class R>
+bool joined_range(World<R>& w, R* lin, R* rot) {
+  *lin = *rot = R(0);
+  R pred = R(0);
+  bool ok = true;
+  uint32_t i0 = 0;
+#if DEM_PAIR_AVX2 && !DEM_TINY
+  if constexpr (Num<R>::kFloatingPoint) i0 = joined_wide(w, 0, w.n, &pred, &ok, lin, rot);
+#endif
+  const FinishOut<R> fo = finish_join(FinishOut<R>{pred, R(0), ok}, finish_range<R>(w, i0, w.n));
+  integrate_dispatch<R, !DEM_TINY>(w, i0, w.n, nullptr, lin, rot);
+  return finish_store(w, fo, false);
+}
+
 // The first contact whose rate-law dashpot is beyond its stability limit (the pass found
 // one): disc pairs in (i, j) order, then walls; recorded in w.halt.
 template <class R>
@@ -290,9 +330,12 @@ void find_stiff_contact(World<R>& w) {
 
 // The accumulators w.acc were zeroed by integrate(). Returns DEM_OK, DEM_ERR_UNSTABLE or
 // DEM_ERR_TIMESTEP.
-// par: the parallel step's chunks, or null for the serial step.
+// par: the parallel step's chunks, or null for the serial step. mode: dem_step_joined's
+// step may leave its finishing to the next step's kick (w.finish_pending), and a state
+// its finishing finds not finite gets the next kick and drift before the halt, as when
+// the joined sweep finds it (step.h).
 template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction>
-dem_status force_pass_t(World<R>& w, const Par<R>* par) {
+dem_status force_pass_t(World<R>& w, const Par<R>* par, StepMode mode) {
   for (int k = 0; k < kWalls; ++k) {
     w.walls[k].fx = R(0);
     w.walls[k].fy = R(0);
@@ -328,11 +371,14 @@ dem_status force_pass_t(World<R>& w, const Par<R>* par) {
   w.n_sliding = pc.sliding;
   if (pc.deep) raise_warning(w, DEM_WARN_DEEP_OVERLAP);
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
-  bool ok;
+  bool ok = true;
+  bool defer = false;
   if (any_glued(w)) {  // serial: the glued discs load their belt in disc order
     const FinishOut<R> fo = euler ? finish_pass<R, true, false, false, true>(w, 0, w.n)
                                   : finish_pass<R, false, false, false, true>(w, 0, w.n);
     ok = finish_store(w, fo, false);
+  } else if (mode.may_defer && !par && !pc.stiff && joinable(w)) {
+    defer = true;  // checked below, with the walls' work
   } else if (DEM_TINY || !par) {
     ok = finish_store(w, finish_range<R>(w, 0, w.n), w.phase == DEM_PHASE_REST);
   } else {
@@ -365,9 +411,21 @@ dem_status force_pass_t(World<R>& w, const Par<R>* par) {
   L.d_dd = L.d_dd + L.step_d_dd;
   L.d_dw = L.d_dw + L.step_d_dw;
   drive_forces(w);
+  // A step that halts here finishes now (the halt keeps the finishing's state).
+  if (defer && !is_finite(ww)) {
+    defer = false;
+    ok = finish_store(w, finish_range<R>(w, 0, w.n), false);
+  }
+  w.finish_pending = defer ? 1 : 0;
   // The wall forces reach no disc check (a fixed-point overflow in their sums would
   // otherwise show only as NaN in the ledger and the readers).
-  if (!(ok && is_finite(ww))) return DEM_ERR_UNSTABLE;
+  if (!(ok && is_finite(ww))) {
+    if (mode.joined && !ok) {  // the state the joined sweep would have left
+      R lin, rot;
+      integrate_range<R>(w, 0, w.n, nullptr, &lin, &rot);
+    }
+    return DEM_ERR_UNSTABLE;
+  }
   if (pc.stiff) {
     find_stiff_contact(w);
     return DEM_ERR_TIMESTEP;
@@ -376,64 +434,83 @@ dem_status force_pass_t(World<R>& w, const Par<R>* par) {
 }
 
 template <class R, bool kPeriodic, int kLaw, int kLever>
-dem_status force_pass_f(World<R>& w, const Par<R>* par) {
-  if (DEM_TINY || w.p.disc.friction == DEM_FRICTION_COULOMB) return force_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb>(w, par);
-  return force_pass_t<R, kPeriodic, kLaw, kLever, DEM_TINY ? kCoulomb : kAnyLaw>(w, par);
+dem_status force_pass_f(World<R>& w, const Par<R>* par, StepMode mode) {
+  if (DEM_TINY || w.p.disc.friction == DEM_FRICTION_COULOMB) return force_pass_t<R, kPeriodic, kLaw, kLever, kCoulomb>(w, par, mode);
+  return force_pass_t<R, kPeriodic, kLaw, kLever, DEM_TINY ? kCoulomb : kAnyLaw>(w, par, mode);
 }
 
 template <class R>
-dem_status force_pass(World<R>& w, const Par<R>* par) {
+dem_status force_pass(World<R>& w, const Par<R>* par, StepMode mode) {
   const bool per = w.p.periodic_x != 0;
 #if DEM_TINY  // the paper's laws only (world.h)
-  return per ? force_pass_f<R, true, 0, 0>(w, par) : force_pass_f<R, false, 0, 0>(w, par);
+  return per ? force_pass_f<R, true, 0, 0>(w, par, mode) : force_pass_f<R, false, 0, 0>(w, par, mode);
 #else
   const bool hertz = w.p.normal_law == DEM_NORMAL_HERTZ;
   const bool contact = w.p.lever == DEM_LEVER_CONTACT;
   if (per) {
-    if (hertz) return contact ? force_pass_f<R, true, 1, 1>(w, par) : force_pass_f<R, true, 1, 0>(w, par);
-    return contact ? force_pass_f<R, true, 0, 1>(w, par) : force_pass_f<R, true, 0, 0>(w, par);
+    if (hertz) return contact ? force_pass_f<R, true, 1, 1>(w, par, mode) : force_pass_f<R, true, 1, 0>(w, par, mode);
+    return contact ? force_pass_f<R, true, 0, 1>(w, par, mode) : force_pass_f<R, true, 0, 0>(w, par, mode);
   }
-  if (hertz) return contact ? force_pass_f<R, false, 1, 1>(w, par) : force_pass_f<R, false, 1, 0>(w, par);
-  return contact ? force_pass_f<R, false, 0, 1>(w, par) : force_pass_f<R, false, 0, 0>(w, par);
+  if (hertz) return contact ? force_pass_f<R, false, 1, 1>(w, par, mode) : force_pass_f<R, false, 1, 0>(w, par, mode);
+  return contact ? force_pass_f<R, false, 0, 1>(w, par, mode) : force_pass_f<R, false, 0, 0>(w, par, mode);
 #endif
 }
 
 }  // namespace
 
+namespace {
+
 // Whether a wall moved a quarter of the skin since the last rebuild (the near-wall list
-// assumes it did not).
-template <class R>
+// assumes it did not). kComing: the test is made before the step's move, which counts.
+template <bool kComing, class R>
 bool walls_moved(const World<R>& w) {
   const R lim = w.skin_used * Num<R>::from_ratio(1, 4);
   for (int k = 0; k < kWalls; ++k) {
     const R d = w.walls[k].pos - w.wall_at_build[k];
-    // The coming move too: the test is made before it.
-    const R u = (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT) ? w.walls[k].ux : w.walls[k].uy;
-    if (!(Num<R>::abs(d) + Num<R>::abs(u * w.p.dt) < lim)) return true;
+    R coming = R(0);
+    if constexpr (kComing) {
+      const R u = (k == DEM_WALL_LEFT || k == DEM_WALL_RIGHT) ? w.walls[k].ux : w.walls[k].uy;
+      coming = Num<R>::abs(u * w.p.dt);
+    }
+    if (!(Num<R>::abs(d) + coming < lim)) return true;
   }
   return false;
 }
 
-namespace {
-
 template <class R>
-dem_status world_step_t(World<R>& w, Par<R>* par) {
+dem_status world_step_t(World<R>& w, Par<R>* par, StepMode mode) {
   if (w.halted != DEM_OK) return w.halted;
   // The list holds every pair closer than r_i + r_j + skin at the rebuild; it stays
   // complete while no disc has moved half the skin (travel bounds every disc's
   // displacement: the sum of each step's largest move; when it reaches the limit, the
   // displacements themselves are measured, and the list kept while they are smaller).
-  if (!w.list_valid || walls_moved(w) || (!(w.travel + w.next_move < w.rebuild_limit) && !list_recheck(w))) {
+  // dem_step's step tests before its kick, on the coming move (a refused rebuild leaves
+  // the world as it was); dem_step_joined's after it, on the moved discs (its largest
+  // move may be known only from the joined sweep), but for its world's first step.
+  const bool after = mode.joined && w.ledger.started;
+  if (!after &&
+      (!w.list_valid || walls_moved<true>(w) || (!(w.travel + w.next_move < w.rebuild_limit) && !list_recheck(w)))) {
     const dem_status s = rebuild_pairs(w);
     if (s != DEM_OK) return s;
     ++w.n_rebuilds;  // counted here: a reader's rebuild of a stale list is not a step's
   }
   if (!w.ledger.started) ledger_start(w);  // after the rebuild: every contact is listed
-  drive_kick(w);  // the top wall as a body: its velocity first, as the discs'
   R lin, rot;
-  if (!par) {
+  if (w.finish_pending) {  // dem_step_joined: the last step's finishing joined to this kick
+    w.finish_pending = 0;
+    if (!joined_range(w, &lin, &rot)) {
+      // The last step's state is not finite: halted at it, one kick and drift on, as
+      // when its own finishing finds it (force_pass_t); this step is not taken.
+      w.halted = DEM_ERR_UNSTABLE;
+      w.halt.step = w.step;
+      return w.halted;
+    }
+    drive_kick(w);  // the top wall as a body (glued discs, which follow it, take no joined sweep)
+  } else if (!par) {
+    drive_kick(w);  // the top wall as a body: its velocity first, as the discs'
     integrate_range<R>(w, 0, w.n, nullptr, &lin, &rot);
-  } else {  // the kick and drift in chunks of discs, their viscous terms summed in disc order
+  } else {
+    drive_kick(w);  // the kick and drift in chunks of discs, their viscous terms summed in disc order
     par->pair_chunks = run_chunks(*par, w.n, [&w, par](uint32_t c, uint32_t b, uint32_t e) {
       R l, r;
       integrate_range(w, b, e, par->terms, &l, &r);
@@ -447,7 +524,16 @@ dem_status world_step_t(World<R>& w, Par<R>* par) {
   move_walls(w);
   ++w.step;
   ++w.epoch;
-  const dem_status fs = force_pass(w, par);
+  if (after && (!w.list_valid || walls_moved<false>(w) || (!(w.travel < w.rebuild_limit) && !list_recheck(w)))) {
+    const dem_status s = rebuild_pairs(w);
+    if (s != DEM_OK) {  // too late to refuse the step: the world halts, kicked (step.h)
+      w.halted = s;
+      w.halt.step = w.step;
+      return s;
+    }
+    ++w.n_rebuilds;
+  }
+  const dem_status fs = force_pass(w, par, mode);
   if (fs != DEM_OK) {
     w.halted = fs;
     if (fs != DEM_ERR_TIMESTEP) w.halt.step = w.step;
@@ -481,7 +567,12 @@ ParLayout par_layout(const World<R>& w) {
 
 template <class R>
 dem_status world_step(World<R>& w) {
-  return world_step_t<R>(w, nullptr);
+  return world_step_t<R>(w, nullptr, StepMode{false, false});
+}
+
+template <class R>
+dem_status world_step_joined(World<R>& w, bool more) {
+  return world_step_t<R>(w, nullptr, StepMode{true, more});
 }
 
 template <class R>
@@ -511,12 +602,14 @@ dem_status world_step_parallel(World<R>& w, const dem_executor& ex, void* scratc
   par.work = reinterpret_cast<R*>(base + l.work);
   par.list = reinterpret_cast<uint32_t*>(base + l.list);
   par.dirty = base + l.dirty;
-  return world_step_t<R>(w, &par);
+  return world_step_t<R>(w, &par, StepMode{false, false});
 #endif
 }
 
 template dem_status world_step<double>(World<double>&);
 template dem_status world_step<Fixed>(World<Fixed>&);
+template dem_status world_step_joined<double>(World<double>&, bool);
+template dem_status world_step_joined<Fixed>(World<Fixed>&, bool);
 template uint64_t step_scratch_bytes<double>(const World<double>&);
 template uint64_t step_scratch_bytes<Fixed>(const World<Fixed>&);
 template dem_status world_step_parallel<double>(World<double>&, const dem_executor&, void*);

@@ -13,6 +13,11 @@ namespace dem {
 template <class R>
 dem_status world_step(World<R>& w);
 
+// dem_step_joined's step (dem.h): the same bits as world_step's. more: another step
+// follows in this call, so this one may leave its finishing to that one's kick.
+template <class R>
+dem_status world_step_joined(World<R>& w, bool more);
+
 // The same step with its independent parts run as chunks on ex (dem_step_parallel): the
 // same bits. scratch: step_scratch_bytes(w) bytes, 8-aligned (checked by the caller).
 template <class R>

@@ -228,6 +228,8 @@ struct alignas(8) World {  // alignas: 8 on 32-bit x86 too, where double members
   dem_refusal refusal;         // the field the last refused call named
 
   // ---- Scratch: written and read within one call ------------------------------------
+  uint8_t finish_pending;      // dem_step_joined: the last force pass's finishing is left
+                               // to the next step's joined sweep (never between calls)
   Arr<R> rsa_x, rsa_y;         // dem_fill_rsa's centres not yet added (beyond n); below n,
                                // the positions of the last rebuild (list_recheck; only
                                // while check_ncx is not 0)

@@ -429,6 +429,22 @@ uint32_t dem_world_warnings(const dem_world* w);
  * (DEM_ERR_UNSTABLE, kept for every later dem_step). */
 dem_status dem_step(dem_world* w, uint32_t n, uint32_t* out_done);
 
+/* The same n steps with the same bits, faster from some thousand discs on: within the
+ * call, a step's finishing (its summed forces made accelerations) is done in one sweep
+ * of the discs with the next step's kick and drift, and each step tests its near-pair
+ * list after its kick, on the moved discs (as LAMMPS does), except a world's first step.
+ * Between calls the world is as dem_step leaves it. What differs from dem_step:
+ *  - the list's rebuilds and rechecks (dem_stats), which come at other steps;
+ *  - a failure is found after the next kick. A step whose state becomes non-finite
+ *    halts the world (DEM_ERR_UNSTABLE, dem_halt.step that step, counted in *out_done)
+ *    with its discs moved by one more kick and drift (the accelerations read zero); a
+ *    rebuild that does not fit (DEM_ERR_CAPACITY, DEM_ERR_GEOMETRY) halts the world after
+ *    its step's kick, instead of refusing the step.
+ * The joined sweep runs on double worlds on the AVX2 and AVX-512 levels in the shear and
+ * idle phases; other steps take dem_step's two sweeps, with the list test and failures
+ * as above. docs/performance.md "dem_step_joined". */
+dem_status dem_step_joined(dem_world* w, uint32_t n, uint32_t* out_done);
+
 /* ---- Stepping on several threads, with the same bits --------------------------------
  * The kernel has no threads. dem_step_parallel takes the same steps as dem_step, with
  * the parts of a step that are independent per disc or per near pair (the kick and

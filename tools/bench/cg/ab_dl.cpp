@@ -9,6 +9,9 @@
 // the two times of a round are milliseconds apart. Prints the minimum of each, the median
 // of the rounds' B/A ratios, and both state hashes at the end (the same when the builds
 // claim the same bits: both worlds took the same steps).
+//
+// LIB@FUNCTION steps that library with FUNCTION, which has dem_step's signature
+// (dem_step_joined): `ab_dl L L@dem_step_joined ...` compares the two steppers of one build.
 #include <dlfcn.h>
 
 #include <algorithm>
@@ -16,6 +19,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "dem.h"
@@ -41,8 +45,12 @@ void sym(void* h, const char* name, F* out) {
   *out = reinterpret_cast<F>(p);
 }
 
-Lib open_lib(const char* path, const std::vector<char>& snap) {
-  void* h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+Lib open_lib(const char* spec, const std::vector<char>& snap) {
+  const std::string s = spec;
+  const size_t at = s.rfind('@');
+  const std::string path = at == std::string::npos ? s : s.substr(0, at);
+  const std::string fn = at == std::string::npos ? "dem_step" : s.substr(at + 1);
+  void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!h) {
     std::fprintf(stderr, "ab_dl: %s\n", dlerror());
     std::exit(2);
@@ -51,7 +59,7 @@ Lib open_lib(const char* path, const std::vector<char>& snap) {
   sym(h, "dem_snapshot_capacities", &l.caps);
   sym(h, "dem_world_bytes", &l.bytes);
   sym(h, "dem_snapshot_load_caps", &l.load);
-  sym(h, "dem_step", &l.step);
+  sym(h, fn.c_str(), &l.step);
   sym(h, "dem_state_hash", &l.hash);
   dem_capacities saved{}, needed{};
   if (l.caps(snap.data(), snap.size(), &saved, &needed) != DEM_OK) {
@@ -61,7 +69,7 @@ Lib open_lib(const char* path, const std::vector<char>& snap) {
   const size_t n = l.bytes(&saved);
   void* mem = std::aligned_alloc(64, (n + 63) / 64 * 64);
   if (!mem || l.load(mem, n, &saved, snap.data(), snap.size(), &l.w) != DEM_OK) {
-    std::fprintf(stderr, "ab_dl: %s: the snapshot does not load\n", path);
+    std::fprintf(stderr, "ab_dl: %s: the snapshot does not load\n", path.c_str());
     std::exit(2);
   }
   return l;
