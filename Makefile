@@ -199,6 +199,7 @@ test-suites: $(TESTS) $(CEXAMPLE) $(CTINY) $(DEMSIM) $(if $(findstring -fsanitiz
 	$(call exe,$(CEXAMPLE)) host_tests/golden/paper_rate_capped_u005.txt 0.05 double rate_capped
 	$(call exe,$(CTINY)) host_tests/golden/paper_u5.txt 5
 	$(call exe,$(CTINY)) host_tests/golden/paper_fixed_u005.txt 0.05 fixed
+	$(call exe,$(CTINY)) host_tests/golden/paper_fixed_u005.txt 0.05 fixed joined
 	$(call exe,$(TESTS)) --gtest_brief=1
 	bash host_tests/cli_test.sh $(call exe,$(DEMSIM))
 	bash host_tests/cli_exp_test.sh $(call exe,$(DEMSIM))

@@ -47,11 +47,11 @@ class Layout(unittest.TestCase):
 
 
 class Golden(unittest.TestCase):
-    def check_hashes(self, w, want):
+    def check_hashes(self, w, want, joined=False):
         at = 0
         for step, h in want:
             if step > at:
-                w.step(step - at)
+                w.step(step - at, joined=joined)
                 at = step
             self.assertEqual(w.state_hash(), h, "step %d" % step)
 
@@ -63,6 +63,13 @@ class Golden(unittest.TestCase):
         w.protocol_start(U=5.0)
         self.check_hashes(w, want)
         self.assertEqual(len(want), 21)
+
+    def test_paper_u5_hashes_joined(self):
+        # dem_step_joined through compaction, rest and shear: the same golden hashes.
+        w = dk.World()
+        w.fill_rsa()
+        w.protocol_start(U=5.0)
+        self.check_hashes(w, golden("paper_u5.txt"), joined=True)
 
     def test_fixed_point_golden_from_python(self):
         w = dk.World(number="fixed")

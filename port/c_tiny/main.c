@@ -6,10 +6,10 @@
  * and compares dem_state_hash with a golden file (the hash does not depend on the
  * capacities):
  *
- *   c_tiny GOLDEN_FILE U [double|fixed]
+ *   c_tiny GOLDEN_FILE U [double|fixed [joined]]
  *
- * e.g. c_tiny host_tests/golden/paper_u5.txt 5. Prints the world's bytes and exits 0 when
- * every hash matches. C99.
+ * e.g. c_tiny host_tests/golden/paper_u5.txt 5. joined: steps with dem_step_joined (the
+ * same hashes). Prints the world's bytes and exits 0 when every hash matches. C99.
  */
 #include <stdint.h>
 #include <stdio.h>
@@ -39,12 +39,14 @@ int main(int argc, char** argv) {
   char line[256];
   unsigned long long at = 0;
   int matched = 0;
+  int joined = 0;
   FILE* f;
-  if (argc != 3 && argc != 4) {
-    fprintf(stderr, "usage: c_tiny GOLDEN_FILE U [double|fixed]\n");
+  if (argc < 3 || argc > 5 || (argc == 5 && strcmp(argv[4], "joined") != 0)) {
+    fprintf(stderr, "usage: c_tiny GOLDEN_FILE U [double|fixed [joined]]\n");
     return 2;
   }
-  if (argc == 4 && strcmp(argv[3], "fixed") == 0) params.number = DEM_NUMBER_FIXED;
+  if (argc >= 4 && strcmp(argv[3], "fixed") == 0) params.number = DEM_NUMBER_FIXED;
+  joined = argc == 5;
   proto.shear_speed = strtod(argv[2], NULL);
   caps.max_discs = TINY_DISCS;
   caps.max_pairs = TINY_PAIRS;
@@ -68,7 +70,8 @@ int main(int argc, char** argv) {
     if (line[0] == '#' || sscanf(line, "%llu %llx", &step, &want) != 2) continue;
     while (at < step) {
       uint32_t done = 0;
-      if (!check(dem_step(w, (uint32_t)(step - at), &done), "dem_step")) return 1;
+      const dem_status s = joined ? dem_step_joined(w, (uint32_t)(step - at), &done) : dem_step(w, (uint32_t)(step - at), &done);
+      if (!check(s, joined ? "dem_step_joined" : "dem_step")) return 1;
       at += done;
     }
     if (!check(dem_state_hash(w, &h), "dem_state_hash")) return 1;
@@ -84,7 +87,7 @@ int main(int argc, char** argv) {
     fprintf(stderr, "c_tiny: %s: no \"step hash\" lines\n", argv[1]);
     return 1;
   }
-  printf("c_tiny           %d state hashes of %s reproduced in a static %zu-byte world (%u discs of %u)\n", matched,
-         argv[1], sizeof mem, dem_disc_count(w), TINY_DISCS);
+  printf("c_tiny           %d state hashes of %s reproduced in a static %zu-byte world (%u discs of %u)%s\n", matched,
+         argv[1], sizeof mem, dem_disc_count(w), TINY_DISCS, joined ? ", dem_step_joined" : "");
   return 0;
 }

@@ -237,13 +237,15 @@ class World:
     def protocol_stop(self):
         self._call("dem_protocol_stop", lib.dem_protocol_stop(self._w))
 
-    def step(self, n=1):
+    def step(self, n=1, joined=False):
         """n steps; raises DemError (the world halted or the step refused) with the steps
-        done in .done."""
+        done in .done. joined: dem_step_joined (the same bits, faster from some thousand
+        discs on; its failures come one kick later, dem.h)."""
         done = ctypes.c_uint32()
-        s = lib.dem_step(self._w, n, ctypes.byref(done))
+        fn = "dem_step_joined" if joined else "dem_step"
+        s = getattr(lib, fn)(self._w, n, ctypes.byref(done))
         if s != 0:
-            e = DemError("dem_step", s, self._last_refusal())
+            e = DemError(fn, s, self._last_refusal())
             e.done = done.value
             raise e
         return done.value

@@ -10,10 +10,13 @@ number of shear steps by
 
   LAMMPS   `lmp -in in.demsim` on one process (no dump, thermo only at the end): its
            "Loop time" (forces, neighbours, integration, no set-up);
-  demsim   the kernel through its C ABI (python/demkernel, one dem_step(w, N) call, the
-           world restored from a snapshot and stepped once, untimed, each time: that
-           step builds the near-pair list, as LAMMPS's set-up builds its neighbour
-           list outside its loop time): the stepping time.
+  demsim   the kernel through its C ABI (python/demkernel, one dem_step_joined(w, N)
+           call, the world restored from a snapshot and stepped once, untimed, each
+           time: that step builds the near-pair list, as LAMMPS's set-up builds its
+           neighbour list outside its loop time): the stepping time. dem_step_joined
+           gives dem_step's bits (checked here: the two state hashes must agree) and
+           tests its list after the kick, as LAMMPS does; dem_step (one call too) is
+           timed beside it, its ratio in the CSV's ratio_dem_step column.
 
 Repeats alternate LAMMPS and demsim case by case; each figure is the minimum of the
 repeats. Both run pinned to one core (--cpu, default the last): the cores of a VM differ. Cases:
@@ -168,13 +171,13 @@ def time_lammps(lmp, deck, steps):
     return float(m.group(1)), t1 - t0, int(m.group(4))
 
 
-def time_demsim(blob, steps):
+def time_demsim(blob, steps, joined):
     # One step first, untimed: it builds the near-pair list, as LAMMPS's set-up (outside
     # its loop time) builds its neighbour list and computes the first forces.
     w = dk.World.from_snapshot(blob)
     w.step(1)
     t0 = time.perf_counter()
-    w.step(steps)
+    w.step(steps, joined=joined)
     t1 = time.perf_counter()
     return t1 - t0, w
 
@@ -250,19 +253,27 @@ def main():
             os.replace(path + ".tmp", path)
             print("%s: %d discs, %d bytes" % (path, prepared[c]["n"], len(prepared[c]["blob"])))
         return
-    best = {c: dict(lmp=float("inf"), lmp_proc=float("inf"), dem=float("inf")) for c in names}
+    best = {c: dict(lmp=float("inf"), lmp_proc=float("inf"), dem=float("inf"), plain=float("inf")) for c in names}
     for rep in range(a.repeats):
         for c in names:
             p = prepared[c]
             loop, proc, atoms = time_lammps(a.lmp, p["deck"], p["steps"])
             if atoms != p["n"]:
                 fail("%s: LAMMPS ended with %d discs, not %d" % (c, atoms, p["n"]))
-            dem, w = time_demsim(p["blob"], p["steps"])
+            dem, w = time_demsim(p["blob"], p["steps"], True)
             if w.disc_count != p["n"]:
                 fail("%s: the kernel has %d discs" % (c, w.disc_count))
+            hj = w.state_hash()
+            del w
+            plain, w = time_demsim(p["blob"], p["steps"], False)
+            if w.state_hash() != hj:
+                fail("%s: dem_step_joined and dem_step give different states" % c)
+            del w
             b = best[c]
             b["lmp"], b["lmp_proc"], b["dem"] = min(b["lmp"], loop), min(b["lmp_proc"], proc), min(b["dem"], dem)
-            sys.stderr.write("repeat %d %-12s lammps loop %.3f s  demsim %.3f s\n" % (rep + 1, c, loop, dem))
+            b["plain"] = min(b["plain"], plain)
+            sys.stderr.write("repeat %d %-12s lammps loop %.3f s  demsim %.3f s (dem_step %.3f s)\n" %
+                             (rep + 1, c, loop, dem, plain))
     rows = []
     for c in names:
         p, b = prepared[c], best[c]
@@ -270,20 +281,23 @@ def main():
         lns, dns = b["lmp"] / ds * 1e9, b["dem"] / ds * 1e9
         rows.append(dict(case=c, n_discs=p["n"], steps=p["steps"], lammps_ns_per_disc_step=lns,
                          demsim_ns_per_disc_step=dns, ratio=lns / dns, lammps_loop_s=b["lmp"],
-                         lammps_process_s=b["lmp_proc"], demsim_step_s=b["dem"]))
+                         lammps_process_s=b["lmp_proc"], demsim_step_s=b["dem"],
+                         demsim_dem_step_s=b["plain"], ratio_dem_step=b["lmp"] / b["plain"]))
     ver = re.search(r"LAMMPS \(([^)]*)\)", open(os.path.join(prepared[names[0]]["deck"], "log.lammps")).read())
-    print("LAMMPS %s, 1 process, against the demsim kernel (dem_step), min of %d alternated repeats, both on cpu %d" %
-          (ver.group(1) if ver else "?", a.repeats, cpu))
-    print("%-12s %9s %7s %12s %12s %7s" % ("case", "discs", "steps", "lammps ns", "demsim ns", "ratio"))
+    print("LAMMPS %s, 1 process, against the demsim kernel (dem_step_joined; dem_step beside it), min of %d "
+          "alternated repeats, both on cpu %d" % (ver.group(1) if ver else "?", a.repeats, cpu))
+    print("%-12s %9s %7s %12s %12s %7s %14s" % ("case", "discs", "steps", "lammps ns", "demsim ns", "ratio",
+                                                "dem_step ratio"))
     for r in rows:
-        print("%-12s %9d %7d %12.1f %12.1f %7.2f" % (r["case"], r["n_discs"], r["steps"], r["lammps_ns_per_disc_step"],
-                                                   r["demsim_ns_per_disc_step"], r["ratio"]))
+        print("%-12s %9d %7d %12.1f %12.1f %7.2f %14.2f" % (r["case"], r["n_discs"], r["steps"],
+                                                          r["lammps_ns_per_disc_step"], r["demsim_ns_per_disc_step"],
+                                                          r["ratio"], r["ratio_dem_step"]))
     print("load average: %s" % open("/proc/loadavg").read().strip())
     if a.no_save:
         return 0
     name = a.machine or machine_name()
     out = os.path.join(REPO, "tools", "bench", "results", "vs_lammps_%s.csv" % name)
-    cols = HEADER + ["lammps_loop_s", "lammps_process_s", "demsim_step_s"]
+    cols = HEADER + ["lammps_loop_s", "lammps_process_s", "demsim_step_s", "demsim_dem_step_s", "ratio_dem_step"]
     with open(out, "w") as fp:
         wr = csv.writer(fp, lineterminator="\n")
         wr.writerow(cols)
