@@ -1,8 +1,9 @@
 // cg_step.cpp - instruction counts (callgrind) and min-of-N timings of dem_step on the
 // benchmark packings, outside Google Benchmark (tools/bench/cg/README.md).
 //   cg_step prep DIR [1e5|1e6]    prepare the cases (bench_prep), save DIR/<case>.snap
-//   cg_step run SNAP N            load, N steps in run_steps(), print the state hash
-//                                 (callgrind: --toggle-collect=run_steps)
+//   cg_step run SNAP N [joined]   load, N steps in run_steps(), print the state hash
+//                                 (callgrind: --toggle-collect=run_steps); joined: one
+//                                 dem_step_joined(w, N) call instead of N dem_step calls
 //   cg_step time SNAP N REPS      load, REPS times: copy, time N steps; min ns/step
 //   cg_step threads SNAP N REPS T...  the same, alternating dem_step (T = 0) and
 //                                 dem_step_parallel on T threads within each round; min
@@ -41,9 +42,10 @@ static dem_world* copy_base(const dem_world* w0) {
   return reinterpret_cast<dem_world*>(static_cast<char*>(g_mem) + (reinterpret_cast<const char*>(w0) - static_cast<char*>(g_base)));
 }
 
-__attribute__((noinline)) uint64_t run_steps(dem_world* w, uint32_t n, StepThreads* pool = nullptr) {
+__attribute__((noinline)) uint64_t run_steps(dem_world* w, uint32_t n, StepThreads* pool = nullptr, bool joined = false) {
   uint64_t h = 0;
-  for (uint32_t k = 0; k < n; ++k) {
+  if (joined && dem_step_joined(w, n, nullptr) != DEM_OK) { std::fprintf(stderr, "step failed\n"); std::exit(1); }
+  for (uint32_t k = 0; k < n && !joined; ++k) {
     const dem_status st = pool ? pool->step(w, 1, nullptr) : dem_step(w, 1, nullptr);
     if (st != DEM_OK) { std::fprintf(stderr, "step failed\n"); std::exit(1); }
   }
@@ -146,7 +148,7 @@ int main(int argc, char** argv) {
   if (argc >= 4 && !std::strcmp(argv[1], "run")) {
     dem_world* w = load(argv[2]);
     const uint32_t n = static_cast<uint32_t>(std::atol(argv[3]));
-    std::printf("%016" PRIx64 "\n", run_steps(w, n));
+    std::printf("%016" PRIx64 "\n", run_steps(w, n, nullptr, argc >= 5 && !std::strcmp(argv[4], "joined")));
     return 0;
   }
   if (argc >= 5 && !std::strcmp(argv[1], "time")) {
@@ -164,6 +166,6 @@ int main(int argc, char** argv) {
     std::printf("%s\n", t.differ ? "HASHES DIFFER" : "hashes equal");
     return t.differ ? 1 : 0;
   }
-  std::fprintf(stderr, "usage: cg_step prep DIR [1e5|1e6] | run SNAP N | time SNAP N REPS | threads SNAP N REPS T...\n");
+  std::fprintf(stderr, "usage: cg_step prep DIR [1e5|1e6] | run SNAP N [joined] | time SNAP N REPS | threads SNAP N REPS T...\n");
   return 2;
 }
