@@ -57,8 +57,8 @@ inline uint32_t finish_wide(World<double>& w, uint32_t i0, uint32_t i1, double* 
   return finish_avx2(w, i0, i1, pred, ok);
 }
 // The same blocks of the last step's finishing and this step's kick and drift in one
-// sweep (joined_lanes): *pred and *ok as finish_wide's, the viscous sums as
-// integrate_wide's with terms null.
+// sweep (integrate_lanes with kJoined): *pred and *ok as finish_wide's, the viscous sums
+// as integrate_wide's with terms null.
 inline uint32_t joined_wide(World<double>& w, uint32_t i0, uint32_t i1, double* pred, bool* ok, double* lin, double* rot) {
 #if DEM_PAIR_AVX512
   if (w.simd == kSimdAvx512) return joined_avx512(w, i0, i1, pred, ok, lin, rot);
@@ -130,13 +130,24 @@ inline void finish_block(const L& vx, const L& vy, const L& om, const L& im, con
   *pred = T::sel(*pred < p2, p2, *pred);  // num_max(pred, p2)
 }
 
-template <class L, class R, bool kEuler, bool kPeriodic>
-uint32_t integrate_lanes(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin_out, R* rot_out) {
+// The kick and drift of blocks of discs. kJoined: the accumulators hold the last force
+// pass's summed forces, not yet finished (dem_step_joined, step.cpp): each block first
+// takes finish_block's accelerations from them (its largest move and check into *pred_out
+// and *ok_out), then kick_block's step, the same operations on the same operands as
+// finish_lanes then integrate_lanes, with one read and one write of each disc's bytes
+// instead of two. The accelerations are not stored: the kick leaves the force
+// accumulator at zero either way.
+template <class L, class R, bool kEuler, bool kPeriodic, bool kJoined = false>
+uint32_t integrate_lanes(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin_out, R* rot_out,
+                         R* pred_out = nullptr, bool* ok_out = nullptr) {
   using T = Lanes<L>;
   constexpr int kN = T::kN;
-  const L dt = T::splat(w.p.dt);
+  const L dt = T::splat(w.p.dt), cv = T::splat(w.p.cv), cvr = T::splat(w.p.cv_rot);
+  const L huge = T::splat(Num<R>::huge());
   const L x0 = T::splat(w.walls[DEM_WALL_LEFT].pos), x1 = T::splat(w.walls[DEM_WALL_RIGHT].pos);
   const L period = T::splat(w.p.period);
+  L pred = T::zero();
+  auto ok = T::make_mask([](int) { return true; });
   R lin = *lin_out, rot = *rot_out;
   Body<R>* const body = w.body;
   Vec3<R>* const acc = w.acc;
@@ -149,12 +160,14 @@ uint32_t integrate_lanes(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin
     L x = q[0], y = q[1];
     const L vx0 = q[2], vy0 = q[3];
     T::rows([&](int l) { return &b[l].omega; }, q);
-    const L w0 = q[0];
+    const L w0 = q[0], im = q[2], ii = q[3];
     T::rows([&](int l) { return &a[l].x; }, q);
     L theta = q[3];
+    L ax = q[0], ay = q[1], az = q[2];
+    if constexpr (kJoined) finish_block<T, kEuler>(vx0, vy0, w0, im, ii, q, dt, cv, cvr, huge, &ax, &ay, &az, &pred, &ok);
     L vx, vy, om, tl, tr;
-    kick_block<T, kEuler, kPeriodic>(x, y, vx0, vy0, w0, q[0], q[1], q[2], theta, dt, x0, x1, period, &vx, &vy, &om,
-                                     &tl, &tr);
+    kick_block<T, kEuler, kPeriodic>(x, y, vx0, vy0, w0, ax, ay, az, theta, dt, x0, x1, period, &vx, &vy, &om, &tl,
+                                     &tr);
     if (terms) {
       each_lane<kN>([&](auto l) {
         terms[2 * (i + l.v)] = tl[l.v];
@@ -172,6 +185,12 @@ uint32_t integrate_lanes(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin
     const L arow[4] = {zero, zero, zero, theta};
     T::unrows(arow, [&](int l) { return &a[l].x; });
     each_lane<kN>([&](auto l) { b[l.v].omega = om[l.v]; });
+  }
+  if constexpr (kJoined) {
+    R p = *pred_out;
+    each_lane<kN>([&](auto l) { p = num_max(p, pred[l.v]); });
+    *pred_out = p;
+    *ok_out = *ok_out && T::bits(ok) == (1 << kN) - 1;
   }
   *lin_out = lin;
   *rot_out = rot;
@@ -210,62 +229,6 @@ uint32_t finish_lanes(World<R>& w, uint32_t i0, uint32_t i1, R* pred_out, bool* 
   return i;
 }
 
-// The finishing of the last force pass and this step's kick and drift in one sweep
-// (dem_step_joined, step.cpp): per block, finish_block's accelerations go straight into
-// kick_block, the same operations on the same operands as finish_lanes then
-// integrate_lanes (the viscous sums in disc order), with one read and one write of each
-// disc's bytes instead of two. The accelerations are not stored: the kick leaves the
-// force accumulator at zero, as after integrate_lanes.
-template <class L, class R, bool kEuler, bool kPeriodic>
-uint32_t joined_lanes(World<R>& w, uint32_t i0, uint32_t i1, R* pred_out, bool* ok_out, R* lin_out, R* rot_out) {
-  using T = Lanes<L>;
-  constexpr int kN = T::kN;
-  const L dt = T::splat(w.p.dt), cv = T::splat(w.p.cv), cvr = T::splat(w.p.cv_rot);
-  const L huge = T::splat(Num<R>::huge());
-  const L x0 = T::splat(w.walls[DEM_WALL_LEFT].pos), x1 = T::splat(w.walls[DEM_WALL_RIGHT].pos);
-  const L period = T::splat(w.p.period);
-  L pred = T::zero();
-  auto ok = T::make_mask([](int) { return true; });
-  R lin = *lin_out, rot = *rot_out;
-  Body<R>* const body = w.body;
-  Vec3<R>* const acc = w.acc;
-  uint32_t i = i0;
-  for (; i + kN <= i1; i += kN) {
-    Body<R>* b = body + i;
-    Vec3<R>* a = acc + i;
-    L q[4];
-    T::rows([&](int l) { return &b[l].x; }, q);
-    L x = q[0], y = q[1];
-    const L vx0 = q[2], vy0 = q[3];
-    T::rows([&](int l) { return &b[l].omega; }, q);
-    const L w0 = q[0], im = q[2], ii = q[3];
-    T::rows([&](int l) { return &a[l].x; }, q);
-    L theta = q[3];
-    L ax, ay, az;
-    finish_block<T, kEuler>(vx0, vy0, w0, im, ii, q, dt, cv, cvr, huge, &ax, &ay, &az, &pred, &ok);
-    L vx, vy, om, tl, tr;
-    kick_block<T, kEuler, kPeriodic>(x, y, vx0, vy0, w0, ax, ay, az, theta, dt, x0, x1, period, &vx, &vy, &om, &tl,
-                                     &tr);
-    each_lane<kN>([&](auto l) {
-      lin = lin + tl[l.v];
-      rot = rot + tr[l.v];
-    });
-    const L zero = T::zero();
-    const L row[4] = {x, y, vx, vy};
-    T::unrows(row, [&](int l) { return &b[l].x; });
-    const L arow[4] = {zero, zero, zero, theta};
-    T::unrows(arow, [&](int l) { return &a[l].x; });
-    each_lane<kN>([&](auto l) { b[l.v].omega = om[l.v]; });
-  }
-  R p = *pred_out;
-  each_lane<kN>([&](auto l) { p = num_max(p, pred[l.v]); });
-  *pred_out = p;
-  *ok_out = *ok_out && T::bits(ok) == (1 << kN) - 1;
-  *lin_out = lin;
-  *rot_out = rot;
-  return i;
-}
-
 // integrate_lanes on the world's scheme and wrap.
 template <class L, class R>
 uint32_t integrate_blocks(World<R>& w, uint32_t i0, uint32_t i1, R* terms, R* lin, R* rot) {
@@ -285,16 +248,16 @@ uint32_t finish_blocks(World<R>& w, uint32_t i0, uint32_t i1, R* pred, bool* ok)
                                                 : finish_lanes<L, R, false>(w, i0, i1, pred, ok);
 }
 
-// joined_lanes on the world's scheme and wrap.
+// The joined sweep (integrate_lanes, kJoined) on the world's scheme and wrap.
 template <class L, class R>
 uint32_t joined_blocks(World<R>& w, uint32_t i0, uint32_t i1, R* pred, bool* ok, R* lin, R* rot) {
   const bool euler = w.p.integrator == DEM_INTEGRATOR_EULER;
   if (w.p.periodic_x) {
-    return euler ? joined_lanes<L, R, true, true>(w, i0, i1, pred, ok, lin, rot)
-                 : joined_lanes<L, R, false, true>(w, i0, i1, pred, ok, lin, rot);
+    return euler ? integrate_lanes<L, R, true, true, true>(w, i0, i1, nullptr, lin, rot, pred, ok)
+                 : integrate_lanes<L, R, false, true, true>(w, i0, i1, nullptr, lin, rot, pred, ok);
   }
-  return euler ? joined_lanes<L, R, true, false>(w, i0, i1, pred, ok, lin, rot)
-               : joined_lanes<L, R, false, false>(w, i0, i1, pred, ok, lin, rot);
+  return euler ? integrate_lanes<L, R, true, false, true>(w, i0, i1, nullptr, lin, rot, pred, ok)
+               : integrate_lanes<L, R, false, false, true>(w, i0, i1, nullptr, lin, rot, pred, ok);
 }
 
 }  // namespace
