@@ -20,12 +20,6 @@ namespace {
 
 using namespace demtest;
 
-uint64_t hash_of(const dem_world* w) {
-  uint64_t h = 0;
-  EXPECT_EQ(dem_state_hash(w, &h), DEM_OK);
-  return h;
-}
-
 // The golden file's (step, hash) lines.
 std::vector<std::pair<uint64_t, uint64_t>> golden(const char* file) {
   std::vector<std::pair<uint64_t, uint64_t>> out;

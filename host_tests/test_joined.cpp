@@ -6,6 +6,7 @@
 // kick (dem_step refuses the step instead), a halt that a snapshot keeps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -16,12 +17,6 @@
 namespace {
 
 using namespace demtest;
-
-uint64_t hash_of(const dem_world* w) {
-  uint64_t h = 0;
-  EXPECT_EQ(dem_state_hash(w, &h), DEM_OK);
-  return h;
-}
 
 void paper_world(TestWorld& tw, const dem_params& p) {
   ASSERT_EQ(tw.init(p), DEM_OK);
@@ -161,25 +156,33 @@ TEST(Joined, NonFiniteHaltsOneKickOnForAnyGrouping) {
   EXPECT_TRUE(plain_bad);
 }
 
+// The paper's discs at the start of a fast compaction, in a world of c's capacities in b.
+dem_world* compaction_world(const Block& b, const dem_capacities& c) {
+  const dem_params p = dem_default_params();
+  dem_world* w = nullptr;
+  EXPECT_EQ(dem_world_init_caps(b.mem, b.size, &p, &c, &w), DEM_OK);
+  if (!w) return nullptr;
+  dem_rsa_def rsa = dem_default_rsa_def();
+  uint32_t added = 0;
+  EXPECT_EQ(dem_fill_rsa(w, &rsa, &added), DEM_OK);
+  const dem_protocol_def q = fast_protocol();
+  EXPECT_EQ(dem_protocol_start(w, &q), DEM_OK);
+  return w;
+}
+
 // A compaction that needs more near pairs than the world holds: dem_step refuses the
 // step and leaves the world running; dem_step_joined's rebuild after the kick cannot
 // refuse, so the world halts with DEM_ERR_CAPACITY, its steps before it the same bits
 // as dem_step's, and a snapshot keeps the halt.
 TEST(Joined, FullListHaltsAfterTheKick) {
   // The smallest pair capacity that holds the first list but not a later one.
-  const dem_params p = dem_default_params();
   uint32_t cap = 0;
   uint64_t refused_at = 0;
   for (uint32_t pairs = 10; pairs < 400 && !cap; pairs += 5) {
     const dem_capacities c = caps(64, pairs, 64);
     Block b(dem_world_bytes(&c));
-    dem_world* w = nullptr;
-    ASSERT_EQ(dem_world_init_caps(b.mem, b.size, &p, &c, &w), DEM_OK);
-    dem_rsa_def rsa = dem_default_rsa_def();
-    uint32_t added = 0;
-    ASSERT_EQ(dem_fill_rsa(w, &rsa, &added), DEM_OK);
-    const dem_protocol_def q = fast_protocol();
-    ASSERT_EQ(dem_protocol_start(w, &q), DEM_OK);
+    dem_world* w = compaction_world(b, c);
+    ASSERT_NE(w, nullptr);
     uint32_t done = 0;
     const dem_status s = dem_step(w, 4000, &done);
     if (s == DEM_ERR_CAPACITY && done > 0) {
@@ -193,18 +196,15 @@ TEST(Joined, FullListHaltsAfterTheKick) {
   ASSERT_NE(cap, 0u) << "no capacity between the first list and the compacted one";
   const dem_capacities c = caps(64, cap, 64);
   Block b(dem_world_bytes(&c));
-  dem_world* w = nullptr;
-  ASSERT_EQ(dem_world_init_caps(b.mem, b.size, &p, &c, &w), DEM_OK);
-  dem_rsa_def rsa = dem_default_rsa_def();
-  uint32_t added = 0;
-  ASSERT_EQ(dem_fill_rsa(w, &rsa, &added), DEM_OK);
-  const dem_protocol_def q = fast_protocol();
-  ASSERT_EQ(dem_protocol_start(w, &q), DEM_OK);
+  dem_world* w = compaction_world(b, c);
+  ASSERT_NE(w, nullptr);
   uint32_t done = 0;
   EXPECT_EQ(dem_step_joined(w, 4000, &done), DEM_ERR_CAPACITY);
-  // The lists are built at other steps, so the overflow may come a few steps apart.
+  // The lists are built at other steps, so the overflow may come some steps apart; the
+  // halting step counts, as a step that halts DEM_ERR_UNSTABLE does.
   EXPECT_GT(done, 0u);
   EXPECT_LT(done, refused_at + 100);
+  EXPECT_EQ(dem_world_step(w), uint64_t(done));
   dem_halt h;
   ASSERT_EQ(dem_get_halt(w, &h), DEM_OK);
   EXPECT_EQ(h.status, DEM_ERR_CAPACITY);
@@ -229,23 +229,16 @@ TEST(Joined, FullListHaltsAfterTheKick) {
   ASSERT_EQ(dem_get_halt(w2, &h2), DEM_OK);
   EXPECT_EQ(h2.status, DEM_ERR_CAPACITY);
   EXPECT_EQ(dem_step(w2, 1, &d), DEM_ERR_CAPACITY);
-  // Up to the halt, dem_step's bits: a world stepped as far by dem_step.
-  const uint32_t before = static_cast<uint32_t>(dem_world_step(w)) - 1;
-  Block b3(dem_world_bytes(&c));
-  dem_world* w3 = nullptr;
-  ASSERT_EQ(dem_world_init_caps(b3.mem, b3.size, &p, &c, &w3), DEM_OK);
-  ASSERT_EQ(dem_fill_rsa(w3, &rsa, &added), DEM_OK);
-  ASSERT_EQ(dem_protocol_start(w3, &q), DEM_OK);
-  Block b4(dem_world_bytes(&c));
-  dem_world* w4 = nullptr;
-  ASSERT_EQ(dem_world_init_caps(b4.mem, b4.size, &p, &c, &w4), DEM_OK);
-  ASSERT_EQ(dem_fill_rsa(w4, &rsa, &added), DEM_OK);
-  ASSERT_EQ(dem_protocol_start(w4, &q), DEM_OK);
-  if (before <= refused_at) {
-    ASSERT_EQ(dem_step(w3, before, &d), DEM_OK);
-    ASSERT_EQ(dem_step_joined(w4, before, &d), DEM_OK);
-    EXPECT_EQ(hash_of(w3), hash_of(w4));
-  }
+  // Before the halt, and before dem_step's refusal, the two steppers' bits agree.
+  const uint32_t before = static_cast<uint32_t>(std::min<uint64_t>(dem_world_step(w) - 1, refused_at));
+  ASSERT_GT(before, 0u);
+  Block b3(dem_world_bytes(&c)), b4(dem_world_bytes(&c));
+  dem_world* w3 = compaction_world(b3, c);
+  dem_world* w4 = compaction_world(b4, c);
+  ASSERT_TRUE(w3 && w4);
+  ASSERT_EQ(dem_step(w3, before, &d), DEM_OK);
+  ASSERT_EQ(dem_step_joined(w4, before, &d), DEM_OK);
+  EXPECT_EQ(hash_of(w3), hash_of(w4));
 }
 
 }  // namespace

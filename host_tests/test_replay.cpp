@@ -90,12 +90,6 @@ std::string hex16(uint64_t h) {
   return buf;
 }
 
-uint64_t hash_of(const dem_world* w) {
-  uint64_t h = 0;
-  EXPECT_EQ(dem_state_hash(w, &h), DEM_OK);
-  return h;
-}
-
 // dem_default_params (seed 1) with the given cell size and skin, RSA with the defaults,
 // dem_default_protocol_def with shear_speed U, protocol started: step 0 of the case.
 void start_paper(TestWorld& tw, double shear_speed, double cell_size = 0.0, double skin = -1.0,

@@ -75,6 +75,11 @@ inline dem_wall_state wall(const dem_world* w, dem_wall k) {
   EXPECT_EQ(dem_get_wall(w, k, &s), DEM_OK) << "wall " << int(k);
   return s;
 }
+inline uint64_t hash_of(const dem_world* w) {
+  uint64_t h = 0;
+  EXPECT_EQ(dem_state_hash(w, &h), DEM_OK);
+  return h;
+}
 inline dem_stats stats(const dem_world* w) {
   dem_stats s;
   std::memset(&s, 0, sizeof s);
