@@ -54,7 +54,9 @@ else bad "vtk= a file: refused before any output" "rc=$rc $(head -c 200 x.err)";
 GRID='exp=paper-u0.05 shear_time=250 output_every=100 U=0.05,0.5 seed=1:2 friction_law=coulomb,rate_capped'
 "$DEMSIM" sweep -j 2 out=sw $GRID >/dev/null 2>sw1.err &
 pid=$!
-for _ in $(seq 300); do [ "$(ls sw/*/done 2>/dev/null | wc -l)" -ge 2 ] && break; sleep 0.02; done
+# Up to a minute for two runs to finish: a sanitized build on a loaded machine took more
+# than the 6 s this allowed before (the kill then found one run done).
+for _ in $(seq 3000); do [ "$(ls sw/*/done 2>/dev/null | wc -l)" -ge 2 ] && break; sleep 0.02; done
 kill -TERM $pid; wait $pid; rc1=$?
 first=$(ls sw/*/done 2>/dev/null | wc -l)
 stamps=$(for f in sw/*/done; do stat -c '%n %Y.%y' "${f%done}series.csv"; done)
