@@ -333,7 +333,7 @@ void find_stiff_contact(World<R>& w) {
 // par: the parallel step's chunks, or null for the serial step. mode: dem_step_joined's
 // step may leave its finishing to the next step's kick (w.finish_pending), and a state
 // its finishing finds not finite gets the next kick and drift before the halt, as when
-// the joined sweep finds it (step.h).
+// the joined sweep finds it (dem.h).
 template <class R, bool kPeriodic, int kLaw, int kLever, int kFriction>
 dem_status force_pass_t(World<R>& w, const Par<R>* par, StepMode mode) {
   for (int k = 0; k < kWalls; ++k) {
@@ -456,10 +456,6 @@ dem_status force_pass(World<R>& w, const Par<R>* par, StepMode mode) {
 #endif
 }
 
-}  // namespace
-
-namespace {
-
 // Whether a wall moved a quarter of the skin since the last rebuild (the near-wall list
 // assumes it did not). kComing: the test is made before the step's move, which counts.
 template <bool kComing, class R>
@@ -526,7 +522,7 @@ dem_status world_step_t(World<R>& w, Par<R>* par, StepMode mode) {
   ++w.epoch;
   if (after && (!w.list_valid || walls_moved<false>(w) || (!(w.travel < w.rebuild_limit) && !list_recheck(w)))) {
     const dem_status s = rebuild_pairs(w);
-    if (s != DEM_OK) {  // too late to refuse the step: the world halts, kicked (step.h)
+    if (s != DEM_OK) {  // too late to refuse the step: the world halts, kicked (dem.h)
       w.halted = s;
       w.halt.step = w.step;
       return s;

@@ -429,10 +429,11 @@ uint32_t dem_world_warnings(const dem_world* w);
  * (DEM_ERR_UNSTABLE, kept for every later dem_step). */
 dem_status dem_step(dem_world* w, uint32_t n, uint32_t* out_done);
 
-/* The same n steps with the same bits, faster from some thousand discs on: within the
- * call, a step's finishing (its summed forces made accelerations) is done in one sweep
- * of the discs with the next step's kick and drift, and each step tests its near-pair
- * list after its kick, on the moved discs (as LAMMPS does), except a world's first step.
+/* The same n steps with the same bits, 4-7% faster up to 1e5 discs and 12-17% at 1e6
+ * on an AVX-512 machine (docs/performance.md): within the call, a step's finishing (its
+ * summed forces made accelerations) is done in one sweep of the discs with the next
+ * step's kick and drift, and each step tests its near-pair list after its kick, on the
+ * moved discs (as LAMMPS does), except a world's first step.
  * Between calls the world is as dem_step leaves it. What differs from dem_step:
  *  - the list's rebuilds and rechecks (dem_stats), which come at other steps;
  *  - a failure is found after the next kick. A step whose state becomes non-finite
