@@ -245,7 +245,7 @@ void visit_state(World<R>& w, V& v) {
   v.u64(w.warning_step[0]);
   v.u64(w.warning_step[1]);
   const int32_t halted = visit_enum(v, w.halted);
-  // dem_step_joined halts a world whose rebuild after the kick fails (step.h).
+  // dem_step_joined halts a world whose rebuild after the kick fails (dem.h).
   v.check(halted == DEM_OK || halted == DEM_ERR_UNSTABLE || halted == DEM_ERR_TIMESTEP ||
           halted == DEM_ERR_CAPACITY || halted == DEM_ERR_GEOMETRY);
   // Where it halted: saved always, hashed for DEM_ERR_TIMESTEP (the paper's goldens
