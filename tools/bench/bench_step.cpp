@@ -1,7 +1,8 @@
 // bench_step.cpp - Google Benchmark: time per step of sheared dense packings.
 //
 // BM_Step/<case>: one iteration = one dem_step(w, k) call (k = 1 unless the name says
-// batch<k>). Every run starts from a copy of the same prepared world (prepared once
+// batch<k>). BM_StepJoined/<case>_batch<k>: one dem_step_joined(w, k) call (the same
+// bits; beside a BM_Step of the same k). Every run starts from a copy of the same prepared world (prepared once
 // per case, lazily, outside the timed loop; see bench_prep.h and README.md).
 //
 // Extra flags (before or among the --benchmark_* flags):
@@ -90,9 +91,10 @@ std::string check_copy(const Prepared& p) {
   return err;
 }
 
-// threads 0: dem_step; T >= 1: dem_step_parallel on T threads (port/host/step_threads.h),
-// timed in wall-clock time (UseRealTime) like the serial reference it is compared with.
-void bm_step(benchmark::State& state, CaseDef def, uint32_t k, unsigned threads = 0) {
+// threads 0: dem_step (joined: dem_step_joined); T >= 1: dem_step_parallel on T threads
+// (port/host/step_threads.h), timed in wall-clock time (UseRealTime) like the serial
+// reference it is compared with.
+void bm_step(benchmark::State& state, CaseDef def, uint32_t k, unsigned threads = 0, bool joined = false) {
   const Prepared& p = prepared(def);
   if (!p.error().empty()) { state.SkipWithError(p.error().c_str()); return; }
   const std::string copy_err = check_copy(p);
@@ -110,7 +112,7 @@ void bm_step(benchmark::State& state, CaseDef def, uint32_t k, unsigned threads 
   }
   for (auto _ : state) {
     uint32_t done = 0;
-    dem_status st = pool ? pool->step(w, k, &done) : dem_step(w, k, &done);
+    dem_status st = pool ? pool->step(w, k, &done) : joined ? dem_step_joined(w, k, &done) : dem_step(w, k, &done);
     benchmark::DoNotOptimize(st);
     benchmark::DoNotOptimize(done);
     steps += done;
@@ -263,6 +265,20 @@ int main(int argc, char** argv) {
     uint32_t k = r.k;
     benchmark::RegisterBenchmark(name.c_str(), [def, k](benchmark::State& s) { bm_step(s, def, k); })
         ->Unit(r.unit);
+  }
+  // dem_step_joined beside dem_step, in calls of k steps (its joined sweep runs within a
+  // call): the paper's case, 1e4, 1e5 and 1e6.
+  for (const Reg& r : {Reg{cases[0], 100, benchmark::kMicrosecond}, Reg{cases[2], 20, benchmark::kMillisecond},
+                       Reg{cases[3], 5, benchmark::kMillisecond}, Reg{cases[6], 5, benchmark::kMillisecond}}) {
+    for (bool joined : {false, true}) {
+      const std::string name = std::string(joined ? "BM_StepJoined/" : "BM_Step/") + r.def.name + "_batch" +
+                               std::to_string(r.k);
+      if (!joined && r.k == 100) continue;  // BM_Step/paper_60_batch100 is registered above
+      CaseDef def = r.def;
+      uint32_t k = r.k;
+      benchmark::RegisterBenchmark(name.c_str(), [def, k, joined](benchmark::State& s) { bm_step(s, def, k, 0, joined); })
+          ->Unit(r.unit);
+    }
   }
   // Threads that keep the bits (dem_step_parallel): wall-clock time per step, serial
   // first, then 1 and 2 threads, on the large cases. The same hashes (host_tests/
