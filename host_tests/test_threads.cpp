@@ -65,28 +65,24 @@ void expect_same_for_any_threads(const Case& c, uint32_t min_items, dem_status e
   EXPECT_EQ(last_ref, expect_last) << c.name;
   // The comparison needs contacts (a halting case: some before its halt).
   EXPECT_GT(contacts, expect_last == DEM_OK ? 10ull * c.blocks : 0ull) << c.name;
-  for (unsigned t : {1u, 2u, 3u}) {
-    StepThreads pool(t, min_items);
+  // Another stepper against dem_step's run, block by block.
+  auto same_as_ref = [&](const std::string& who, const std::function<dem_status(dem_world*, uint32_t, uint32_t*)>& step) {
     dem_status last;
     uint64_t c2 = 0;
-    const std::vector<uint64_t> got =
-        run(c, 1, [&](dem_world* w, uint32_t n, uint32_t* done) { return pool.step(w, n, done); }, &last, &c2);
-    EXPECT_EQ(last, last_ref) << c.name << ", " << t << " threads";
-    ASSERT_EQ(got.size(), ref.size()) << c.name << ", " << t << " threads";
+    const std::vector<uint64_t> got = run(c, 1, step, &last, &c2);
+    EXPECT_EQ(last, last_ref) << c.name << ", " << who;
+    ASSERT_EQ(got.size(), ref.size()) << c.name << ", " << who;
     for (size_t k = 0; k < ref.size(); k += 2) {
-      ASSERT_EQ(got[k + 1], ref[k + 1]) << c.name << ": steps done, " << t << " threads, block " << k / 2;
-      ASSERT_EQ(got[k], ref[k]) << c.name << ": " << t << " threads and dem_step differ after block " << k / 2;
+      ASSERT_EQ(got[k + 1], ref[k + 1]) << c.name << ": steps done, " << who << ", block " << k / 2;
+      ASSERT_EQ(got[k], ref[k]) << c.name << ": " << who << " and dem_step differ after block " << k / 2;
     }
+  };
+  for (unsigned t : {1u, 2u, 3u}) {
+    StepThreads pool(t, min_items);
+    same_as_ref(std::to_string(t) + " threads",
+                [&](dem_world* w, uint32_t n, uint32_t* done) { return pool.step(w, n, done); });
   }
-  dem_status last;
-  uint64_t c2 = 0;
-  const std::vector<uint64_t> got = run(c, 1, dem_step_joined, &last, &c2);
-  EXPECT_EQ(last, last_ref) << c.name << ", dem_step_joined";
-  ASSERT_EQ(got.size(), ref.size()) << c.name << ", dem_step_joined";
-  for (size_t k = 0; k < ref.size(); k += 2) {
-    ASSERT_EQ(got[k + 1], ref[k + 1]) << c.name << ": steps done, dem_step_joined, block " << k / 2;
-    ASSERT_EQ(got[k], ref[k]) << c.name << ": dem_step_joined and dem_step differ after block " << k / 2;
-  }
+  same_as_ref("dem_step_joined", dem_step_joined);
 }
 
 Case paper(const std::string& name) {

@@ -498,21 +498,19 @@ dem_status rsa_sizes_in(const dem_rsa_def& def, RsaSizes<R>* out, dem_refusal* w
   return DEM_OK;
 }
 
-// n steps of one_step(w) (dem_step's and dem_step_parallel's loop); *out_done the steps
-// taken.
+// n steps of one_step(w, more) (dem_step's, dem_step_joined's and dem_step_parallel's
+// loop; more: another step follows in this call); *out_done the steps taken. A step is
+// taken when it advanced the step count (world_step_t): so is one that halts the world
+// after its move (its result not finite, beyond a stability limit, or for
+// dem_step_joined a list that did not fit), not a refused one, nor dem_step_joined's
+// joined sweep that finds the last step's state not finite.
 template <class W, class F>
 dem_status step_n(W& w, uint32_t n, uint32_t* out_done, F&& one_step) {
   if (w.halted != DEM_OK) return w.halted;  // nothing done
-  uint32_t done = 0;
+  const uint64_t start = w.step;
   dem_status s = DEM_OK;
-  while (done < n) {
-    s = one_step(w);
-    // The step was taken; its result is not finite, or beyond a stability limit.
-    if (s == DEM_ERR_UNSTABLE || s == DEM_ERR_TIMESTEP) ++done;
-    if (s != DEM_OK) break;
-    ++done;
-  }
-  if (out_done) *out_done = done;
+  for (uint32_t k = 0; k < n && s == DEM_OK; ++k) s = one_step(w, k + 1 < n);
+  if (out_done) *out_done = static_cast<uint32_t>(w.step - start);
   return s;
 }
 
@@ -857,20 +855,13 @@ uint32_t dem_world_warnings(const dem_world* h) {
 
 dem_status dem_step(dem_world* h, uint32_t n, uint32_t* out_done) {
   if (out_done) *out_done = 0;
-  return with_world(h, [&](auto& w) { return step_n(w, n, out_done, [](auto& x) { return world_step(x); }); });
+  return with_world(h, [&](auto& w) { return step_n(w, n, out_done, [](auto& x, bool) { return world_step(x); }); });
 }
 
 dem_status dem_step_joined(dem_world* h, uint32_t n, uint32_t* out_done) {
   if (out_done) *out_done = 0;
   return with_world(h, [&](auto& w) {
-    if (w.halted != DEM_OK) return w.halted;  // nothing done
-    // A step is done when it counts: the joined sweep that finds the last step's state
-    // not finite halts the world before this step counts (world_step_t).
-    const uint64_t start = w.step;
-    dem_status s = DEM_OK;
-    for (uint32_t k = 0; k < n && s == DEM_OK; ++k) s = world_step_joined(w, k + 1 < n);
-    if (out_done) *out_done = static_cast<uint32_t>(w.step - start);
-    return s;
+    return step_n(w, n, out_done, [](auto& x, bool more) { return world_step_joined(x, more); });
   });
 }
 
@@ -889,7 +880,7 @@ dem_status dem_step_parallel(dem_world* h, uint32_t n, uint32_t* out_done, const
     if (ex->threads == 0) return DEM_ERR_RANGE;
     if (DEM_TINY) return DEM_ERR_STATE;  // a build without the parallel step (world.h)
     if (scratch_bytes < step_scratch_bytes(w) || reinterpret_cast<uintptr_t>(scratch) % 8 != 0) return DEM_ERR_BUFFER;
-    return step_n(w, n, out_done, [&](auto& x) { return world_step_parallel(x, *ex, scratch); });
+    return step_n(w, n, out_done, [&](auto& x, bool) { return world_step_parallel(x, *ex, scratch); });
   });
 }
 

@@ -70,7 +70,8 @@ int main(int argc, char** argv) {
     if (line[0] == '#' || sscanf(line, "%llu %llx", &step, &want) != 2) continue;
     while (at < step) {
       uint32_t done = 0;
-      const dem_status s = joined ? dem_step_joined(w, (uint32_t)(step - at), &done) : dem_step(w, (uint32_t)(step - at), &done);
+      const uint32_t n = (uint32_t)(step - at);
+      const dem_status s = joined ? dem_step_joined(w, n, &done) : dem_step(w, n, &done);
       if (!check(s, joined ? "dem_step_joined" : "dem_step")) return 1;
       at += done;
     }

@@ -2,8 +2,9 @@
 //
 // BM_Step/<case>: one iteration = one dem_step(w, k) call (k = 1 unless the name says
 // batch<k>). BM_StepJoined/<case>_batch<k>: one dem_step_joined(w, k) call (the same
-// bits; beside a BM_Step of the same k). Every run starts from a copy of the same prepared world (prepared once
-// per case, lazily, outside the timed loop; see bench_prep.h and README.md).
+// bits; beside a BM_Step of the same k). Every run starts from a copy of the same
+// prepared world (prepared once per case, lazily, outside the timed loop; see
+// bench_prep.h and README.md).
 //
 // Extra flags (before or among the --benchmark_* flags):
 //   --dem_1e5_route=tiled|protocol  how the 1e5 packing is made (default tiled, the
@@ -235,16 +236,21 @@ int main(int argc, char** argv) {
   for (int k : {0, 1, 4, 5}) cases[k].max_discs = cases[k].route == Route::kPaper ? 64 : 1400;
   for (CaseDef& c : cases) c.skin = opt.skin;
 
+  // k > 1: calls of k steps (the paper's case's 100: the per-call overhead), each with a
+  // BM_StepJoined twin (dem_step_joined's joined sweep runs within a call).
   struct Reg { CaseDef def; uint32_t k; benchmark::TimeUnit unit; };
   std::vector<Reg> regs;
   regs.push_back({cases[0], 1, benchmark::kNanosecond});
-  regs.push_back({cases[0], 100, benchmark::kMicrosecond});  // call overhead check
+  regs.push_back({cases[0], 100, benchmark::kMicrosecond});
   regs.push_back({cases[1], 1, benchmark::kMicrosecond});
   regs.push_back({cases[2], 1, benchmark::kMicrosecond});
+  regs.push_back({cases[2], 20, benchmark::kMillisecond});
   regs.push_back({cases[3], 1, benchmark::kMillisecond});
+  regs.push_back({cases[3], 5, benchmark::kMillisecond});
   regs.push_back({cases[4], 1, benchmark::kMicrosecond});
   regs.push_back({cases[5], 1, benchmark::kMicrosecond});
   regs.push_back({cases[6], 1, benchmark::kMillisecond});
+  regs.push_back({cases[6], 5, benchmark::kMillisecond});
 
   if (opt.prep_only) {
     std::string f = benchmark::GetBenchmarkFilter();
@@ -259,21 +265,10 @@ int main(int argc, char** argv) {
   }
 
   for (const Reg& r : regs) {
-    std::string name = "BM_Step/" + r.def.name;
-    if (r.k != 1) name += "_batch" + std::to_string(r.k);
-    CaseDef def = r.def;
-    uint32_t k = r.k;
-    benchmark::RegisterBenchmark(name.c_str(), [def, k](benchmark::State& s) { bm_step(s, def, k); })
-        ->Unit(r.unit);
-  }
-  // dem_step_joined beside dem_step, in calls of k steps (its joined sweep runs within a
-  // call): the paper's case, 1e4, 1e5 and 1e6.
-  for (const Reg& r : {Reg{cases[0], 100, benchmark::kMicrosecond}, Reg{cases[2], 20, benchmark::kMillisecond},
-                       Reg{cases[3], 5, benchmark::kMillisecond}, Reg{cases[6], 5, benchmark::kMillisecond}}) {
     for (bool joined : {false, true}) {
-      const std::string name = std::string(joined ? "BM_StepJoined/" : "BM_Step/") + r.def.name + "_batch" +
-                               std::to_string(r.k);
-      if (!joined && r.k == 100) continue;  // BM_Step/paper_60_batch100 is registered above
+      if (joined && r.k == 1) continue;
+      std::string name = std::string(joined ? "BM_StepJoined/" : "BM_Step/") + r.def.name;
+      if (r.k != 1) name += "_batch" + std::to_string(r.k);
       CaseDef def = r.def;
       uint32_t k = r.k;
       benchmark::RegisterBenchmark(name.c_str(), [def, k, joined](benchmark::State& s) { bm_step(s, def, k, 0, joined); })

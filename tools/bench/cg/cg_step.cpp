@@ -44,11 +44,10 @@ static dem_world* copy_base(const dem_world* w0) {
 
 __attribute__((noinline)) uint64_t run_steps(dem_world* w, uint32_t n, StepThreads* pool = nullptr, bool joined = false) {
   uint64_t h = 0;
-  if (joined && dem_step_joined(w, n, nullptr) != DEM_OK) { std::fprintf(stderr, "step failed\n"); std::exit(1); }
-  for (uint32_t k = 0; k < n && !joined; ++k) {
-    const dem_status st = pool ? pool->step(w, 1, nullptr) : dem_step(w, 1, nullptr);
-    if (st != DEM_OK) { std::fprintf(stderr, "step failed\n"); std::exit(1); }
-  }
+  dem_status st = DEM_OK;
+  if (joined) st = dem_step_joined(w, n, nullptr);
+  for (uint32_t k = 0; k < n && !joined && st == DEM_OK; ++k) st = pool ? pool->step(w, 1, nullptr) : dem_step(w, 1, nullptr);
+  if (st != DEM_OK) { std::fprintf(stderr, "step failed\n"); std::exit(1); }
   dem_state_hash(w, &h);
   return h;
 }
